@@ -1,0 +1,112 @@
+"""Refinement as sparse matrices: one :class:`Step` per level, composed or applied in turn.
+
+Every rule is linear in the cage points (SPEC §8). A level is stored as at most two sparse
+stages, so no rule has to expand its face points into the old points:
+
+    X = [P ; A @ P]      (A: the face points, optional)
+    P' = B @ X
+
+``Step.matrix()`` gives the single (n_new x n_old) matrix ``B @ [I ; A]``; :class:`Plan` keeps the
+steps of all levels and the limit masks and re-applies them to moved cage points.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+
+def coo(rows, cols, vals, shape):
+    """CSR matrix from concatenated triplet lists (duplicates are summed)."""
+    rows = np.concatenate(rows) if isinstance(rows, list) else rows
+    cols = np.concatenate(cols) if isinstance(cols, list) else cols
+    vals = np.concatenate(vals) if isinstance(vals, list) else vals
+    m = sp.csr_matrix((vals, (rows, cols)), shape=shape)
+    m.sum_duplicates()
+    return m
+
+
+def rows_matrix(offsets, indices, weights, n_cols):
+    """CSR matrix whose row r has ``indices[offsets[r]:offsets[r+1]]`` (no sorting needed)."""
+    return sp.csr_matrix((weights, indices, offsets), shape=(len(offsets) - 1, n_cols))
+
+
+class Step:
+    """One level of refinement: ``P' = B @ [P ; A @ P]`` (``A`` may be None)."""
+
+    def __init__(self, B, A=None):
+        self.B = B
+        self.A = A
+
+    @property
+    def n_out(self):
+        return self.B.shape[0]
+
+    def apply(self, points):
+        if self.A is None:
+            return self.B @ points
+        return self.B @ np.concatenate([points, self.A @ points])
+
+    def matrix(self):
+        if self.A is None:
+            return self.B.tocsr()
+        n = self.A.shape[1]
+        return (self.B @ sp.vstack([sp.identity(n, format="csr"), self.A], format="csr")).tocsr()
+
+
+class Plan:
+    """Everything needed to turn cage points into the output of ``levels`` levels.
+
+    Built once per topology (scheme, levels, sharpness, knots); :meth:`apply` is the fast path for
+    edits that only move cage points.
+    """
+
+    def __init__(self, steps, result, limit=None, n_in=None):
+        self.steps = steps
+        self.result = result              # output Cage with points None
+        self.limit = limit                # (L, T1, T2) sparse matrices or None
+        self.n_in = n_in
+        self._composed = None
+
+    @property
+    def n_out(self):
+        return self.result.n_vertices
+
+    def positions(self, points):
+        """Refined (or limit) points, applied level by level."""
+        p = np.asarray(points, dtype=float)
+        for s in self.steps:
+            p = s.apply(p)
+        if self.limit is not None:
+            return self.limit[0] @ p, p
+        return p, p
+
+    def apply(self, points):
+        """(positions, normals or None) for these cage points."""
+        pos, last = self.positions(points)
+        if self.limit is None:
+            return pos, None
+        return pos, unit_normals(self.limit[1] @ last, self.limit[2] @ last)
+
+    def matrix(self):
+        """The composed stencil matrix (rows: output points, columns: cage points)."""
+        if self._composed is None:
+            m = sp.identity(self.n_in, format="csr")
+            for s in self.steps:
+                m = (s.matrix() @ m).tocsr()
+            if self.limit is not None:
+                m = (self.limit[0] @ m).tocsr()
+            m.sum_duplicates()
+            self._composed = m
+        return self._composed
+
+    def output(self, points):
+        """The output :class:`Cage` for these cage points."""
+        pos, normals = self.apply(points)
+        out = self.result.with_points(pos) if pos is not None else None
+        out.normals = normals
+        return out
+
+
+def unit_normals(t1, t2):
+    n = np.cross(t1, t2)
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    return n / np.where(length > 0, length, 1.0)

@@ -1,0 +1,406 @@
+"""Half-edge topology as integer arrays, and its refinement by index arithmetic.
+
+Half-edge ``h`` is position ``h`` in ``face_indices``: it leaves vertex ``face_indices[h]`` and
+belongs to face ``he_face[h]``, which traverses it before ``he_next[h]``. Edge ``e`` joins
+``edge_vertices[e, 0] -> edge_vertices[e, 1]``, the direction of its half-edge ``edge_he[e, 0]``;
+``edge_he[e, 1]`` is the twin, or -1 on a boundary.
+
+Only the cage is sorted (``np.unique`` on edge keys, once). The topology of every refined level
+follows from its parent by index arithmetic: see :func:`refine_primal` (Catmull-Clark, quad split)
+and :func:`refine_dual` (Doo-Sabin).
+"""
+
+import numpy as np
+
+from .errors import fail
+
+INDEX = np.int64
+
+
+class Topology:
+    """Connectivity of a polygon mesh, all arrays (see the module docstring).
+
+    Build one from faces with :meth:`from_faces` (validates, SPEC §9) or from a parent level with
+    :func:`refine_primal` / :func:`refine_dual` (valid by construction).
+    """
+
+    def __init__(self, n_vertices, face_offsets, face_indices, he_twin, edge_he):
+        self.n_vertices = int(n_vertices)
+        self.face_offsets = face_offsets
+        self.face_indices = face_indices
+        self.he_twin = he_twin
+        self.edge_he = edge_he
+        self.n_faces = len(face_offsets) - 1
+        self.n_halfedges = len(face_indices)
+        self.n_edges = len(edge_he)
+        self._cache = {}
+
+    # ---- construction -----------------------------------------------------------------------
+    @classmethod
+    def from_faces(cls, n_vertices, face_offsets, face_indices):
+        """Validate a polygon soup (SPEC §9) and build its half-edge arrays."""
+        face_offsets = np.asarray(face_offsets, dtype=INDEX)
+        face_indices = np.asarray(face_indices, dtype=INDEX)
+        sizes = np.diff(face_offsets)
+        if len(sizes) == 0:
+            fail("the cage has no faces", [])
+        small = np.flatnonzero(sizes < 3)
+        if len(small):
+            fail("faces with fewer than 3 points", small)
+        face = np.repeat(np.arange(len(sizes), dtype=INDEX), sizes)
+        bad = np.flatnonzero((face_indices < 0) | (face_indices >= n_vertices))
+        if len(bad):
+            fail(f"vertex index out of range 0..{n_vertices - 1} in faces", np.unique(face[bad]))
+        n = max(int(n_vertices), 1)
+        corner_key = face * n + face_indices
+        order = np.sort(corner_key)
+        rep = order[1:][order[1:] == order[:-1]]
+        if len(rep):
+            fail("repeated vertex in faces", np.unique(rep // n))
+
+        he = np.arange(len(face_indices), dtype=INDEX)
+        start = face_offsets[face]
+        nxt = np.where(he + 1 == face_offsets[face + 1], start, he + 1)
+        a, b = face_indices, face_indices[nxt]
+        directed = a * n + b
+        order = np.argsort(directed, kind="stable")
+        sd = directed[order]
+        dup = np.flatnonzero(sd[1:] == sd[:-1])
+        if len(dup):
+            undirected = np.minimum(a, b) * n + np.maximum(a, b)
+            counts = np.unique(undirected, return_counts=True)
+            over = counts[0][counts[1] > 2]
+            if len(over):
+                fail("non-manifold edges (more than two faces)", [(k // n, k % n) for k in over])
+            keys = sd[dup]
+            fail("inconsistent orientation: two faces traverse these edges in the same direction",
+                 [(k // n, k % n) for k in keys])
+        # twin of a->b is b->a
+        reverse = b * n + a
+        pos = np.searchsorted(sd, reverse)
+        pos = np.minimum(pos, len(sd) - 1)
+        found = sd[pos] == reverse
+        twin = np.where(found, order[pos], -1)
+        # one edge per pair: the half-edge with a<b, or the only one on a boundary
+        primary = (twin < 0) | (a < b)
+        e0 = np.flatnonzero(primary)
+        edge_he = np.stack([e0, twin[e0]], axis=1)
+        topo = cls(n_vertices, face_offsets, face_indices, twin, edge_he)
+        topo._check_manifold_vertices()
+        return topo
+
+    @classmethod
+    def from_faces_unchecked(cls, n_vertices, face_offsets, face_indices):
+        """Half-edge arrays of faces known to be valid (a refined level): twins by one sort."""
+        face_offsets = np.asarray(face_offsets, dtype=INDEX)
+        face_indices = np.asarray(face_indices, dtype=INDEX)
+        n = max(int(n_vertices), 1)
+        t = cls(n_vertices, face_offsets, face_indices, None, np.empty((0, 2), dtype=INDEX))
+        a, b = face_indices, t.he_tip
+        directed = a * n + b
+        order = np.argsort(directed)
+        sd = directed[order]
+        reverse = b * n + a
+        pos = np.minimum(np.searchsorted(sd, reverse), len(sd) - 1)
+        t.he_twin = np.where(sd[pos] == reverse, order[pos], -1)
+        e0 = np.flatnonzero((t.he_twin < 0) | (a < b))
+        t.edge_he = np.stack([e0, t.he_twin[e0]], axis=1)
+        t.n_edges = len(e0)
+        return t
+
+    def _check_manifold_vertices(self):
+        """Every vertex's corners must form one fan (SPEC §9, non-manifold vertex)."""
+        corners = np.bincount(self.face_indices, minlength=self.n_vertices)
+        he_out_bd = np.flatnonzero(self.he_twin < 0)
+        n_bd_out = np.bincount(self.face_indices[he_out_bd], minlength=self.n_vertices)
+        bad = np.flatnonzero(n_bd_out > 1)
+        if len(bad):
+            fail("non-manifold vertices (several fans of faces meet there)", bad)
+        ring = self.vertex_rings()
+        reached = np.diff(ring[0])
+        bad = np.flatnonzero(reached != corners)
+        if len(bad):
+            fail("non-manifold vertices (several fans of faces meet there)", bad)
+
+    # ---- per half-edge ------------------------------------------------------------------------
+    def _get(self, key, build):
+        value = self._cache.get(key)
+        if value is None:
+            value = self._cache[key] = build()
+        return value
+
+    @property
+    def face_sizes(self):
+        return self._get("sizes", lambda: np.diff(self.face_offsets))
+
+    @property
+    def is_quad(self):
+        return self._get("quad", lambda: bool(np.all(self.face_sizes == 4)))
+
+    @property
+    def he_face(self):
+        def build():
+            if self.is_quad:
+                return np.arange(self.n_halfedges, dtype=INDEX) >> 2
+            return np.repeat(np.arange(self.n_faces, dtype=INDEX), self.face_sizes)
+        return self._get("he_face", build)
+
+    @property
+    def he_next(self):
+        def build():
+            he = np.arange(self.n_halfedges, dtype=INDEX)
+            if self.is_quad:
+                return (he & ~3) | ((he + 1) & 3)
+            f = self.he_face
+            return np.where(he + 1 == self.face_offsets[f + 1], self.face_offsets[f], he + 1)
+        return self._get("he_next", build)
+
+    @property
+    def he_prev(self):
+        def build():
+            he = np.arange(self.n_halfedges, dtype=INDEX)
+            if self.is_quad:
+                return (he & ~3) | ((he + 3) & 3)
+            f = self.he_face
+            return np.where(he == self.face_offsets[f], self.face_offsets[f + 1] - 1, he - 1)
+        return self._get("he_prev", build)
+
+    @property
+    def he_vertex(self):
+        """Origin vertex of each half-edge (the same array as ``face_indices``)."""
+        return self.face_indices
+
+    @property
+    def he_tip(self):
+        """Destination vertex of each half-edge."""
+        return self._get("he_tip", lambda: self.face_indices[self.he_next])
+
+    @property
+    def he_edge(self):
+        def build():
+            out = np.empty(self.n_halfedges, dtype=INDEX)
+            ids = np.arange(self.n_edges, dtype=INDEX)
+            out[self.edge_he[:, 0]] = ids
+            inner = self.edge_he[:, 1] >= 0
+            out[self.edge_he[inner, 1]] = ids[inner]
+            return out
+        return self._get("he_edge", build)
+
+    @property
+    def he_rot(self):
+        """Next spoke counter-clockwise around the origin: ``twin(prev(h))`` (-1 past a boundary)."""
+        return self._get("he_rot", lambda: self.he_twin[self.he_prev])
+
+    @property
+    def he_rot_cw(self):
+        """Next spoke clockwise around the origin: ``next(twin(h))`` (-1 past a boundary)."""
+        def build():
+            t = self.he_twin
+            return np.where(t >= 0, self.he_next[np.maximum(t, 0)], -1)
+        return self._get("he_rot_cw", build)
+
+    # ---- per edge / vertex --------------------------------------------------------------------
+    @property
+    def edge_vertices(self):
+        def build():
+            h = self.edge_he[:, 0]
+            return np.stack([self.face_indices[h], self.he_tip[h]], axis=1)
+        return self._get("edge_vertices", build)
+
+    @property
+    def edge_faces(self):
+        """(n_e, 2) faces on either side (the second -1 on a boundary)."""
+        def build():
+            f = self.he_face
+            h1 = self.edge_he[:, 1]
+            return np.stack([f[self.edge_he[:, 0]], np.where(h1 >= 0, f[np.maximum(h1, 0)], -1)], 1)
+        return self._get("edge_faces", build)
+
+    @property
+    def boundary_edge_mask(self):
+        return self._get("bd_edges", lambda: self.edge_he[:, 1] < 0)
+
+    @property
+    def valence(self):
+        """Number of incident edges of each vertex."""
+        return self._get("valence", lambda: np.bincount(
+            self.edge_vertices.ravel(), minlength=self.n_vertices))
+
+    @property
+    def vertex_face_count(self):
+        return self._get("vfc", lambda: np.bincount(self.face_indices, minlength=self.n_vertices))
+
+    @property
+    def boundary_vertex_mask(self):
+        def build():
+            m = np.zeros(self.n_vertices, dtype=bool)
+            m[self.edge_vertices[self.boundary_edge_mask].ravel()] = True
+            return m
+        return self._get("bd_vertices", build)
+
+    def vertex_rings(self):
+        """Corners of each vertex in counter-clockwise order.
+
+        Returns ``(offsets, corners)``: the outgoing half-edges of vertex ``v`` are
+        ``corners[offsets[v]:offsets[v+1]]``, starting on a boundary at the outgoing boundary
+        half-edge. A vertex's last spoke on a boundary is the incoming boundary edge
+        ``prev(corners[offsets[v+1]-1])``. A fan that is not reached (non-manifold vertex) is left
+        out, which :meth:`from_faces` checks.
+        """
+        def build():
+            nv, nh = self.n_vertices, self.n_halfedges
+            he = np.arange(nh, dtype=INDEX)
+            start = np.full(nv, -1, dtype=INDEX)
+            start[self.face_indices[::-1]] = he[::-1]          # any corner
+            bd = np.flatnonzero(self.he_twin < 0)
+            start[self.face_indices[bd]] = bd                   # the boundary one where it exists
+            count = np.bincount(self.face_indices, minlength=nv)
+            rot = self.he_rot
+            pos = np.full(nh, -1, dtype=INDEX)
+            cur = start.copy()
+            active = np.flatnonzero(cur >= 0)
+            k = 0
+            while len(active):
+                pos[cur[active]] = k
+                nxt = rot[cur[active]]
+                keep = (nxt >= 0) & (k + 1 < count[active])
+                keep &= pos[np.maximum(nxt, 0)] < 0
+                active = active[keep]
+                cur[active] = nxt[keep]
+                k += 1
+            reached = pos >= 0
+            origin = self.face_indices[reached]
+            hs = he[reached]
+            order = np.lexsort((pos[reached], origin))
+            ring_count = np.bincount(origin, minlength=nv)
+            offsets = np.zeros(nv + 1, dtype=INDEX)
+            np.cumsum(ring_count, out=offsets[1:])
+            return offsets, hs[order], pos
+        value = self._get("rings", build)
+        return value[0], value[1]
+
+    @property
+    def he_ring_position(self):
+        """Index of each half-edge in its origin's counter-clockwise ring."""
+        self.vertex_rings()
+        return self._cache["rings"][2]
+
+    def faces_list(self):
+        fo, fi = self.face_offsets, self.face_indices.tolist()
+        return [tuple(fi[fo[i]:fo[i + 1]]) for i in range(self.n_faces)]
+
+    def triangles(self):
+        """Fan triangulation of every face, no added points: (t, 3) int array."""
+        sizes = self.face_sizes
+        fo = self.face_offsets
+        n_tri = sizes - 2
+        tri_face = np.repeat(np.arange(self.n_faces, dtype=INDEX), n_tri)
+        first = np.zeros(self.n_faces + 1, dtype=INDEX)
+        np.cumsum(n_tri, out=first[1:])
+        k = np.arange(len(tri_face), dtype=INDEX) - first[tri_face]
+        base = fo[tri_face]
+        fi = self.face_indices
+        return np.stack([fi[base], fi[base + k + 1], fi[base + k + 2]], axis=1)
+
+    def edge_lookup(self, pairs):
+        """Edge id of each vertex pair (either order), -1 where the pair is not an edge."""
+        pairs = np.asarray(pairs, dtype=INDEX).reshape(-1, 2)
+        ev = self.edge_vertices
+        n = max(self.n_vertices, 1)
+        keys = self._get("edge_keys", lambda: np.minimum(ev[:, 0], ev[:, 1]) * n
+                         + np.maximum(ev[:, 0], ev[:, 1]))
+        order = self._get("edge_key_order", lambda: np.argsort(keys))
+        sk = keys[order]
+        ok = (pairs >= 0).all(1) & (pairs < n).all(1)
+        q = np.minimum(pairs[:, 0], pairs[:, 1]) * n + np.maximum(pairs[:, 0], pairs[:, 1])
+        pos = np.minimum(np.searchsorted(sk, q), max(len(sk) - 1, 0))
+        hit = ok & (sk[pos] == q)
+        return np.where(hit, order[pos], -1)
+
+
+def refine_primal(t):
+    """Quad split (Catmull-Clark topology) by index arithmetic.
+
+    Child vertices: the ``n_v`` old vertices, then one per edge (``n_v + e``), then one per face
+    (``n_v + n_e + f``). Child face ``h`` is the quad of old corner ``h``:
+    ``(V, E(h), F, E(prev h))``, with child half-edges ``4h .. 4h+3``. Old edge ``e`` splits into
+    child edges ``2e`` (at ``edge_vertices[e, 0]``) and ``2e + 1``; the edge from ``E(h)`` to ``F``
+    is child edge ``2 n_e + h``.
+    """
+    nv, ne, nh = t.n_vertices, t.n_edges, t.n_halfedges
+    nxt, prv, twin, edge = t.he_next, t.he_prev, t.he_twin, t.he_edge
+    fi = np.empty(4 * nh, dtype=INDEX)
+    fi[0::4] = t.face_indices
+    fi[1::4] = nv + edge
+    fi[2::4] = nv + ne + t.he_face
+    fi[3::4] = nv + edge[prv]
+    ctwin = np.empty(4 * nh, dtype=INDEX)
+    tw = np.maximum(twin, 0)
+    ctwin[0::4] = np.where(twin >= 0, 4 * nxt[tw] + 3, -1)
+    ctwin[1::4] = 4 * nxt + 2
+    ctwin[2::4] = 4 * prv + 1
+    tp = twin[prv]
+    ctwin[3::4] = np.where(tp >= 0, 4 * np.maximum(tp, 0), -1)
+    a = t.edge_he[:, 0]
+    cedge = np.empty((2 * ne + nh, 2), dtype=INDEX)
+    cedge[0:2 * ne:2, 0] = 4 * a                 # u -> E
+    cedge[1:2 * ne:2, 0] = 4 * nxt[a] + 3        # E -> w
+    cedge[2 * ne:, 0] = 4 * np.arange(nh, dtype=INDEX) + 1
+    cedge[:, 1] = ctwin[cedge[:, 0]]
+    offsets = 4 * np.arange(nh + 1, dtype=INDEX)
+    child = Topology(nv + ne + t.n_faces, offsets, fi, ctwin, cedge)
+    child._cache["quad"] = True
+    return child
+
+
+def refine_dual(t):
+    """Doo-Sabin topology by index arithmetic.
+
+    Child vertices: one per old corner (half-edge ``h``: the new point of face ``he_face[h]`` at
+    vertex ``he_vertex[h]``), then two per boundary half-edge ``b`` (in order of
+    ``boundary = flatnonzero(twin < 0)``): ``B0`` near its origin and ``B1`` near its tip, so the
+    boundary polygon is refined like a Chaikin curve. Child faces: F-faces (one per old face, same
+    order), E-faces (one per old edge, boundary ones ``(c(next a), c(a), B0, B1)``), V-faces (one
+    per old vertex, its corners counter-clockwise, plus ``B0``/``B1`` at a boundary vertex).
+    Returns ``(child, boundary)``.
+    """
+    nh = t.n_halfedges
+    nxt, prv, twin = t.he_next, t.he_prev, t.he_twin
+    boundary = np.flatnonzero(twin < 0)
+    nb = len(boundary)
+    b_index = np.full(nh, -1, dtype=INDEX)
+    b_index[boundary] = np.arange(nb, dtype=INDEX)
+    B0 = nh + 2 * b_index            # valid where b_index >= 0
+    B1 = B0 + 1
+    # F-faces
+    f_idx = np.arange(nh, dtype=INDEX)
+    # E-faces: interior (next a, a, next b, b); boundary (next a, a, B0(a), B1(a))
+    a = t.edge_he[:, 0]
+    b = t.edge_he[:, 1]
+    inner = b >= 0
+    bb = np.maximum(b, 0)
+    e_idx = np.stack([nxt[a], a, np.where(inner, nxt[bb], B0[a]), np.where(inner, bb, B1[a])], 1)
+    # V-faces: ring corners ccw; at a boundary vertex B0(s), corners..., B1(prev(last))
+    r_off, r_he = t.vertex_rings()
+    counts = np.diff(r_off)
+    is_bd = t.boundary_vertex_mask
+    extra = np.where(is_bd, 2, 0)
+    v_sizes = counts + extra
+    v_off = np.zeros(t.n_vertices + 1, dtype=INDEX)
+    np.cumsum(v_sizes, out=v_off[1:])
+    v_idx = np.empty(v_off[-1], dtype=INDEX)
+    shift = np.repeat(np.where(is_bd, 1, 0), counts)
+    ring_vertex = np.repeat(np.arange(t.n_vertices, dtype=INDEX), counts)
+    pos_in_ring = np.arange(len(r_he), dtype=INDEX) - r_off[ring_vertex]
+    v_idx[v_off[ring_vertex] + shift + pos_in_ring] = r_he
+    bdv = np.flatnonzero(is_bd)
+    first = r_he[r_off[bdv]]
+    last = r_he[r_off[bdv + 1] - 1]
+    v_idx[v_off[bdv]] = B0[first]
+    v_idx[v_off[bdv + 1] - 1] = B1[prv[last]]
+    sizes = np.concatenate([t.face_sizes, np.full(t.n_edges, 4, dtype=INDEX), v_sizes])
+    offsets = np.zeros(len(sizes) + 1, dtype=INDEX)
+    np.cumsum(sizes, out=offsets[1:])
+    indices = np.concatenate([f_idx, e_idx.ravel(), v_idx])
+    child = Topology.from_faces_unchecked(nh + 2 * nb, offsets, indices)
+    return child, boundary
