@@ -24,16 +24,41 @@ class Topology:
     :func:`refine_primal` / :func:`refine_dual` (valid by construction).
     """
 
-    def __init__(self, n_vertices, face_offsets, face_indices, he_twin, edge_he):
+    def __init__(self, n_vertices, face_offsets, face_indices, he_twin, edge_he, n_edges=None,
+                 lazy=None):
         self.n_vertices = int(n_vertices)
         self.face_offsets = face_offsets
         self.face_indices = face_indices
-        self.he_twin = he_twin
-        self.edge_he = edge_he
+        self._he_twin = he_twin
+        self._edge_he = edge_he
+        self._lazy = lazy                 # () -> (he_twin, edge_he), for a level built on demand
         self.n_faces = len(face_offsets) - 1
         self.n_halfedges = len(face_indices)
-        self.n_edges = len(edge_he)
+        self.n_edges = len(edge_he) if n_edges is None else int(n_edges)
         self._cache = {}
+
+    def _resolve(self):
+        if self._lazy is not None:
+            self._he_twin, self._edge_he = self._lazy()
+            self._lazy = None
+
+    @property
+    def he_twin(self):
+        self._resolve()
+        return self._he_twin
+
+    @he_twin.setter
+    def he_twin(self, value):
+        self._he_twin = value
+
+    @property
+    def edge_he(self):
+        self._resolve()
+        return self._edge_he
+
+    @edge_he.setter
+    def edge_he(self, value):
+        self._edge_he = value
 
     # ---- construction -----------------------------------------------------------------------
     @classmethod
@@ -334,21 +359,26 @@ def refine_primal(t):
     fi[1::4] = nv + edge
     fi[2::4] = nv + ne + t.he_face
     fi[3::4] = nv + edge[prv]
-    ctwin = np.empty(4 * nh, dtype=INDEX)
-    tw = np.maximum(twin, 0)
-    ctwin[0::4] = np.where(twin >= 0, 4 * nxt[tw] + 3, -1)
-    ctwin[1::4] = 4 * nxt + 2
-    ctwin[2::4] = 4 * prv + 1
-    tp = twin[prv]
-    ctwin[3::4] = np.where(tp >= 0, 4 * np.maximum(tp, 0), -1)
-    a = t.edge_he[:, 0]
-    cedge = np.empty((2 * ne + nh, 2), dtype=INDEX)
-    cedge[0:2 * ne:2, 0] = 4 * a                 # u -> E
-    cedge[1:2 * ne:2, 0] = 4 * nxt[a] + 3        # E -> w
-    cedge[2 * ne:, 0] = 4 * np.arange(nh, dtype=INDEX) + 1
-    cedge[:, 1] = ctwin[cedge[:, 0]]
+
+    def twins_and_edges():
+        ctwin = np.empty(4 * nh, dtype=INDEX)
+        tw = np.maximum(twin, 0)
+        ctwin[0::4] = np.where(twin >= 0, 4 * nxt[tw] + 3, -1)
+        ctwin[1::4] = 4 * nxt + 2
+        ctwin[2::4] = 4 * prv + 1
+        tp = twin[prv]
+        ctwin[3::4] = np.where(tp >= 0, 4 * np.maximum(tp, 0), -1)
+        a = t.edge_he[:, 0]
+        cedge = np.empty((2 * ne + nh, 2), dtype=INDEX)
+        cedge[0:2 * ne:2, 0] = 4 * a                 # u -> E
+        cedge[1:2 * ne:2, 0] = 4 * nxt[a] + 3        # E -> w
+        cedge[2 * ne:, 0] = 4 * np.arange(nh, dtype=INDEX) + 1
+        cedge[:, 1] = ctwin[cedge[:, 0]]
+        return ctwin, cedge
+
     offsets = 4 * np.arange(nh + 1, dtype=INDEX)
-    child = Topology(nv + ne + t.n_faces, offsets, fi, ctwin, cedge)
+    child = Topology(nv + ne + t.n_faces, offsets, fi, None, None, n_edges=2 * ne + nh,
+                     lazy=twins_and_edges)
     child._cache["quad"] = True
     return child
 
@@ -402,5 +432,32 @@ def refine_dual(t):
     offsets = np.zeros(len(sizes) + 1, dtype=INDEX)
     np.cumsum(sizes, out=offsets[1:])
     indices = np.concatenate([f_idx, e_idx.ravel(), v_idx])
-    child = Topology.from_faces_unchecked(nh + 2 * nb, offsets, indices)
+    ne = t.n_edges
+    ring_pos = t.he_ring_position
+    v_start = nh + 4 * ne + v_off                   # first V-face half-edge of each vertex
+    bdi = np.flatnonzero(is_bd)
+
+    def twins_and_edges():
+        # the twin of every E-face half-edge; F- and V-face half-edges are their partners
+        ep = np.empty((ne, 4), dtype=INDEX)
+        ep[:, 0] = a                                                    # c(next a) -> c(a)
+        ep[:, 2] = np.where(inner, bb, -1)                              # c(next b) -> c(b)
+        va, wa = t.face_indices[a], t.he_tip[a]
+        nb_ = nxt[bb]
+        ep[:, 1] = np.where(inner, v_start[va] + is_bd[va] + ring_pos[nb_], v_start[va])
+        na = nxt[a]
+        ep[:, 3] = v_start[wa] + is_bd[wa] + ring_pos[na]
+        e_he = nh + np.arange(4 * ne, dtype=INDEX)
+        ctwin = np.full(len(indices), -1, dtype=INDEX)
+        flat = ep.ravel()
+        ok = flat >= 0
+        ctwin[e_he[ok]] = flat[ok]
+        ctwin[flat[ok]] = e_he[ok]
+        closing = v_start[bdi + 1] - 1                  # B1(p) -> B0(s) of each boundary vertex
+        first = np.concatenate([e_he, closing])
+        edge_he = np.stack([first, ctwin[first]], axis=1)
+        return ctwin, edge_he
+
+    child = Topology(nh + 2 * nb, offsets, indices, None, None, n_edges=4 * ne + len(bdi),
+                     lazy=twins_and_edges)
     return child, boundary
