@@ -1,0 +1,745 @@
+"""Cage files: OBJ (with OpenSubdiv-style tags), OFF, PLY, STL.
+
+>>> cage = read("examples/crease_cube.obj")          # sharpness, corners, knots, holes from tags
+>>> write(cage, "out/cube.ply")
+
+OBJ, OFF, PLY and STL are parsed and written here with numpy, in float64 and with the faces exactly
+as the file gives them, so that a bad file reaches :class:`Cage`'s checks (SPEC §9) and gets an
+error that names the faces. OpenMesh (``openmesh.read_polymesh``) reads what is left (``.om``,
+binary OFF): it stores points as float32 and repairs non-manifold input by duplicating vertices,
+which is why the common formats do not go through it.
+
+OBJ tags (``t name nint/nfloat/nstring ints floats strings``, indices 0-based as in OpenSubdiv's
+shape files, ``f`` indices 1-based as in every OBJ):
+
+============================================  =================================================
+``t crease 2/1/0 i j s``                      edge sharpness (``k`` ints: a chain of k-1 edges;
+                                              1 float for all or k-1 floats)
+``t corner 1/1/0 v s``                        vertex sharpness (k ints, 1 or k floats)
+``t interpolateboundary 1/0/0 m``             0 none, 1 edge-and-corner, 2 edge-only
+``t creasemethod 0/0/1 chaikin``              ``chaikin``, or ``uniform`` (OpenSubdiv: ``normal``)
+``t hole 1/0/0 f``                            faces (0-based, k ints) that are holes
+``t knot 2/1/0 i j d``                        knot interval at vertex i for edge ij (directed;
+                                              2k ints as pairs, 1 or k floats)
+============================================  =================================================
+
+Unknown tags are ignored with a warning. Keyword options given to :func:`read` win over the
+file's: ``boundary``, ``crease_method``, ``holes``, ``default_knot`` replace, the dictionaries
+``sharpness``, ``corner_sharpness``, ``knots`` are merged entry by entry.
+"""
+
+import os
+import re
+import warnings
+
+import numpy as np
+
+from .cage import Cage
+from .errors import CageError
+
+INDEX = np.int64
+
+#: extension -> format name
+FORMATS = {".obj": "obj", ".off": "off", ".ply": "ply", ".stl": "stl", ".om": "openmesh"}
+
+_BOUNDARY_CODES = {0: "none", 1: "edge-and-corner", 2: "edge-only"}
+_CREASE_NAMES = {"uniform": "uniform", "normal": "uniform", "chaikin": "chaikin"}
+
+
+# ---- public ---------------------------------------------------------------------------------
+def read(path, format=None, **cage_options):
+    """The :class:`Cage` stored in ``path`` (format from the extension unless ``format``).
+
+    ``cage_options`` go to :class:`Cage` (``boundary``, ``sharpness``, ...), over the file's tags.
+    Raises :class:`CageError` naming the file for a missing or unreadable file, an unknown format,
+    a malformed file or an invalid cage.
+    """
+    path = os.fspath(path)
+    fmt = _format_of(path, format)
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read()
+    except OSError as exc:
+        raise CageError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    reader = {"obj": _read_obj, "off": _read_off, "ply": _read_ply, "stl": _read_stl,
+              "openmesh": _read_openmesh}[fmt]
+    try:
+        points, offsets, indices, options, normals = reader(data, path)
+    except CageError as exc:
+        raise CageError(f"{path}: {exc}", exc.indices) from None
+    options = _merge_options(options, cage_options)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            cage = Cage(points, (offsets, indices), **options)
+        except CageError as exc:
+            raise CageError(f"{path}: {exc}", exc.indices) from None
+    for w in caught:
+        warnings.warn(f"{path}: {w.message}", w.category, stacklevel=2)
+    if normals is not None:
+        cage.normals = normals[cage.point_map >= 0]
+    return cage
+
+
+def write(cage, path, format=None):
+    """Write ``cage`` to ``path`` (format from the extension unless ``format``).
+
+    OBJ keeps every tag (sharpness, corners, knots, holes, boundary mode, crease method) and the
+    normals (``vn``) when ``cage.normals`` is set; OFF and PLY keep points and polygons; STL is a
+    binary STL of the fan triangulation (``cage.triangles()``).
+    """
+    path = os.fspath(path)
+    fmt = _format_of(path, format)
+    if cage.points is None:
+        raise CageError(f"{path}: the cage has no points to write")
+    if fmt == "openmesh":
+        raise CageError(f"{path}: writing .om files is not supported; use .obj, .off, .ply, .stl")
+    payload = {"obj": _obj_bytes, "off": _off_bytes, "ply": _ply_bytes, "stl": _stl_bytes}[fmt](cage)
+    try:
+        with open(path, "wb") as fh:
+            fh.write(payload)
+    except OSError as exc:
+        raise CageError(f"{path}: cannot write: {exc.strerror or exc}") from None
+
+
+# ---- helpers --------------------------------------------------------------------------------
+def _format_of(path, format):
+    if format is not None:
+        fmt = str(format).lower().lstrip(".")
+        fmt = FORMATS.get("." + fmt, fmt)
+        if fmt not in FORMATS.values():
+            raise CageError(f"{path}: unknown format {format!r}; use one of "
+                            f"{', '.join(sorted(set(FORMATS.values())))}")
+        return fmt
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in FORMATS:
+        raise CageError(f"{path}: unknown file format {ext or '(no extension)'!r}; "
+                        f"use one of {', '.join(FORMATS)}")
+    return FORMATS[ext]
+
+
+def _merge_options(from_file, given):
+    out = dict(from_file)
+    for key, value in given.items():
+        if key in ("sharpness", "corner_sharpness", "knots") and key in out and value is not None:
+            merged = dict(out[key])
+            merged.update(dict(value))
+            out[key] = merged
+        else:
+            out[key] = value
+    return out
+
+
+def _offsets(sizes):
+    offsets = np.zeros(len(sizes) + 1, dtype=INDEX)
+    np.cumsum(sizes, out=offsets[1:])
+    return offsets
+
+
+def _floats(tokens, what):
+    try:
+        return np.array(tokens, dtype=float)
+    except ValueError:
+        bad = next(t for t in tokens if not _is_float(t))
+        raise CageError(f"{what}: {bad!r} is not a number") from None
+
+
+def _ints(tokens, what):
+    try:
+        return np.array(tokens, dtype=INDEX)
+    except (ValueError, OverflowError):
+        bad = next(t for t in tokens if not _is_int(t))
+        raise CageError(f"{what}: {bad!r} is not an integer") from None
+
+
+def _is_float(t):
+    try:
+        float(t)
+        return True
+    except ValueError:
+        return False
+
+
+def _is_int(t):
+    try:
+        int(t)
+        return True
+    except ValueError:
+        return False
+
+
+def _text(data, path):
+    if b"\0" in data[:4096]:
+        raise CageError("binary data where text was expected")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
+
+
+def _face_block(offsets, indices, k, ids):
+    """(len(ids), k) indices of the faces ``ids`` (all of size k)."""
+    return indices[offsets[ids][:, None] + np.arange(k)]
+
+
+def _format_faces(offsets, indices, prefix, item, per_index=1, base=0, counted=False):
+    """One text line per face, in face order, built per face size with one ``%`` each.
+
+    ``item`` formats one corner from ``per_index`` copies of its index (``"%d//%d"``, 2);
+    ``counted`` starts each line with the face size (OFF).
+    """
+    sizes = np.diff(offsets)
+    lines = np.empty(len(sizes), dtype=object)
+    for k in np.unique(sizes).tolist():
+        ids = np.flatnonzero(sizes == k)
+        block = _face_block(offsets, indices, k, ids) + base
+        if per_index > 1:
+            block = np.repeat(block, per_index, axis=1)
+        fmt = prefix + (f"{k} " if counted else "") + " ".join([item] * k)
+        text = ((fmt + "\n") * len(ids)) % tuple(block.ravel().tolist())
+        lines[ids] = text.split("\n")[:-1]
+    return "\n".join(lines.tolist()) + "\n" if len(lines) else ""
+
+
+def _format_points(points, prefix):
+    p = np.asarray(points, dtype=float)
+    if len(p) == 0:
+        return ""
+    return ((prefix + "%r %r %r\n") * len(p)) % tuple(p.ravel().tolist())
+
+
+# ---- OBJ ------------------------------------------------------------------------------------
+_OBJ_IGNORED = {"vt", "vp", "l", "p", "o", "g", "s", "usemtl", "mtllib", "cstype", "deg",
+                "curv", "curv2", "surf", "parm", "trim", "hole", "end", "bmat", "step", "mg",
+                "lod", "shadow_obj", "trace_obj", "maplib", "usemap", "ctech", "stech"}
+
+
+def _read_obj(data, path):
+    text = _text(data, path).replace("\\\r\n", " ").replace("\\\n", " ")
+    v_lines, vn_lines = [], []
+    f_bodies, f_lines, f_nv, f_nn = [], [], [], []
+    tags = []
+    unknown = {}
+    for number, line in enumerate(text.splitlines(), 1):
+        if "#" in line:
+            line = line.split("#", 1)[0]
+        head, _, body = line.strip().partition(" ")
+        if not head:
+            continue
+        if head == "v":
+            v_lines.append(body)
+        elif head == "f":
+            f_bodies.append(body)
+            f_lines.append(number)
+            f_nv.append(len(v_lines))
+            f_nn.append(len(vn_lines))
+        elif head == "vn":
+            vn_lines.append(body)
+        elif head == "t":
+            tags.append((number, body.split()))
+        elif head not in _OBJ_IGNORED:
+            unknown.setdefault(head, number)
+    if unknown:
+        warnings.warn("ignored OBJ statements: " + ", ".join(
+            f"{k!r} (line {n})" for k, n in list(unknown.items())[:5]), stacklevel=3)
+    points = _obj_vectors(v_lines, "v")
+    if not f_bodies:
+        raise CageError("no faces ('f' lines) in the file")
+    tokens_per_face = [b.split() for b in f_bodies]
+    sizes = np.fromiter((len(t) for t in tokens_per_face), dtype=INDEX, count=len(f_bodies))
+    offsets = _offsets(sizes)
+    flat = [t for ts in tokens_per_face for t in ts]
+    joined = " ".join(flat)
+    face_line = np.repeat(np.asarray(f_lines, dtype=INDEX), sizes)
+    base = np.repeat(np.asarray(f_nv, dtype=INDEX), sizes)
+    if "/" in joined:
+        refs = [t.split("/") for t in flat]
+        v_tok = [r[0] for r in refs]
+        n_tok = [r[2] if len(r) > 2 and r[2] else "0" for r in refs]
+    else:
+        v_tok, n_tok = flat, None
+    indices = _obj_indices(v_tok, base, face_line, len(points), "vertex")
+    normals = None
+    if vn_lines and n_tok is not None:
+        vn = _obj_vectors(vn_lines, "vn")
+        # per-vertex normals only: every corner names a normal, the same for a vertex everywhere
+        if len(vn) == len(points) and "0" not in n_tok:
+            nb = np.repeat(np.asarray(f_nn, dtype=INDEX), sizes)
+            if np.array_equal(_obj_indices(n_tok, nb, face_line, len(vn), "normal"), indices):
+                normals = vn
+    options = _obj_tags(tags, len(offsets) - 1)
+    return points, offsets, indices, options, normals
+
+
+def _obj_vectors(lines, what):
+    if not lines:
+        if what == "v":
+            raise CageError("no vertices ('v' lines) in the file")
+        return np.zeros((0, 3))
+    tokens = " ".join(lines).split()
+    if len(tokens) == 3 * len(lines):
+        return _floats(tokens, f"'{what}' lines").reshape(-1, 3)
+    rows = [ln.split()[:3] for ln in lines]
+    short = [i for i, r in enumerate(rows) if len(r) < 3]
+    if short:
+        raise CageError(f"'{what}' line number {short[0] + 1} has fewer than 3 coordinates")
+    return _floats([t for r in rows for t in r], f"'{what}' lines").reshape(-1, 3)
+
+
+def _obj_indices(tokens, base, face_line, count, what):
+    """0-based indices from OBJ's 1-based (or negative, relative) refs."""
+    idx = _ints(tokens, f"face {what} indices")
+    zero = np.flatnonzero(idx == 0)
+    if len(zero):
+        raise CageError(f"line {int(face_line[zero[0]])}: {what} index 0 (OBJ counts from 1)")
+    out = np.where(idx > 0, idx - 1, base + idx)
+    bad = np.flatnonzero((out < 0) | (out >= count))
+    if len(bad):
+        raise CageError(f"line {int(face_line[bad[0]])}: {what} index {int(idx[bad[0]])} out of "
+                        f"range (the file has {count} {what}s)")
+    return out
+
+
+def _obj_tags(tags, n_faces):
+    sharp, corner, knots, holes = {}, {}, {}, []
+    options = {}
+    ignored = {}
+    for number, toks in tags:
+        where = f"line {number}"
+        if len(toks) < 2:
+            raise CageError(f"{where}: a tag needs a name and counts 'nint/nfloat/nstring'")
+        name, counts = toks[0].lower(), toks[1].split("/")
+        try:
+            ni, nf, ns = (int(c) for c in counts)
+        except ValueError:
+            raise CageError(f"{where}: tag {name!r}: counts must be 'nint/nfloat/nstring', "
+                            f"got {toks[1]!r}") from None
+        values = toks[2:]
+        if min(ni, nf, ns) < 0 or len(values) != ni + nf + ns:
+            raise CageError(f"{where}: tag {name!r} announces {ni}+{nf}+{ns} values but has "
+                            f"{len(values)}")
+        try:
+            ints = [int(v) for v in values[:ni]]
+            floats = [float(v) for v in values[ni:ni + nf]]
+        except ValueError:
+            raise CageError(f"{where}: tag {name!r}: bad number in {' '.join(values)!r}") from None
+        strings = values[ni + nf:]
+
+        def need(ok, text):
+            if not ok:
+                raise CageError(f"{where}: tag {name!r}: {text}")
+
+        if name == "crease":
+            need(ni >= 2 and nf in (1, ni - 1), "needs >= 2 vertices and 1 or k-1 sharpness values")
+            for e in range(ni - 1):
+                sharp[(ints[e], ints[e + 1])] = floats[e if nf > 1 else 0]
+        elif name == "corner":
+            need(ni >= 1 and nf in (1, ni), "needs vertices and 1 or k sharpness values")
+            for k, v in enumerate(ints):
+                corner[v] = floats[k if nf > 1 else 0]
+        elif name == "knot":
+            need(ni >= 2 and ni % 2 == 0 and nf in (1, ni // 2),
+                 "needs vertex pairs (i, j) and 1 or one interval per pair")
+            for k in range(ni // 2):
+                knots[(ints[2 * k], ints[2 * k + 1])] = floats[k if nf > 1 else 0]
+        elif name == "interpolateboundary":
+            need(ni == 1 and ints[0] in _BOUNDARY_CODES,
+                 "needs one int: 0 none, 1 edge-and-corner, 2 edge-only")
+            options["boundary"] = _BOUNDARY_CODES[ints[0]]
+        elif name == "creasemethod":
+            need(ns == 1 and strings[0].lower() in _CREASE_NAMES,
+                 "needs one string: chaikin, uniform (or normal)")
+            options["crease_method"] = _CREASE_NAMES[strings[0].lower()]
+        elif name == "hole":
+            need(ni >= 1, "needs face indices")
+            bad = [f for f in ints if not 0 <= f < n_faces]
+            need(not bad, f"face {bad[0] if bad else ''} out of range 0..{n_faces - 1}")
+            holes.extend(ints)
+        else:
+            ignored.setdefault(name, number)
+    if ignored:
+        warnings.warn("ignored OBJ tags: " + ", ".join(
+            f"{k!r} (line {n})" for k, n in ignored.items()), stacklevel=4)
+    for key, value in (("sharpness", sharp), ("corner_sharpness", corner), ("knots", knots),
+                       ("holes", holes)):
+        if value:
+            options[key] = value
+    return options
+
+
+def _obj_bytes(cage):
+    out = [f"# SubdivWorkbench cage: {cage.n_vertices} vertices, {cage.n_faces} faces\n",
+           _format_points(cage.points, "v ")]
+    normals = getattr(cage, "normals", None)
+    with_normals = normals is not None and np.shape(normals) == (cage.n_vertices, 3)
+    if with_normals:
+        out.append(_format_points(normals, "vn "))
+        out.append(_format_faces(cage.face_offsets, cage.face_indices, "f ", "%d//%d", 2, 1))
+    else:
+        out.append(_format_faces(cage.face_offsets, cage.face_indices, "f ", "%d", 1, 1))
+    out.extend(_obj_tag_lines(cage))
+    return "".join(out).encode("utf-8")
+
+
+def _obj_tag_lines(cage):
+    lines = []
+    codes = {v: k for k, v in _BOUNDARY_CODES.items()}
+    if cage.boundary != "edge-only" or cage.topology.boundary_edge_mask.any():
+        lines.append(f"t interpolateboundary 1/0/0 {codes[cage.boundary]}\n")
+    if cage.crease_method != "uniform":
+        lines.append(f"t creasemethod 0/0/1 {cage.crease_method}\n")
+    for (i, j), s in cage.sharpness.items():
+        lines.append(f"t crease 2/1/0 {i} {j} {s!r}\n")
+    for v, s in cage.corner_sharpness.items():
+        lines.append(f"t corner 1/1/0 {v} {s!r}\n")
+    for (i, j), d in cage.knots.items():
+        lines.append(f"t knot 2/1/0 {i} {j} {d!r}\n")
+    holes = np.flatnonzero(cage.face_holes).tolist()
+    if holes:
+        lines.append(f"t hole {len(holes)}/0/0 {' '.join(map(str, holes))}\n")
+    return lines
+
+
+# ---- OFF ------------------------------------------------------------------------------------
+def _read_off(data, path):
+    lines = []
+    first = data.lstrip().split(b"\n", 1)[0].upper()
+    if b"BINARY" in first and b"OFF" in first:
+        return _read_openmesh(data, path)
+    for line in _text(data, path).splitlines():
+        if "#" in line:
+            line = line.split("#", 1)[0]
+        line = line.strip()
+        if line:
+            lines.append(line)
+    keyword = lines[0].split()[0] if lines else ""
+    if not keyword.upper().endswith("OFF"):
+        raise CageError("not an OFF file (no 'OFF' header)")
+    if not re.fullmatch(r"(ST)?C?N?OFF", keyword):
+        raise CageError(f"unsupported OFF variant {keyword!r} (only 3-D OFF, COFF, NOFF)")
+    rest = lines[0].split()[1:]
+    pos = 1
+    if not rest:
+        if len(lines) < 2:
+            raise CageError("the OFF header has no counts line")
+        rest = lines[1].split()
+        pos = 2
+    try:
+        nv, nf = int(rest[0]), int(rest[1])
+    except (ValueError, IndexError):
+        raise CageError(f"bad OFF counts line {' '.join(rest)!r} (expected 'nv nf ne')") from None
+    if nv < 0 or nf < 0 or len(lines) < pos + nv + nf:
+        raise CageError(f"the file announces {nv} vertices and {nf} faces but has only "
+                        f"{max(len(lines) - pos, 0)} data lines")
+    points = _obj_vectors(lines[pos:pos + nv], "vertex") if nv else np.zeros((0, 3))
+    offsets, indices = _counted_faces(lines[pos + nv:pos + nv + nf], "face")
+    return points, offsets, indices, {}, None
+
+
+def _counted_faces(lines, what):
+    """Faces from lines ``k i1 ... ik [extra]`` (OFF, ASCII PLY): ``(offsets, indices)``."""
+    if not lines:
+        return _offsets([]), np.zeros(0, dtype=INDEX)
+    tokens = " ".join(lines).split()
+    width = len(tokens) // len(lines)
+    if width * len(lines) == len(tokens) and width >= 4:
+        table = _floats(tokens, f"{what} lines").reshape(len(lines), width)
+        k = table[:, 0]
+        if np.all(k == k[0]) and width >= k[0] + 1 and k[0] == int(k[0]):
+            k0 = int(k[0])
+            idx = table[:, 1:k0 + 1]
+            if np.all(idx == np.round(idx)):
+                return (np.arange(len(lines) + 1, dtype=INDEX) * k0,
+                        idx.astype(INDEX).ravel())
+    sizes, flat = [], []
+    for n, line in enumerate(lines):
+        toks = line.split()
+        try:
+            k = int(toks[0])
+            flat.extend(int(t) for t in toks[1:k + 1])
+        except ValueError:
+            raise CageError(f"{what} {n}: bad line {line!r}") from None
+        if len(toks) < k + 1:
+            raise CageError(f"{what} {n}: announces {k} indices but has {len(toks) - 1}")
+        sizes.append(k)
+    return _offsets(sizes), np.asarray(flat, dtype=INDEX)
+
+
+def _off_bytes(cage):
+    head = f"OFF\n# SubdivWorkbench cage\n{cage.n_vertices} {cage.n_faces} {cage.n_edges}\n"
+    faces = _format_faces(cage.face_offsets, cage.face_indices, "", "%d", counted=True)
+    return (head + _format_points(cage.points, "") + faces).encode("ascii")
+
+
+# ---- PLY ------------------------------------------------------------------------------------
+_PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2",
+              "int16": "i2", "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4",
+              "uint": "u4", "uint32": "u4", "float": "f4", "float32": "f4", "double": "f8",
+              "float64": "f8"}
+
+
+def _ply_header(data):
+    end = re.search(rb"end_header[ \t]*\r?\n", data)
+    if not data.startswith(b"ply") or end is None:
+        raise CageError("not a PLY file (no 'ply' ... 'end_header')")
+    lines = data[:end.start()].decode("ascii", "replace").splitlines()
+    fmt, elements = None, []
+    for n, line in enumerate(lines[1:], 2):
+        toks = line.split()
+        if not toks or toks[0] in ("comment", "obj_info"):
+            continue
+        if toks[0] == "format":
+            fmt = toks[1] if len(toks) > 1 else None
+        elif toks[0] == "element" and len(toks) == 3:
+            elements.append((toks[1], int(toks[2]), []))
+        elif toks[0] == "property" and elements:
+            props = elements[-1][2]
+            if toks[1] == "list" and len(toks) == 5:
+                if toks[2] not in _PLY_TYPES or toks[3] not in _PLY_TYPES:
+                    raise CageError(f"header line {n}: unknown PLY type in {line!r}")
+                props.append((toks[4], _PLY_TYPES[toks[2]], _PLY_TYPES[toks[3]]))
+            elif len(toks) == 3 and toks[1] in _PLY_TYPES:
+                props.append((toks[2], _PLY_TYPES[toks[1]], None))
+            else:
+                raise CageError(f"header line {n}: bad PLY property {line!r}")
+        else:
+            raise CageError(f"header line {n}: unexpected {line!r}")
+    if fmt not in ("ascii", "binary_little_endian", "binary_big_endian"):
+        raise CageError(f"unknown PLY format {fmt!r}")
+    return fmt, elements, end.end()
+
+
+def _read_ply(data, path):
+    fmt, elements, start = _ply_header(data)
+    names = [e[0] for e in elements]
+    if "vertex" not in names or "face" not in names:
+        raise CageError("a PLY cage needs 'vertex' and 'face' elements")
+    if fmt == "ascii":
+        values = _ply_ascii(data[start:], elements)
+    else:
+        values = _ply_binary(data[start:], elements, "<" if fmt.endswith("little_endian") else ">")
+    vertex = values["vertex"]
+    missing = [c for c in "xyz" if c not in vertex]
+    if missing:
+        raise CageError(f"the PLY vertex element has no {', '.join(missing)} property")
+    points = np.stack([vertex[c] for c in "xyz"], axis=1).astype(float)
+    normals = None
+    if all(c in vertex for c in ("nx", "ny", "nz")):
+        normals = np.stack([vertex[c] for c in ("nx", "ny", "nz")], axis=1).astype(float)
+    face = values["face"]
+    key = next((k for k in ("vertex_indices", "vertex_index") if k in face), None)
+    if key is None:
+        raise CageError("the PLY face element has no vertex_indices list")
+    offsets, indices = face[key]
+    return points, offsets, indices.astype(INDEX), {}, normals
+
+
+def _ply_ascii(body, elements):
+    lines = [ln for ln in body.decode("ascii", "replace").splitlines() if ln.strip()]
+    pos, values = 0, {}
+    for name, count, props in elements:
+        chunk = lines[pos:pos + count]
+        if len(chunk) < count:
+            raise CageError(f"the PLY file ends inside element {name!r} "
+                            f"({len(chunk)} of {count} lines)")
+        pos += count
+        if all(p[2] is None for p in props):
+            table = _floats(" ".join(chunk).split(), f"PLY {name} lines")
+            if table.size != count * len(props):
+                raise CageError(f"PLY element {name!r}: expected {len(props)} values a line")
+            table = table.reshape(count, len(props))
+            values[name] = {p[0]: table[:, k] for k, p in enumerate(props)}
+        elif len(props) == 1 and name == "face":
+            values[name] = {props[0][0]: _counted_faces(chunk, "face")}
+        else:
+            values[name] = _ply_ascii_mixed(chunk, props, name)
+    return values
+
+
+def _ply_ascii_mixed(chunk, props, name):
+    out = {p[0]: ([], []) if p[2] else [] for p in props}
+    for n, line in enumerate(chunk):
+        toks, t = line.split(), 0
+        try:
+            for pname, ptype, itype in props:
+                if itype is None:
+                    out[pname].append(float(toks[t]))
+                    t += 1
+                else:
+                    k = int(toks[t])
+                    out[pname][0].append(k)
+                    out[pname][1].extend(int(float(x)) for x in toks[t + 1:t + 1 + k])
+                    t += 1 + k
+        except (ValueError, IndexError):
+            raise CageError(f"PLY {name} {n}: bad line {line!r}") from None
+    return {k: (_offsets(v[0]), np.asarray(v[1], dtype=INDEX)) if isinstance(v, tuple)
+            else np.asarray(v) for k, v in out.items()}
+
+
+def _ply_binary(body, elements, order):
+    pos, values = 0, {}
+    for name, count, props in elements:
+        if all(p[2] is None for p in props):
+            dt = np.dtype([(p[0], order + p[1]) for p in props])
+            need = dt.itemsize * count
+            if len(body) < pos + need:
+                raise CageError(f"the PLY file ends inside element {name!r}")
+            table = np.frombuffer(body, dtype=dt, count=count, offset=pos)
+            pos += need
+            values[name] = {p[0]: table[p[0]] for p in props}
+            continue
+        if len(props) == 1 and count:
+            pname, ctype, itype = props[0]
+            ct, it = np.dtype(order + ctype), np.dtype(order + itype)
+            if len(body) < pos + ct.itemsize:
+                raise CageError(f"the PLY file ends inside element {name!r}")
+            k = int(np.frombuffer(body, dtype=ct, count=1, offset=pos)[0])
+            dt = np.dtype([("n", ct), ("i", it, (k,))])
+            if len(body) >= pos + dt.itemsize * count:
+                table = np.frombuffer(body, dtype=dt, count=count, offset=pos)
+                if np.all(table["n"] == k):
+                    pos += dt.itemsize * count
+                    values[name] = {pname: (np.arange(count + 1, dtype=INDEX) * k,
+                                            table["i"].astype(INDEX).ravel())}
+                    continue
+        values[name], pos = _ply_binary_walk(body, pos, count, props, order, name)
+    return values
+
+
+def _ply_binary_walk(body, pos, count, props, order, name):
+    """Records with lists of different lengths: one record at a time."""
+    out = {p[0]: ([], []) if p[2] else [] for p in props}
+    steps = []
+    for pname, ptype, itype in props:
+        steps.append((pname, np.dtype(order + ptype), None if itype is None
+                      else np.dtype(order + itype)))
+    try:
+        for _ in range(count):
+            for pname, pt, it in steps:
+                value = np.frombuffer(body, dtype=pt, count=1, offset=pos)[0]
+                pos += pt.itemsize
+                if it is None:
+                    out[pname].append(value)
+                else:
+                    k = int(value)
+                    out[pname][0].append(k)
+                    out[pname][1].append(np.frombuffer(body, dtype=it, count=k, offset=pos))
+                    pos += k * it.itemsize
+    except ValueError:
+        raise CageError(f"the PLY file ends inside element {name!r}") from None
+    result = {}
+    for k, v in out.items():
+        if isinstance(v, tuple):
+            flat = np.concatenate(v[1]).astype(INDEX) if v[1] else np.zeros(0, dtype=INDEX)
+            result[k] = (_offsets(v[0]), flat)
+        else:
+            result[k] = np.asarray(v)
+    return result, pos
+
+
+def _ply_bytes(cage):
+    sizes = np.diff(cage.face_offsets)
+    ctype, cdt = ("uchar", np.uint8) if sizes.max(initial=0) <= 255 else ("int", np.dtype("<i4"))
+    normals = getattr(cage, "normals", None)
+    with_normals = normals is not None and np.shape(normals) == (cage.n_vertices, 3)
+    props = "".join(f"property double {c}\n" for c in "xyz")
+    if with_normals:
+        props += "".join(f"property double {c}\n" for c in ("nx", "ny", "nz"))
+    header = ("ply\nformat binary_little_endian 1.0\ncomment SubdivWorkbench cage\n"
+              f"element vertex {cage.n_vertices}\n{props}"
+              f"element face {cage.n_faces}\nproperty list {ctype} int vertex_indices\n"
+              "end_header\n").encode("ascii")
+    vert = np.asarray(cage.points, dtype="<f8")
+    if with_normals:
+        vert = np.concatenate([vert, np.asarray(normals, dtype="<f8")], axis=1)
+    # face records: count, then indices; face f starts at byte f*cs + 4*offset[f]
+    cs = np.dtype(cdt).itemsize
+    nf, nh = cage.n_faces, len(cage.face_indices)
+    buf = np.zeros(nf * cs + 4 * nh, dtype=np.uint8)
+    starts = np.arange(nf, dtype=INDEX) * cs + 4 * cage.face_offsets[:-1]
+    cbytes = sizes.astype(cdt).view(np.uint8).reshape(-1, cs)
+    buf[starts[:, None] + np.arange(cs)] = cbytes
+    face_of = np.repeat(np.arange(nf, dtype=INDEX), sizes)
+    ipos = (face_of + 1) * cs + 4 * np.arange(nh, dtype=INDEX)
+    ibytes = cage.face_indices.astype("<i4").view(np.uint8).reshape(-1, 4)
+    buf[ipos[:, None] + np.arange(4)] = ibytes
+    return header + vert.tobytes() + buf.tobytes()
+
+
+# ---- STL ------------------------------------------------------------------------------------
+_STL_RECORD = np.dtype([("normal", "<f4", (3,)), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+
+
+def _read_stl(data, path):
+    n = int(np.frombuffer(data, dtype="<u4", count=1, offset=80)[0]) if len(data) >= 84 else -1
+    if n >= 0 and len(data) == 84 + 50 * n:
+        tris = np.frombuffer(data, dtype=_STL_RECORD, count=n, offset=84)["v"].astype(float)
+    elif data.lstrip()[:5].lower() == b"solid":
+        text = data.decode("ascii", "replace")
+        coords = re.findall(r"vertex\s+(\S+)\s+(\S+)\s+(\S+)", text)
+        if len(coords) % 3:
+            raise CageError(f"ASCII STL with {len(coords)} vertices, not a multiple of 3")
+        tris = _floats([c for xyz in coords for c in xyz], "STL vertices").reshape(-1, 3, 3)
+    else:
+        raise CageError("not an STL file (neither binary of the right size nor 'solid' text)")
+    if len(tris) == 0:
+        raise CageError("the STL file has no triangles")
+    points, faces = weld(tris.reshape(-1, 3))
+    faces = faces.reshape(-1, 3)
+    degenerate = (faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2]) \
+        | (faces[:, 0] == faces[:, 2])
+    if degenerate.any():
+        warnings.warn(f"dropped {int(degenerate.sum())} degenerate STL triangles (two corners at "
+                      f"one point): {np.flatnonzero(degenerate)[:8].tolist()}", stacklevel=3)
+        faces = faces[~degenerate]
+    return points, np.arange(len(faces) + 1, dtype=INDEX) * 3, faces.ravel(), {}, None
+
+
+def weld(points):
+    """Merge exactly coincident points: ``(unique points in first-seen order, index per point)``.
+
+    ``-0.0`` and ``0.0`` are the same point.
+    """
+    p = np.ascontiguousarray(np.asarray(points, dtype=float) + 0.0)
+    uniq, first, inverse = np.unique(p, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first)
+    rank = np.empty(len(order), dtype=INDEX)
+    rank[order] = np.arange(len(order), dtype=INDEX)
+    return uniq[order], rank[np.asarray(inverse).ravel()]
+
+
+def _stl_bytes(cage):
+    tri = cage.triangles()
+    p = np.asarray(cage.points, dtype=float)
+    corners = p[tri]
+    normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    length = np.linalg.norm(normal, axis=1, keepdims=True)
+    normal = normal / np.where(length > 0, length, 1.0)
+    rec = np.zeros(len(tri), dtype=_STL_RECORD)
+    rec["normal"] = normal
+    rec["v"] = corners
+    header = b"SubdivWorkbench binary STL".ljust(80, b" ")
+    return header + np.uint32(len(tri)).tobytes() + rec.tobytes()
+
+
+# ---- OpenMesh (other formats) ----------------------------------------------------------------
+def _read_openmesh(data, path):
+    """Formats that only OpenMesh reads here (float32 points; it splits non-manifold faces)."""
+    try:
+        import openmesh
+    except ImportError:
+        raise CageError("reading this format needs the openmesh package "
+                        "(pip install openmesh)") from None
+    try:
+        mesh = openmesh.read_polymesh(path)
+    except RuntimeError as exc:
+        raise CageError(f"openmesh cannot read it: {exc}") from None
+    fv = np.asarray(mesh.face_vertex_indices(), dtype=INDEX)
+    if mesh.n_faces() == 0 or fv.size == 0:
+        raise CageError("openmesh read no faces")
+    keep = fv >= 0
+    sizes = keep.sum(axis=1)
+    return (np.asarray(mesh.points(), dtype=float), _offsets(sizes), fv[keep], {}, None)
+
+
+__all__ = ["read", "write", "weld", "FORMATS"]
