@@ -79,11 +79,11 @@ class Cage:
             fail("NaN or infinite coordinates at points", bad)
         offsets, indices = _faces_to_arrays(faces)
         n = len(pts)
+        topo = Topology.from_faces(n, offsets, indices)       # errors name the given indices
         used = np.zeros(n, dtype=bool)
-        inside = (indices >= 0) & (indices < n)
-        used[indices[inside]] = True
+        used[indices] = True
         point_map = np.arange(n, dtype=INDEX)
-        if not used.all() and inside.all():
+        if not used.all():
             unused = np.flatnonzero(~used)
             warnings.warn(f"dropped {len(unused)} unused points: "
                           f"{', '.join(map(str, unused[:8].tolist()))}"
@@ -91,8 +91,7 @@ class Cage:
             point_map = np.full(n, -1, dtype=INDEX)
             point_map[used] = np.arange(int(used.sum()), dtype=INDEX)
             pts = pts[used]
-            indices = point_map[indices]
-        topo = Topology.from_faces(len(pts), offsets, indices)
+            topo = Topology.from_faces(len(pts), offsets, point_map[indices])
         self._init(pts, topo)
         self.point_map = point_map
         self._set_options(boundary, crease_method, default_knot)

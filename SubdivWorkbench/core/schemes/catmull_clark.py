@@ -159,9 +159,13 @@ def limit_masks_quads(cage, rule, s_edge):
     n = t.valence.astype(float)
     k = t.he_ring_position.astype(float)
     bd = t.boundary_vertex_mask
-    smooth = rule == SMOOTH
+    sharp = s_edge > 0
+    n_sharp = np.bincount(t.edge_vertices.ravel(), weights=np.repeat(sharp, 2).astype(float),
+                          minlength=nv)
+    dart = (rule == SMOOTH) & (n_sharp == 1)
+    smooth = (rule == SMOOTH) & ~dart
     # ---- positions
-    rows, cols, vals = [], [], []
+    rows, cols, vals = _dart_positions(t, dart, sharp, k, e_nb, f_nb)
     sv = smooth[v]
     wn = 1.0 / (n * (n + 5.0))
     rows += [np.flatnonzero(smooth), v[sv], v[sv]]
@@ -169,7 +173,6 @@ def limit_masks_quads(cage, rule, s_edge):
     vals += [n[smooth] ** 2 * wn[smooth], 4.0 * wn[v[sv]], wn[v[sv]]]
     crease = rule == CREASE
     ev = t.edge_vertices
-    sharp = s_edge > 0
     r, c, w = crease_entries(ev, np.stack([sharp, sharp], 1), np.where(crease, 8.0 / 6.0, 0.0))
     rows += [np.flatnonzero(crease)] + r
     cols += [np.flatnonzero(crease)] + c
@@ -195,6 +198,61 @@ def limit_masks_quads(cage, rule, s_edge):
     T2 = coo(*T[1], (nv, nv))
     del h, bd
     return L, T1, T2
+
+
+def dart_matrix(n):
+    """Local subdivision matrix of a dart of valence n (sharp spoke 0) on quads.
+
+    Roles ``[V, e_0 .. e_{n-1}, f_0 .. f_{n-1}]`` (``f_k`` opposite V between spokes k, k+1):
+    smooth vertex rule, the sharp spoke's edge point the midpoint, the others smooth."""
+    size = 2 * n + 1
+    F = np.zeros((n, size))
+    for k in range(n):
+        F[k, [0, 1 + k, 1 + (k + 1) % n, 1 + n + k]] += 0.25
+    M = np.zeros((size, size))
+    M[0, 0] = (n - 2.0) / n
+    M[0, 1:1 + n] = 1.0 / n ** 2
+    M[0] += F.sum(axis=0) / n ** 2
+    for k in range(n):
+        row = M[1 + k]
+        if k == 0:
+            row[[0, 1]] = 0.5
+        else:
+            row[[0, 1 + k]] += 0.25
+            row += 0.25 * (F[k - 1] + F[k])
+    M[1 + n:] = F
+    return M
+
+
+def dart_limit_weights(n):
+    """Limit weights of a dart: the left eigenvector of eigenvalue 1 of :func:`dart_matrix`."""
+    w, vl = np.linalg.eig(dart_matrix(n).T)
+    left = np.real(vl[:, np.argmin(np.abs(w - 1.0))])
+    return left / left.sum()
+
+
+def _dart_positions(t, dart, sharp, k, e_nb, f_nb):
+    """Triplets of the exact limit positions at darts (one sharp edge; grouped by valence)."""
+    rows, cols, vals = [], [], []
+    if not dart.any():
+        return rows, cols, vals
+    v_of = t.face_indices
+    n_of = t.valence[v_of]
+    # ring position of each dart's sharp spoke
+    he_sharp = sharp[t.he_edge] & dart[v_of]
+    sharp_pos = np.zeros(t.n_vertices, dtype=np.int64)
+    sharp_pos[v_of[he_sharp]] = k[he_sharp].astype(np.int64)
+    # a dart's sharp edge may be only the incoming one of a corner: not on quads in the interior
+    on = dart[v_of]
+    rel = (k.astype(np.int64) - sharp_pos[v_of]) % np.maximum(n_of, 1)
+    for n in np.unique(n_of[on]):
+        w = dart_limit_weights(int(n))
+        sel = on & (n_of == n)
+        verts = np.flatnonzero(dart & (t.valence == n))
+        rows += [verts, v_of[sel], v_of[sel]]
+        cols += [verts, e_nb[sel], f_nb[sel]]
+        vals += [np.full(len(verts), w[0]), w[1 + rel[sel]], w[1 + n + rel[sel]]]
+    return rows, cols, vals
 
 
 def _sharp_tangents(t, rule, sharp, T):
