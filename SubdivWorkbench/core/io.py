@@ -42,6 +42,9 @@ INDEX = np.int64
 #: extension -> format name
 FORMATS = {".obj": "obj", ".off": "off", ".ply": "ply", ".stl": "stl", ".om": "openmesh"}
 
+#: formats that :func:`write` writes
+WRITABLE = ("obj", "off", "ply", "stl")
+
 _BOUNDARY_CODES = {0: "none", 1: "edge-and-corner", 2: "edge-only"}
 _CREASE_NAMES = {"uniform": "uniform", "normal": "uniform", "chaikin": "chaikin"}
 
@@ -55,7 +58,7 @@ def read(path, format=None, **cage_options):
     a malformed file or an invalid cage.
     """
     path = os.fspath(path)
-    fmt = _format_of(path, format)
+    fmt = format_of(path, format)
     try:
         with open(path, "rb") as fh:
             data = fh.read()
@@ -89,11 +92,9 @@ def write(cage, path, format=None):
     binary STL of the fan triangulation (``cage.triangles()``).
     """
     path = os.fspath(path)
-    fmt = _format_of(path, format)
+    fmt = writable_format(path, format)
     if cage.points is None:
         raise CageError(f"{path}: the cage has no points to write")
-    if fmt == "openmesh":
-        raise CageError(f"{path}: writing .om files is not supported; use .obj, .off, .ply, .stl")
     payload = {"obj": _obj_bytes, "off": _off_bytes, "ply": _ply_bytes, "stl": _stl_bytes}[fmt](cage)
     try:
         with open(path, "wb") as fh:
@@ -103,7 +104,10 @@ def write(cage, path, format=None):
 
 
 # ---- helpers --------------------------------------------------------------------------------
-def _format_of(path, format):
+def format_of(path, format=None):
+    """The format name (``"obj"``, ``"off"``, ``"ply"``, ``"stl"``, ``"openmesh"``) for ``path``,
+    from ``format`` or the extension; :class:`CageError` if unknown."""
+    path = os.fspath(path)
     if format is not None:
         fmt = str(format).lower().lstrip(".")
         fmt = FORMATS.get("." + fmt, fmt)
@@ -116,6 +120,15 @@ def _format_of(path, format):
         raise CageError(f"{path}: unknown file format {ext or '(no extension)'!r}; "
                         f"use one of {', '.join(FORMATS)}")
     return FORMATS[ext]
+
+
+def writable_format(path, format=None):
+    """Like :func:`format_of`, but only for the formats :func:`write` writes."""
+    fmt = format_of(path, format)
+    if fmt not in WRITABLE:
+        raise CageError(f"{os.fspath(path)}: cannot write {fmt} files; use one of "
+                        f"{', '.join('.' + f for f in WRITABLE)}")
+    return fmt
 
 
 def _merge_options(from_file, given):
@@ -742,4 +755,4 @@ def _read_openmesh(data, path):
     return (np.asarray(mesh.points(), dtype=float), _offsets(sizes), fv[keep], {}, None)
 
 
-__all__ = ["read", "write", "weld", "FORMATS"]
+__all__ = ["read", "write", "weld", "format_of", "writable_format", "FORMATS", "WRITABLE"]
