@@ -1,6 +1,33 @@
 """SubdivWorkbench: subdivision surfaces as parametric CAD features in FreeCAD.
 
-``SubdivWorkbench.core`` works without FreeCAD. The macro API below imports FreeCAD lazily.
+``SubdivWorkbench.core`` works without FreeCAD. The macro API below imports FreeCAD lazily, on
+first use of one of its names:
+
+>>> import SubdivWorkbench as sw
+>>> surf = sw.make_subdiv_surface(source=box, levels=3)
+>>> sw.set_knot_spacing(surf, [(0, 1)], 0.5)
 """
 
 __version__ = "0.1.0"
+
+#: macro API name -> module (relative to this package) that defines it
+_API = {name: "app.api" for name in (
+    "make_subdiv_surface", "make_cage_primitive", "set_cage", "set_cage_points",
+    "set_knot_spacing", "set_sharpness", "cage_edges", "to_mesh_feature", "export_mesh")}
+
+
+def __getattr__(name):
+    module = _API.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_API))
+
+
+__all__ = sorted(_API)

@@ -1,0 +1,377 @@
+"""Between FreeCAD objects and cages: Part shapes and Mesh features in, ``Mesh.Mesh`` out.
+
+In:  :func:`cage_data_from_shape` (planar polygon faces of a Part shape: Part::Box, PartDesign
+     bodies, Draft objects), :func:`cage_data_from_mesh` (a Mesh), both welding coincident points
+     within a tolerance and returning ``(points (n, 3) float, faces list of tuples)``;
+     :func:`cage_data_from_object` picks one for a document object.
+Out: :func:`mesh_from_arrays` hands ``(points, triangles)`` to FreeCAD. Everything is validated in
+     numpy first: ``Mesh.Mesh`` segfaults on out-of-range indices.
+
+Routes for the hand-over (``benchmarks/bench_handover.py`` measures them): ``"bms"`` writes
+FreeCAD's own binary mesh format with numpy (points, facets and facet neighbours, no merging, no
+reordering) and reads it back, ``"stl"`` writes binary STL (FreeCAD merges and reorders points),
+``"lists"`` passes Python lists of ``Vector`` and index tuples. ``"bms"`` is the default; if the
+counts read back differ from the arrays (another FreeCAD version), the list route is used.
+"""
+
+import os
+import struct
+import tempfile
+
+import numpy as np
+
+from ..core import Cage, CageError
+
+ROUTES = ("bms", "stl", "lists")
+DEFAULT_ROUTE = "bms"
+_BMS_MAGIC = struct.pack("<II", 0xA0B0C0D0, 0x010000)
+_OPEN = np.uint32(0xFFFFFFFF)
+
+
+# ---- validation ---------------------------------------------------------------------------------
+def check_mesh_arrays(points, triangles):
+    """``(points (n, 3) float32, triangles (t, 3) uint32)`` that are safe to give ``Mesh.Mesh``.
+
+    Raises :class:`CageError` on a wrong shape, NaN or infinite coordinates, or indices out of range.
+    """
+    pts = np.asarray(points, dtype=float)
+    tri = np.asarray(triangles)
+    if pts.ndim != 2 or pts.shape[1] != 3:
+        raise CageError(f"mesh points must be an (n, 3) array, got shape {pts.shape}")
+    if tri.size == 0:
+        tri = tri.reshape(0, 3)
+    if tri.ndim != 2 or tri.shape[1] != 3:
+        raise CageError(f"mesh triangles must be a (t, 3) array, got shape {tri.shape}")
+    if tri.size and not np.issubdtype(tri.dtype, np.integer):
+        raise CageError(f"mesh triangles must be integers, got {tri.dtype}")
+    bad = np.flatnonzero(~np.isfinite(pts).all(axis=1))
+    if len(bad):
+        raise CageError(f"NaN or infinite mesh points: {bad[:8].tolist()}", bad)
+    if tri.size:
+        out = np.flatnonzero(((tri < 0) | (tri >= len(pts))).any(axis=1))
+        if len(out):
+            raise CageError(f"mesh triangles with indices out of range 0..{len(pts) - 1}: "
+                            f"{out[:8].tolist()}", out)
+    f32 = pts.astype(np.float32)
+    if not np.isfinite(f32).all():
+        raise CageError("mesh points too large for single precision")
+    return np.ascontiguousarray(f32), np.ascontiguousarray(tri, dtype=np.uint32)
+
+
+def triangle_neighbours(triangles, n_points=None):
+    """(t, 3) uint32: the triangle across edge ``(p[i], p[i+1])`` of each triangle, or 0xFFFFFFFF.
+
+    FreeCAD's facet neighbour convention. Where an edge is used twice in the same direction (a
+    badly oriented soup) the match is arbitrary but still in range.
+    """
+    tri = np.asarray(triangles, dtype=np.int64)
+    t = len(tri)
+    if t == 0:
+        return np.zeros((0, 3), dtype=np.uint32)
+    n = int(tri.max()) + 1 if n_points is None else max(int(n_points), 1)
+    a = tri.ravel()
+    b = tri[:, [1, 2, 0]].ravel()
+    directed = a * n + b
+    order = np.argsort(directed)
+    sd = directed[order]
+    reverse = b * n + a
+    pos = np.minimum(np.searchsorted(sd, reverse), len(sd) - 1)
+    hit = sd[pos] == reverse
+    nb = np.where(hit, order[pos] // 3, -1)
+    return np.where(nb < 0, _OPEN, nb).astype(np.uint32).reshape(t, 3)
+
+
+def fan_neighbours(topology):
+    """Triangle neighbours of :meth:`Topology.triangles` (fan triangulation) by index arithmetic.
+
+    Equal to :func:`triangle_neighbours` of the same triangles, without sorting: face half-edge
+    ``k`` of an n-gon lies in fan triangle ``max(0, min(k - 1, n - 3))``, and its neighbour is the
+    triangle holding the twin half-edge; the diagonals join consecutive triangles of one fan.
+    """
+    fo = np.asarray(topology.face_offsets, dtype=np.int64)
+    sizes = np.diff(fo)
+    n_tri = sizes - 2
+    first = np.zeros(len(sizes) + 1, dtype=np.int64)
+    np.cumsum(n_tri, out=first[1:])
+    t = int(first[-1])
+    he_face = np.repeat(np.arange(len(sizes), dtype=np.int64), sizes)
+    k = np.arange(len(he_face), dtype=np.int64) - fo[he_face]
+    n = sizes[he_face]
+    he_tri = first[he_face] + np.clip(k - 1, 0, n - 3)
+    he_slot = np.where(k == 0, 0, np.where(k == n - 1, 2, 1))
+    nb = np.full((t, 3), -1, dtype=np.int64)
+    twin = np.asarray(topology.he_twin, dtype=np.int64)
+    nb[he_tri, he_slot] = np.where(twin >= 0, he_tri[np.maximum(twin, 0)], -1)
+    # diagonals: slot 2 of triangle j and slot 0 of triangle j + 1 in the same fan
+    tri_face = np.repeat(np.arange(len(sizes), dtype=np.int64), n_tri)
+    j = np.arange(t, dtype=np.int64)
+    inner_next = j + 1 < first[tri_face + 1]
+    nb[j[inner_next], 2] = j[inner_next] + 1
+    inner_prev = j > first[tri_face]
+    nb[j[inner_prev], 0] = j[inner_prev] - 1
+    return np.where(nb < 0, _OPEN, nb).astype(np.uint32)
+
+
+# ---- Mesh hand-over -------------------------------------------------------------------------------
+def mesh_from_arrays(points, triangles, route=None, neighbours=None):
+    """A ``Mesh.Mesh`` with exactly these points and triangles (validated first).
+
+    ``route``: one of :data:`ROUTES` (default :data:`DEFAULT_ROUTE`); ``neighbours``: (t, 3) facet
+    neighbours for ``"bms"`` when known (e.g. :func:`fan_neighbours`), else computed.
+    """
+    route = route or DEFAULT_ROUTE
+    if route not in ROUTES:
+        raise ValueError(f"unknown mesh route {route!r}; use one of {ROUTES}")
+    pts, tri = check_mesh_arrays(points, triangles)
+    if route == "lists":
+        return _mesh_via_lists(pts, tri)
+    if route == "stl":
+        return _mesh_via_stl(pts, tri)
+    if neighbours is None:
+        neighbours = triangle_neighbours(tri, len(pts))
+    else:
+        neighbours = np.asarray(neighbours)
+        if neighbours.shape != tri.shape:
+            raise CageError(f"neighbours shape {neighbours.shape} != triangles {tri.shape}")
+        neighbours = np.ascontiguousarray(neighbours, dtype=np.uint32)
+        bad = (neighbours != _OPEN) & (neighbours >= len(tri))
+        if bad.any():
+            raise CageError("facet neighbours out of range")
+    mesh = _mesh_via_bms(pts, tri, neighbours)
+    if mesh.CountPoints != len(pts) or mesh.CountFacets != len(tri):   # another BMS layout
+        mesh = _mesh_via_lists(pts, tri)
+    return mesh
+
+
+def _mesh_via_lists(pts, tri):
+    import FreeCAD
+    import Mesh
+    vec = FreeCAD.Vector
+    return Mesh.Mesh(([vec(*p) for p in pts.tolist()], [tuple(f) for f in tri.tolist()]))
+
+
+def write_bms(path, pts, tri, neighbours):
+    """FreeCAD's binary mesh file (``MeshKernel::Write``): header, points, facets, bounding box."""
+    with open(path, "wb") as f:
+        f.write(_BMS_MAGIC)
+        f.write(b"SubdivWorkbench".ljust(256, b" "))
+        f.write(struct.pack("<II", len(pts), len(tri)))
+        f.write(pts.astype("<f4", copy=False).tobytes())
+        facets = np.empty((len(tri), 6), dtype="<u4")
+        facets[:, :3] = tri
+        facets[:, 3:] = neighbours
+        f.write(facets.tobytes())
+        if len(pts):
+            lo, hi = pts.min(axis=0), pts.max(axis=0)
+        else:
+            lo = hi = np.zeros(3, dtype=np.float32)
+        f.write(np.array([lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], dtype="<f4").tobytes())
+
+
+def _read_temp(suffix, writer):
+    import Mesh
+    fd, path = tempfile.mkstemp(suffix=suffix, prefix="subdiv-")
+    os.close(fd)
+    try:
+        writer(path)
+        return Mesh.Mesh(path)
+    finally:
+        os.unlink(path)
+
+
+def _mesh_via_bms(pts, tri, neighbours):
+    return _read_temp(".bms", lambda path: write_bms(path, pts, tri, neighbours))
+
+
+def write_binary_stl(path, pts, tri):
+    """Binary STL of these triangles (facet normals from the corner points)."""
+    rec = np.zeros(len(tri), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
+    v = pts[tri]
+    rec["v"] = v
+    n = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    rec["n"] = n / np.where(length > 0, length, 1)
+    with open(path, "wb") as f:
+        f.write(b"SubdivWorkbench".ljust(80, b" "))
+        f.write(struct.pack("<I", len(tri)))
+        f.write(rec.tobytes())
+
+
+def _mesh_via_stl(pts, tri):
+    return _read_temp(".stl", lambda path: write_binary_stl(path, pts, tri))
+
+
+def mesh_arrays(mesh):
+    """``(points (n, 3) float, triangles (t, 3) int)`` of a ``Mesh.Mesh`` (placement applied)."""
+    points, facets = mesh.Topology
+    pts = np.array([(p.x, p.y, p.z) for p in points], dtype=float).reshape(-1, 3)
+    tri = np.array(facets, dtype=np.int64).reshape(-1, 3)
+    return pts, tri
+
+
+def cage_to_mesh(cage, route=None):
+    """The cage's polygons as a Mesh (fan triangles, no added points)."""
+    return mesh_from_arrays(cage.points, cage.triangles(), route=route,
+                            neighbours=fan_neighbours(cage.topology))
+
+
+# ---- cages from FreeCAD objects -------------------------------------------------------------------
+def weld(points, tolerance):
+    """``(unique points, index map)``: points closer than ``tolerance`` become one (first kept).
+
+    Unique points are numbered in order of first occurrence, so the same input order always gives
+    the same numbering (per-edge data keyed by vertex pairs stays put).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    n = len(pts)
+    if n == 0:
+        return pts, np.zeros(0, dtype=np.int64)
+    pairs = cKDTree(pts).query_pairs(float(tolerance), output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    first = np.full(label.max() + 1, n, dtype=np.int64)
+    np.minimum.at(first, label, np.arange(n))
+    rank = np.empty(len(first), dtype=np.int64)
+    rank[np.argsort(first)] = np.arange(len(first))
+    index = rank[label]
+    return pts[np.sort(first)], index
+
+
+def _faces_after_weld(corner_faces, index):
+    """Faces as index tuples after welding; consecutive repeats removed, short faces reported."""
+    faces, short = [], []
+    for fi, corners in enumerate(corner_faces):
+        ids = [int(index[c]) for c in corners]
+        out = [v for k, v in enumerate(ids) if v != ids[k - 1]] if len(ids) > 1 else ids
+        if len(out) < 3:
+            short.append(fi)
+        faces.append(tuple(out))
+    if short:
+        raise CageError(f"faces that collapse to fewer than 3 points after welding: {short[:8]}",
+                        short)
+    return faces
+
+
+def default_tolerance(points):
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    if len(pts) == 0:
+        return 1e-9
+    return max(1e-9, 1e-7 * float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))))
+
+
+def cage_data_from_shape(shape, tolerance=None):
+    """``(points, faces)`` of a Part shape whose faces are planar polygons.
+
+    Each face's outer wire gives one polygon, ordered counter-clockwise seen from the face's
+    outward normal (face orientation respected). Raises :class:`CageError` naming the faces that
+    have curved edges, holes or are not planar.
+    """
+    import Part
+
+    faces = list(shape.Faces)
+    if not faces:
+        raise CageError("the shape has no faces (a cage needs planar polygon faces)")
+    corners, corner_faces, curved, holes, nonplanar = [], [], [], [], []
+    for i, face in enumerate(faces):
+        if len(face.Wires) != 1:
+            holes.append(i)
+            continue
+        if any(not isinstance(e.Curve, (Part.Line, Part.LineSegment)) for e in face.Edges):
+            curved.append(i)
+            continue
+        poly = np.array([tuple(v.Point) for v in face.OuterWire.OrderedVertexes], dtype=float)
+        if len(poly) < 3:
+            curved.append(i)
+            continue
+        normal = _newell(poly)
+        u0, u1, v0, v1 = face.ParameterRange
+        ref = np.array(tuple(face.normalAt(0.5 * (u0 + u1), 0.5 * (v0 + v1))))
+        if np.dot(normal, ref) < 0:
+            poly = poly[::-1]
+            normal = -normal
+        size = np.linalg.norm(poly.max(axis=0) - poly.min(axis=0))
+        length = np.linalg.norm(normal)
+        if length == 0 or np.abs((poly - poly.mean(axis=0)) @ (normal / length)).max() \
+                > 1e-6 * max(size, 1e-12):
+            nonplanar.append(i)
+            continue
+        corner_faces.append(range(len(corners), len(corners) + len(poly)))
+        corners.extend(poly.tolist())
+    problems = []
+    if curved:
+        problems.append(f"faces with curved edges: {_names(curved)}")
+    if holes:
+        problems.append(f"faces with holes: {_names(holes)}")
+    if nonplanar:
+        problems.append(f"faces that are not planar: {_names(nonplanar)}")
+    if problems:
+        raise CageError("the shape is not a polygon cage; " + "; ".join(problems),
+                        curved + holes + nonplanar)
+    tol = default_tolerance(corners) if tolerance is None else float(tolerance)
+    points, index = weld(corners, tol)
+    return points, _faces_after_weld(corner_faces, index)
+
+
+def _names(ids):
+    text = ", ".join(f"Face{i + 1}" for i in ids[:8])
+    return text + (f" ... ({len(ids) - 8} more)" if len(ids) > 8 else "")
+
+
+def _newell(poly):
+    """Area-weighted normal of a polygon (Newell's method)."""
+    nxt = np.roll(poly, -1, axis=0)
+    return 0.5 * np.cross(poly, nxt).sum(axis=0)
+
+
+def cage_data_from_mesh(mesh, tolerance=None):
+    """``(points, faces)`` of a ``Mesh.Mesh`` (triangles), coincident points welded."""
+    pts, tri = mesh_arrays(mesh)
+    if len(tri) == 0:
+        raise CageError("the mesh has no facets")
+    tol = default_tolerance(pts) if tolerance is None else float(tolerance)
+    points, index = weld(pts, tol)
+    return points, _faces_after_weld(tri.tolist(), index)
+
+
+def cage_data_from_object(obj, tolerance=None):
+    """``(points, faces)`` of a document object: a SubdivSurface (its output), a Mesh feature or
+    a Part shape (Part::Box, PartDesign body, Draft object, ...), in global coordinates."""
+    proxy = getattr(obj, "Proxy", None)
+    if proxy is not None and hasattr(proxy, "output_cage"):
+        out = proxy.output_cage(obj)
+        return out.points @ _rotation(obj.Placement).T + _translation(obj.Placement), out.faces
+    if obj.isDerivedFrom("Mesh::Feature"):
+        return cage_data_from_mesh(obj.Mesh, tolerance)
+    shape = getattr(obj, "Shape", None)
+    if shape is not None and not shape.isNull():
+        return cage_data_from_shape(shape, tolerance)
+    raise CageError(f"{obj.Label} has no faces to use as a cage (need a shape or a mesh)")
+
+
+def _matrix(placement):
+    m = placement.toMatrix()
+    return np.array([[m.A11, m.A12, m.A13, m.A14], [m.A21, m.A22, m.A23, m.A24],
+                     [m.A31, m.A32, m.A33, m.A34]], dtype=float)
+
+
+def _rotation(placement):
+    return _matrix(placement)[:, :3]
+
+
+def _translation(placement):
+    return _matrix(placement)[:, 3]
+
+
+def to_local(points, placement):
+    """Global points expressed in the frame of ``placement``."""
+    r, t = _rotation(placement), _translation(placement)
+    return (np.asarray(points, dtype=float) - t) @ np.linalg.inv(r).T
+
+
+def make_cage(points, faces, **options):
+    """A core :class:`Cage` (validated) from ``points`` and ``faces``."""
+    return Cage(points, faces, **options)

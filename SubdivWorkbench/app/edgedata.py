@@ -1,0 +1,110 @@
+"""Per-edge values kept by cage edge: ``{"i-j": "value"}`` maps (FreeCAD ``App::PropertyMap``).
+
+Sharpness is undirected (the key has ``i < j``); knot spacings are directed: ``"i-j"`` is the
+interval at vertex ``i`` for edge ij (quadratic NURSS reads each end, cubic one value per edge, so
+:func:`set_values` writes both ends unless told otherwise). Values are text so that the property
+editor can show them; ``"inf"`` is an infinitely sharp crease.
+"""
+
+import math
+
+import numpy as np
+
+from ..core import CageError
+
+
+def key(i, j):
+    return f"{int(i)}-{int(j)}"
+
+
+def parse_key(text):
+    """``"i-j"`` -> ``(i, j)``; raises :class:`CageError` on anything else."""
+    parts = str(text).split("-")
+    if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+        raise CageError(f"edge key {text!r} is not of the form 'i-j' (two vertex numbers)")
+    i, j = int(parts[0]), int(parts[1])
+    if i == j:
+        raise CageError(f"edge key {text!r} joins a vertex to itself")
+    return i, j
+
+
+def parse_value(text, what, k):
+    try:
+        value = float(str(text).strip())
+    except ValueError:
+        raise CageError(f"{what}[{k!r}] = {text!r} is not a number") from None
+    if math.isnan(value) or value < 0:
+        raise CageError(f"{what}[{k!r}] = {text!r} must be >= 0")
+    return value
+
+
+def format_value(value):
+    value = float(value)
+    if math.isinf(value):
+        return "inf"
+    return repr(value)
+
+
+def edge_pairs(edges):
+    """``edges`` (pairs, or ``"i-j"`` keys) as a list of int pairs."""
+    out = []
+    for e in edges:
+        if isinstance(e, str):
+            out.append(parse_key(e))
+        else:
+            try:
+                i, j = (int(v) for v in e)
+            except (TypeError, ValueError):
+                raise CageError(f"edge {e!r} is not a vertex pair (i, j)") from None
+            if i == j:
+                raise CageError(f"edge {e!r} joins a vertex to itself")
+            out.append((i, j))
+    return out
+
+
+def set_values(mapping, edges, value, directed):
+    """A copy of ``mapping`` with ``value`` (None: removed) on ``edges``.
+
+    ``directed`` False writes one key per edge with ``i < j``; True writes ``i-j`` only; ``"both"``
+    writes ``i-j`` and ``j-i``.
+    """
+    out = dict(mapping)
+    for i, j in edge_pairs(edges):
+        if directed is True:
+            keys = [key(i, j)]
+        elif directed == "both":
+            keys = [key(i, j), key(j, i)]
+        else:
+            keys = [key(min(i, j), max(i, j))]
+            out.pop(key(max(i, j), min(i, j)), None)
+        for k in keys:
+            if value is None:
+                out.pop(k, None)
+            else:
+                if not isinstance(value, (int, float)) or math.isnan(value) or value < 0:
+                    raise CageError(f"edge value must be a number >= 0, got {value!r}")
+                out[k] = format_value(value)
+    return out
+
+
+def resolve(mapping, cage, what):
+    """``({(i, j): value} on edges of ``cage``, [stale keys])`` from a property map.
+
+    Keys use the stored cage's vertex numbers; ``cage.point_map`` (unused points dropped) is
+    applied. Keys that are not edges of ``cage`` are returned as stale.
+    """
+    items = [(k, parse_key(k), parse_value(v, what, k)) for k, v in dict(mapping).items()]
+    if not items:
+        return {}, []
+    pairs = np.array([p for _, p, _ in items], dtype=np.int64)
+    pm = cage.point_map if cage.point_map is not None else np.arange(cage.n_vertices)
+    inside = (pairs >= 0).all(axis=1) & (pairs < len(pm)).all(axis=1)
+    mapped = np.where(inside[:, None], pm[np.clip(pairs, 0, max(len(pm) - 1, 0))], -1)
+    ids = cage.topology.edge_lookup(mapped)
+    values, stale = {}, []
+    for (k, p, v), e in zip(items, ids.tolist()):
+        if e < 0:
+            stale.append(k)
+        else:
+            values[p] = v
+    return values, stale

@@ -1,0 +1,316 @@
+"""``SubdivSurface``: the proxy of a ``Mesh::FeaturePython`` whose Mesh is a subdivision surface.
+
+The class and module names are stored in documents: keep ``SubdivWorkbench.app.surface.SubdivSurface``.
+
+Properties (group):
+  Source (Cage)              optional link: Part shape with planar polygon faces, Mesh feature or
+                             another SubdivSurface; while set, the stored cage mirrors it
+  CagePoints, CageFaceSizes, CageFaceIndices (Cage)
+                             the stored cage (local coordinates), used when there is no Source
+  WeldTolerance (Cage)       points of a Source closer than this become one (0: automatic)
+  Scheme, Levels, Limit, BoundaryMode, CreaseMethod, DefaultKnotSpacing (Subdivision)
+  KnotSpacings, Sharpness (Edges)
+                             ``{"i-j": "value"}`` by cage edge (see :mod:`.edgedata`)
+  Status (Status)            read-only: counts, time, notes, last error
+
+A recompute builds the core :class:`Cage`, reuses the cached :class:`Plan` when the topology and
+options are unchanged (a cage-point edit only re-applies its sparse steps), and hands the points
+and the cached triangles to ``Mesh.Mesh``. A failure keeps the previous Mesh, writes the reason to
+``Status`` and the report view, and raises so FreeCAD marks the object invalid.
+"""
+
+import hashlib
+import json
+import time
+
+import numpy as np
+
+import FreeCAD
+
+from ..core import BOUNDARY_MODES, CREASE_METHODS, CageError, available_schemes, make_subdivider
+from . import compat, convert, edgedata
+
+TYPE = "SubdivSurface"
+STATE_VERSION = 1
+MAX_LEVELS = 12
+#: the largest output a recompute makes (points); the core's own limit applies too
+MAX_OUTPUT_POINTS = 6_000_000
+#: show a progress bar above this many output points
+PROGRESS_POINTS = 200_000
+
+_T = compat.QT_TRANSLATE_NOOP
+PROPERTIES = (
+    # type, name, group, tooltip
+    ("App::PropertyLink", "Source", "Cage",
+     _T("App::Property", "Part shape (planar polygon faces), Mesh or SubdivSurface used as cage")),
+    ("App::PropertyVectorList", "CagePoints", "Cage", _T("App::Property", "Cage points")),
+    ("App::PropertyIntegerList", "CageFaceSizes", "Cage",
+     _T("App::Property", "Number of points of each cage face")),
+    ("App::PropertyIntegerList", "CageFaceIndices", "Cage",
+     _T("App::Property", "Point indices of the cage faces, face after face")),
+    ("App::PropertyFloat", "WeldTolerance", "Cage",
+     _T("App::Property", "Source points closer than this are merged (0: automatic)")),
+    ("App::PropertyEnumeration", "Scheme", "Subdivision",
+     _T("App::Property", "Subdivision scheme")),
+    ("App::PropertyIntegerConstraint", "Levels", "Subdivision",
+     _T("App::Property", "Number of subdivision levels")),
+    ("App::PropertyBool", "Limit", "Subdivision",
+     _T("App::Property", "Push the points onto the limit surface")),
+    ("App::PropertyEnumeration", "BoundaryMode", "Subdivision",
+     _T("App::Property", "How open boundaries are treated")),
+    ("App::PropertyEnumeration", "CreaseMethod", "Subdivision",
+     _T("App::Property", "Rule for semi-sharp creases")),
+    ("App::PropertyFloat", "DefaultKnotSpacing", "Subdivision",
+     _T("App::Property", "Knot spacing of edges without their own value")),
+    ("App::PropertyMap", "KnotSpacings", "Edges",
+     _T("App::Property", "Knot spacing by cage edge 'i-j' (interval at i; 0 = crease)")),
+    ("App::PropertyMap", "Sharpness", "Edges",
+     _T("App::Property", "Crease sharpness by cage edge 'i-j' (inf = sharp crease)")),
+    ("App::PropertyString", "Status", "Status",
+     _T("App::Property", "Counts, time and the last error of the recompute")),
+)
+
+
+def setup_properties(obj, defaults=None):
+    """Add the properties ``obj`` lacks (new objects, documents from older versions)."""
+    defaults = defaults or {}
+    have = set(obj.PropertiesList)
+    for kind, name, group, tip in PROPERTIES:
+        if name not in have:
+            obj.addProperty(kind, name, group, tip)
+            if name in defaults:
+                continue
+            if name == "Levels":
+                obj.Levels = (2, 0, MAX_LEVELS, 1)
+            elif name == "Limit":
+                obj.Limit = True
+            elif name == "DefaultKnotSpacing":
+                obj.DefaultKnotSpacing = 1.0
+    _set_enum(obj, "Scheme", available_schemes(), "catmull-clark")
+    _set_enum(obj, "BoundaryMode", list(BOUNDARY_MODES), BOUNDARY_MODES[0])
+    _set_enum(obj, "CreaseMethod", list(CREASE_METHODS), CREASE_METHODS[0])
+    level = int(obj.Levels)
+    obj.Levels = (min(max(level, 0), MAX_LEVELS), 0, MAX_LEVELS, 1)
+    obj.setEditorMode("Status", 1)          # read-only
+    for name, value in defaults.items():
+        setattr(obj, name, value)
+
+
+def _set_enum(obj, name, values, default):
+    current = getattr(obj, name)
+    if list(obj.getEnumerationsOfProperty(name) or []) != list(values):
+        setattr(obj, name, list(values))
+    if current in values:
+        setattr(obj, name, current)
+    elif not current:
+        setattr(obj, name, default)
+
+
+class SubdivSurface:
+    """Proxy of a subdivision-surface feature (``Mesh::FeaturePython``)."""
+
+    def __init__(self, obj, **defaults):
+        self.Type = TYPE
+        obj.Proxy = self
+        setup_properties(obj, defaults)
+        self._reset()
+
+    def _reset(self):
+        self._cache_key = None
+        self._plan = None
+        self._triangles = None
+        self._neighbours = None
+        self._positions = None
+        #: how many times a Plan was built (tests check that point edits reuse it)
+        self.plan_builds = 0
+
+    # ---- state: JSON-safe, validated ----------------------------------------------------------
+    def dumps(self):
+        return {"type": TYPE, "version": STATE_VERSION}
+
+    def loads(self, state):
+        self._reset()
+        self.Type = TYPE
+        check_state(state)
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
+
+    def onDocumentRestored(self, obj):
+        """Migrations of older documents live here, in one place."""
+        self._reset()
+        setup_properties(obj)
+
+    # ---- recompute ---------------------------------------------------------------------------
+    def execute(self, obj):
+        start = time.perf_counter()
+        try:
+            cage, notes = self.build_cage(obj)
+            pos, reused = self._compute(obj, cage)
+            mesh = convert.mesh_from_arrays(pos, self._triangles, neighbours=self._neighbours)
+        except Exception as exc:
+            reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
+            _set_if_changed(obj, "Status", f"Error: {reason}")
+            FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
+            raise
+        self._positions = pos
+        mesh.Placement = obj.Placement
+        obj.Mesh = mesh
+        took = time.perf_counter() - start
+        text = (f"{obj.Scheme}, {obj.Levels} levels{', limit' if obj.Limit else ''}: "
+                f"cage {cage.n_vertices} points / {cage.n_faces} faces -> {len(pos)} points, "
+                f"{len(self._triangles)} triangles in {took:.3f} s"
+                f"{' (stencils reused)' if reused else ''}")
+        _set_if_changed(obj, "Status", "; ".join([text] + notes))
+
+    def build_cage(self, obj):
+        """``(Cage, notes)`` from the Source or the stored cage with the per-edge values."""
+        notes = []
+        if obj.Source is not None:
+            tol = obj.WeldTolerance if obj.WeldTolerance > 0 else None
+            points, faces = convert.cage_data_from_object(obj.Source, tol)
+            points = convert.to_local(points, obj.Placement)
+            self._store_cage(obj, points, faces)
+        else:
+            points, faces = stored_cage(obj)
+        base = dict(boundary=obj.BoundaryMode, crease_method=obj.CreaseMethod,
+                    default_knot=obj.DefaultKnotSpacing)
+        import warnings
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            bare = convert.make_cage(points, faces, **base)
+        sharp, stale_s = edgedata.resolve(obj.Sharpness, bare, "Sharpness")
+        knots, stale_k = edgedata.resolve(obj.KnotSpacings, bare, "KnotSpacings")
+        for name, stale in (("Sharpness", stale_s), ("KnotSpacings", stale_k)):
+            if stale:
+                kept = {k: v for k, v in dict(getattr(obj, name)).items() if k not in stale}
+                setattr(obj, name, kept)
+                note = (f"{len(stale)} {name} values on edges no longer in the cage were removed "
+                        f"({', '.join(sorted(stale)[:6])}{' ...' if len(stale) > 6 else ''})")
+                notes.append(note)
+                FreeCAD.Console.PrintWarning(f"{obj.Label}: {note}\n")
+        if bare.point_map is not None and (bare.point_map < 0).any():
+            notes.append(f"{int((bare.point_map < 0).sum())} unused cage points ignored")
+        cage = convert.make_cage(points, faces, sharpness=sharp, knots=knots, **base) \
+            if (sharp or knots) else bare
+        return cage, notes
+
+    def _store_cage(self, obj, points, faces):
+        sizes = [len(f) for f in faces]
+        flat = [int(v) for f in faces for v in f]
+        if list(obj.CageFaceSizes) != sizes:
+            obj.CageFaceSizes = sizes
+        if list(obj.CageFaceIndices) != flat:
+            obj.CageFaceIndices = flat
+        old = np.array([tuple(p) for p in obj.CagePoints], dtype=float).reshape(-1, 3)
+        if old.shape != points.shape or not np.allclose(old, points, rtol=0, atol=1e-12):
+            obj.CagePoints = [FreeCAD.Vector(*p) for p in points.tolist()]
+
+    def _compute(self, obj, cage):
+        """Output points (and whether the cached plan was reused)."""
+        levels = int(obj.Levels)
+        if not 0 <= levels <= MAX_LEVELS:
+            raise CageError(f"Levels must be in 0..{MAX_LEVELS}, got {levels}")
+        key = topology_key(obj, cage)
+        reused = key == self._cache_key and self._plan is not None
+        if not reused:
+            self._plan = None
+            sub = make_subdivider(obj.Scheme)
+            n = sub.estimate(cage, levels)
+            if n > MAX_OUTPUT_POINTS:
+                raise CageError(f"output size: {levels} levels would make {n:,} points, above "
+                                f"the workbench limit of {MAX_OUTPUT_POINTS:,}; lower Levels")
+            progress = None
+            bar = None
+            if n > PROGRESS_POINTS:
+                bar = compat.progress_indicator()
+                bar.start(compat.translate("SubdivWorkbench", "Subdividing"), levels + 2)
+                progress = lambda k, total: bar.next()     # noqa: E731
+            try:
+                plan = sub.plan(cage, levels, limit=bool(obj.Limit), progress=progress)
+                self._triangles = plan.result.triangles()
+                self._neighbours = convert.fan_neighbours(plan.result.topology)
+            finally:
+                if bar is not None:
+                    bar.stop()
+            self._plan = plan
+            self._cache_key = key
+            self.plan_builds += 1
+        pos, _normals = self._plan.apply(cage.points)
+        return pos, reused
+
+    # ---- for other features -------------------------------------------------------------------
+    def output_cage(self, obj):
+        """The refined surface as a polygon :class:`Cage` (local coordinates)."""
+        if self._plan is None or self._positions is None:
+            cage, _ = self.build_cage(obj)
+            self._positions, _ = self._compute(obj, cage)
+        return self._plan.result.with_points(self._positions)
+
+    def cage(self, obj):
+        """The current control cage (with its per-edge values), built from the properties."""
+        return self.build_cage(obj)[0]
+
+
+def stored_cage(obj):
+    """``(points (n, 3), faces)`` of the stored cage; raises :class:`CageError` when broken."""
+    points = np.array([tuple(p) for p in obj.CagePoints], dtype=float).reshape(-1, 3)
+    sizes = [int(s) for s in obj.CageFaceSizes]
+    flat = [int(v) for v in obj.CageFaceIndices]
+    if not sizes:
+        raise CageError("no cage: set Source, or CagePoints and the cage faces")
+    bad = [i for i, s in enumerate(sizes) if s < 3]
+    if bad:
+        raise CageError(f"CageFaceSizes must be >= 3; faces {bad[:8]} are smaller")
+    if sum(sizes) != len(flat):
+        raise CageError(f"CageFaceSizes add up to {sum(sizes)} but CageFaceIndices has "
+                        f"{len(flat)} entries")
+    out = [i for i in flat if not 0 <= i < len(points)]
+    if out:
+        raise CageError(f"CageFaceIndices out of range 0..{len(points) - 1}: {out[:8]}")
+    offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
+    np.cumsum(sizes, out=offsets[1:])
+    return points, (offsets, np.array(flat, dtype=np.int64))
+
+
+def topology_key(obj, cage):
+    """What the cached Plan depends on: everything but the point positions."""
+    h = hashlib.blake2b(digest_size=16)
+    h.update(np.ascontiguousarray(cage.face_offsets, dtype=np.int64).tobytes())
+    h.update(np.ascontiguousarray(cage.face_indices, dtype=np.int64).tobytes())
+    h.update(np.ascontiguousarray(cage.edge_sharpness).tobytes())
+    h.update(np.ascontiguousarray(cage.edge_knots).tobytes())
+    h.update(np.ascontiguousarray(cage.vertex_sharpness).tobytes())
+    h.update(json.dumps([obj.Scheme, int(obj.Levels), bool(obj.Limit), cage.boundary,
+                         cage.crease_method, cage.default_knot, cage.n_vertices]).encode())
+    return h.hexdigest()
+
+
+def check_state(state):
+    """Validate a restored proxy state: a dict ``{"type": "SubdivSurface", "version": int}``."""
+    if state is None:
+        return
+    if not isinstance(state, dict):
+        raise ValueError(f"SubdivSurface: stored state must be a mapping, got "
+                         f"{type(state).__name__}")
+    unknown = set(state) - {"type", "version"}
+    if unknown:
+        raise ValueError(f"SubdivSurface: unknown keys in stored state: {sorted(unknown)}")
+    if state.get("type", TYPE) != TYPE:
+        raise ValueError(f"SubdivSurface: stored state is for {state.get('type')!r}")
+    version = state.get("version", STATE_VERSION)
+    if not isinstance(version, int) or isinstance(version, bool) or not \
+            1 <= version <= STATE_VERSION:
+        raise ValueError(f"SubdivSurface: unsupported state version {version!r} "
+                         f"(this workbench reads 1..{STATE_VERSION})")
+
+
+def _set_if_changed(obj, name, value):
+    if getattr(obj, name) != value:
+        setattr(obj, name, value)
+
+
+def is_subdiv_surface(obj):
+    proxy = getattr(obj, "Proxy", None)
+    return getattr(proxy, "Type", None) == TYPE

@@ -1,0 +1,91 @@
+"""Mesh hand-over routes compared in one run, and a SubdivSurface's execute / point-edit times.
+
+    /usr/bin/python3 benchmarks/bench_handover.py [--levels 7] [--skip-lists]
+
+Builds a torus cage (8 x 4 quads) refined to the limit (7 levels: 1,048,576 triangles), then times
+each route from numpy arrays to a ``Mesh.Mesh`` and the feature's recompute in a document.
+"""
+
+import argparse
+import os
+import sys
+import time
+
+sys.path.append("/usr/lib/freecad-python3/lib")
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def best(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return min(times), out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--levels", type=int, default=7)
+    ap.add_argument("--repeat", type=int, default=2)
+    ap.add_argument("--skip-lists", action="store_true")
+    args = ap.parse_args()
+
+    import FreeCAD
+    import numpy as np
+    from SubdivWorkbench.app import convert, primitives
+    from SubdivWorkbench.core import Cage, make_subdivider
+
+    cage = Cage(*primitives.torus(sides=8, rings=4))
+    t = time.perf_counter()
+    plan = make_subdivider("catmull-clark").plan(cage, args.levels, limit=True)
+    t_plan = time.perf_counter() - t
+    t_apply, (pos, _) = best(lambda: plan.apply(cage.points), args.repeat)
+    t_tri, tri = best(lambda: plan.result.triangles(), args.repeat)
+    t_fan, nb = best(lambda: convert.fan_neighbours(plan.result.topology), args.repeat)
+    t_sort, nb2 = best(lambda: convert.triangle_neighbours(tri, len(pos)), 1)
+    assert (nb == nb2).all(), "fan_neighbours != triangle_neighbours"
+    print(f"cage {cage}; {args.levels} levels -> {len(pos):,} points, {len(tri):,} triangles")
+    print(f"core plan {t_plan:.3f} s, plan.apply {t_apply:.3f} s, triangles {t_tri:.3f} s")
+    print(f"neighbours: fan arithmetic {t_fan:.3f} s, sort {t_sort:.3f} s")
+
+    routes = {"bms (fan neighbours)": lambda: convert.mesh_from_arrays(pos, tri, "bms", nb),
+              "bms (sorted neighbours)": lambda: convert.mesh_from_arrays(pos, tri, "bms"),
+              "stl": lambda: convert.mesh_from_arrays(pos, tri, "stl")}
+    if not args.skip_lists:
+        routes["lists"] = lambda: convert.mesh_from_arrays(pos, tri, "lists")
+    times = {}
+    for name, fn in routes.items():
+        times[name], mesh = best(fn, args.repeat if name != "lists" else 1)
+        print(f"  {name:26s} {times[name]:.3f} s  points {mesh.CountPoints:,} "
+              f"facets {mesh.CountFacets:,}")
+    fastest = min(times.values())
+    print("ratios to the fastest: " + ", ".join(f"{k} {v / fastest:.1f}x" for k, v in times.items()))
+
+    import SubdivWorkbench as sw
+    doc = FreeCAD.newDocument("bench")
+    t = time.perf_counter()
+    obj = sw.make_subdiv_surface(points=cage.points, faces=cage.faces, levels=args.levels,
+                                 doc=doc)
+    doc.recompute()
+    t_exec = time.perf_counter() - t
+    assert obj.isValid(), obj.Status
+    print(f"SubdivSurface first execute (plan + hand-over): {t_exec:.3f} s; "
+          f"facets {obj.Mesh.CountFacets:,}")
+    edits = []
+    for k in range(3):
+        pts = np.array([tuple(p) for p in obj.CagePoints])
+        pts[k] *= 1.1
+        t = time.perf_counter()
+        obj.CagePoints = [FreeCAD.Vector(*p) for p in pts]
+        doc.recompute()
+        edits.append(time.perf_counter() - t)
+        assert obj.isValid(), obj.Status
+    print(f"cage-point edit (plan cached): {min(edits):.3f} s (best of 3: "
+          + ", ".join(f"{e:.3f}" for e in edits) + ")")
+    print("Status:", obj.Status)
+    FreeCAD.closeDocument(doc.Name)
+
+
+if __name__ == "__main__":
+    main()
