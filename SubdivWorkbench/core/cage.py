@@ -17,10 +17,10 @@ def _faces_to_arrays(faces):
     """Faces as ``(offsets, indices)``; accepts a list of index sequences or such a pair."""
     if isinstance(faces, tuple) and len(faces) == 2 and isinstance(faces[0], np.ndarray) \
             and faces[0].ndim == 1 and isinstance(faces[1], np.ndarray):
-        return np.asarray(faces[0], dtype=INDEX), np.asarray(faces[1], dtype=INDEX)
+        return np.asarray(faces[0], dtype=np.int64), np.asarray(faces[1], dtype=np.int64)
     if isinstance(faces, np.ndarray) and faces.ndim == 2:
         k = faces.shape[1]
-        return k * np.arange(len(faces) + 1, dtype=INDEX), faces.astype(INDEX).ravel()
+        return k * np.arange(len(faces) + 1, dtype=np.int64), faces.astype(np.int64).ravel()
     sizes, flat = [], []
     for i, f in enumerate(faces):
         try:
@@ -29,9 +29,9 @@ def _faces_to_arrays(faces):
             raise CageError(f"face {i} is not a sequence of vertex indices: {f!r}", [i]) from None
         sizes.append(len(f))
         flat.extend(f)
-    offsets = np.zeros(len(sizes) + 1, dtype=INDEX)
+    offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
     np.cumsum(sizes, out=offsets[1:])
-    return offsets, np.asarray(flat, dtype=INDEX)
+    return offsets, np.asarray(flat, dtype=np.int64)
 
 
 def _pairs_values(mapping, what):
@@ -40,7 +40,7 @@ def _pairs_values(mapping, what):
         return np.zeros((0, 2), dtype=INDEX), np.zeros(0)
     items = list(dict(mapping).items())
     try:
-        pairs = np.array([(int(k[0]), int(k[1])) for k, _ in items], dtype=INDEX).reshape(-1, 2)
+        pairs = np.array([(int(k[0]), int(k[1])) for k, _ in items], dtype=np.int64).reshape(-1, 2)
         values = np.array([float(v) for _, v in items], dtype=float)
     except (TypeError, ValueError, IndexError):
         raise CageError(f"{what} must map vertex pairs (i, j) to numbers") from None
@@ -100,7 +100,7 @@ class Cage:
         self._set_knots(knots, point_map)
         self.face_holes = np.zeros(self.n_faces, dtype=bool)
         if holes:
-            h = np.asarray(list(holes), dtype=INDEX)
+            h = np.asarray(list(holes), dtype=np.int64)
             bad = h[(h < 0) | (h >= self.n_faces)]
             if len(bad):
                 fail("hole faces out of range", bad)
@@ -151,7 +151,7 @@ class Cage:
             return
         items = list(dict(corner).items())
         try:
-            idx = np.array([int(k) for k, _ in items], dtype=INDEX)
+            idx = np.array([int(k) for k, _ in items], dtype=np.int64)
             val = np.array([float(v) for _, v in items])
         except (TypeError, ValueError):
             raise CageError("corner_sharpness must map vertex indices to numbers") from None

@@ -14,7 +14,12 @@ import numpy as np
 
 from .errors import fail
 
-INDEX = np.int64
+INDEX = np.int32        # index arrays; keys of vertex pairs are made in int64 (see _key)
+
+
+def _key(a, b, n):
+    """One int64 per vertex pair ``(a, b)``."""
+    return a.astype(np.int64) * n + b
 
 
 class Topology:
@@ -64,8 +69,8 @@ class Topology:
     @classmethod
     def from_faces(cls, n_vertices, face_offsets, face_indices):
         """Validate a polygon soup (SPEC §9) and build its half-edge arrays."""
-        face_offsets = np.asarray(face_offsets, dtype=INDEX)
-        face_indices = np.asarray(face_indices, dtype=INDEX)
+        face_offsets = np.asarray(face_offsets, dtype=np.int64)
+        face_indices = np.asarray(face_indices, dtype=np.int64)
         sizes = np.diff(face_offsets)
         if len(sizes) == 0:
             fail("the cage has no faces", [])
@@ -76,8 +81,11 @@ class Topology:
         bad = np.flatnonzero((face_indices < 0) | (face_indices >= n_vertices))
         if len(bad):
             fail(f"vertex index out of range 0..{n_vertices - 1} in faces", np.unique(face[bad]))
+        face_offsets = face_offsets.astype(INDEX)
+        face_indices = face_indices.astype(INDEX)
+        face = face.astype(INDEX)
         n = max(int(n_vertices), 1)
-        corner_key = face * n + face_indices
+        corner_key = _key(face, face_indices, n)
         order = np.sort(corner_key)
         rep = order[1:][order[1:] == order[:-1]]
         if len(rep):
@@ -87,12 +95,12 @@ class Topology:
         start = face_offsets[face]
         nxt = np.where(he + 1 == face_offsets[face + 1], start, he + 1)
         a, b = face_indices, face_indices[nxt]
-        directed = a * n + b
+        directed = _key(a, b, n)
         order = np.argsort(directed, kind="stable")
         sd = directed[order]
         dup = np.flatnonzero(sd[1:] == sd[:-1])
         if len(dup):
-            undirected = np.minimum(a, b) * n + np.maximum(a, b)
+            undirected = _key(np.minimum(a, b), np.maximum(a, b), n)
             counts = np.unique(undirected, return_counts=True)
             over = counts[0][counts[1] > 2]
             if len(over):
@@ -101,7 +109,7 @@ class Topology:
             fail("inconsistent orientation: two faces traverse these edges in the same direction",
                  [(k // n, k % n) for k in keys])
         # twin of a->b is b->a
-        reverse = b * n + a
+        reverse = _key(b, a, n)
         pos = np.searchsorted(sd, reverse)
         pos = np.minimum(pos, len(sd) - 1)
         found = sd[pos] == reverse
@@ -122,10 +130,10 @@ class Topology:
         n = max(int(n_vertices), 1)
         t = cls(n_vertices, face_offsets, face_indices, None, np.empty((0, 2), dtype=INDEX))
         a, b = face_indices, t.he_tip
-        directed = a * n + b
+        directed = _key(a, b, n)
         order = np.argsort(directed)
         sd = directed[order]
-        reverse = b * n + a
+        reverse = _key(b, a, n)
         pos = np.minimum(np.searchsorted(sd, reverse), len(sd) - 1)
         t.he_twin = np.where(sd[pos] == reverse, order[pos], -1)
         e0 = np.flatnonzero((t.he_twin < 0) | (a < b))
@@ -301,7 +309,8 @@ class Topology:
             offsets = np.zeros(nv + 1, dtype=INDEX)
             np.cumsum(ring_count, out=offsets[1:])
             return offsets, hs[order], pos
-        value = self._get("rings", build)
+        builder = getattr(self, "_ring_builder", None)
+        value = self._get("rings", build if builder is None else builder)
         return value[0], value[1]
 
     @property
@@ -329,15 +338,15 @@ class Topology:
 
     def edge_lookup(self, pairs):
         """Edge id of each vertex pair (either order), -1 where the pair is not an edge."""
-        pairs = np.asarray(pairs, dtype=INDEX).reshape(-1, 2)
+        pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
         ev = self.edge_vertices
         n = max(self.n_vertices, 1)
-        keys = self._get("edge_keys", lambda: np.minimum(ev[:, 0], ev[:, 1]) * n
-                         + np.maximum(ev[:, 0], ev[:, 1]))
+        keys = self._get("edge_keys", lambda: _key(np.minimum(ev[:, 0], ev[:, 1]),
+                                                   np.maximum(ev[:, 0], ev[:, 1]), n))
         order = self._get("edge_key_order", lambda: np.argsort(keys))
         sk = keys[order]
         ok = (pairs >= 0).all(1) & (pairs < n).all(1)
-        q = np.minimum(pairs[:, 0], pairs[:, 1]) * n + np.maximum(pairs[:, 0], pairs[:, 1])
+        q = _key(np.minimum(pairs[:, 0], pairs[:, 1]), np.maximum(pairs[:, 0], pairs[:, 1]), n)
         pos = np.minimum(np.searchsorted(sk, q), max(len(sk) - 1, 0))
         hit = ok & (sk[pos] == q)
         return np.where(hit, order[pos], -1)
@@ -380,6 +389,7 @@ def refine_primal(t):
     child = Topology(nv + ne + t.n_faces, offsets, fi, None, None, n_edges=2 * ne + nh,
                      lazy=twins_and_edges)
     child._cache["quad"] = True
+    child._ring_builder = lambda: _primal_child_rings(t, child)
     return child
 
 
@@ -461,3 +471,30 @@ def refine_dual(t):
     child = Topology(nh + 2 * nb, offsets, indices, None, None, n_edges=4 * ne + len(bdi),
                      lazy=twins_and_edges)
     return child, boundary
+
+
+def _primal_child_rings(t, child):
+    """Counter-clockwise corner rings of a quad-split level from its parent's, by arithmetic.
+
+    Old vertex v: ``4h`` for its old corners h, same order. Edge point of an interior edge
+    ``a | b``: ``4a+1, 4 next(b)+3, 4b+1, 4 next(a)+3``; of a boundary edge
+    ``4 next(a)+3, 4a+1`` (starting on the boundary). Face point: ``4h+2`` in face order.
+    """
+    r_off, r_he = t.vertex_rings()
+    nxt = t.he_next
+    a, b = t.edge_he[:, 0], t.edge_he[:, 1]
+    inner = b >= 0
+    bb = np.maximum(b, 0)
+    e_ring = np.stack([np.where(inner, 4 * a + 1, 4 * nxt[a] + 3),
+                       np.where(inner, 4 * nxt[bb] + 3, 4 * a + 1),
+                       4 * bb + 1, 4 * nxt[a] + 3], axis=1)
+    e_count = np.where(inner, 4, 2)
+    keep = np.arange(4)[None, :] < e_count[:, None]
+    corners = np.concatenate([4 * r_he, e_ring[keep], 4 * np.arange(t.n_halfedges, dtype=INDEX) + 2])
+    counts = np.concatenate([np.diff(r_off), e_count, t.face_sizes])
+    offsets = np.zeros(child.n_vertices + 1, dtype=INDEX)
+    np.cumsum(counts, out=offsets[1:])
+    pos = np.empty(child.n_halfedges, dtype=INDEX)
+    owner = np.repeat(np.arange(child.n_vertices, dtype=INDEX), counts)
+    pos[corners] = np.arange(len(corners), dtype=INDEX) - offsets[owner]
+    return offsets, corners, pos

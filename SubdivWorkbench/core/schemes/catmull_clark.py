@@ -13,6 +13,7 @@ from ..topology import refine_primal
 from . import register
 from ._sharp import (CORNER, CREASE, SMOOTH, child_edge_sharpness, classify, crease_entries,
                      effective_edge_sharpness, effective_vertex_sharpness, vertex_rules)
+from ._rings import RingRows, csr_from_blocks
 from .base import Subdivider
 
 
@@ -21,49 +22,44 @@ def face_point_matrix(t):
     return rows_matrix(t.face_offsets, t.face_indices, 1.0 / t.face_sizes[t.he_face], t.n_vertices)
 
 
-def edge_point_entries(t, s, row0):
-    """Edge points (eq. 3.10): smooth ``(P_i + P_j + F_L + F_R)/4``, sharp the midpoint,
-    semi-sharp ``s * midpoint + (1 - s) * smooth``. Columns ``[P; F]``."""
+def edge_rows(t, s):
+    """Edge points (eq. 3.10), 4 slots a row ``[P_i, P_j, F_L, F_R]``: smooth
+    ``(P_i + P_j + F_L + F_R)/4``, sharp the midpoint, semi-sharp ``s * midpoint + (1 - s) *
+    smooth``. Columns ``[P; F]``."""
     nv, ne = t.n_vertices, t.n_edges
     ev, ef = t.edge_vertices, t.edge_faces
     w = np.clip(s, 0.0, 1.0)
-    e = np.arange(ne) + row0
+    inner = ef[:, 1] >= 0
+    w = np.where(inner, w, 1.0)
+    idx = np.stack([ev[:, 0], ev[:, 1], nv + ef[:, 0], nv + np.where(inner, ef[:, 1], ef[:, 0])], 1)
     vw = 0.5 * w + 0.25 * (1.0 - w)
     fw = 0.25 * (1.0 - w)
-    inner = (ef[:, 1] >= 0) & (fw > 0)
-    rows = [e, e, e[inner], e[inner]]
-    cols = [ev[:, 0], ev[:, 1], nv + ef[inner, 0], nv + ef[inner, 1]]
-    vals = [vw, vw, fw[inner], fw[inner]]
-    return rows, cols, vals
+    val = np.stack([vw, vw, fw, fw], 1)
+    return 4 * np.arange(ne + 1), idx.ravel(), val.ravel()
 
 
-def smooth_vertex_entries(t, coef):
-    """Smooth vertex rule (eqs. 3.11-3.12): ``(n-2)/n V + 1/n^2 sum(neighbours) + 1/n^2 sum(F)``."""
-    nv = t.n_vertices
-    n = t.valence.astype(float)
-    inv2 = np.where(n > 0, coef / np.maximum(n, 1) ** 2, 0.0)
-    v = np.flatnonzero(coef != 0)
-    ev = t.edge_vertices
-    rows = [v, ev[:, 0], ev[:, 1], t.face_indices]
-    cols = [v, ev[:, 1], ev[:, 0], nv + t.he_face]
-    vals = [coef[v] * (n[v] - 2.0) / n[v], inv2[ev[:, 0]], inv2[ev[:, 1]], inv2[t.face_indices]]
-    return rows, cols, vals
+def vertex_rows(t, rule_p, rule_c, w, s_edge, s_child):
+    """Vertex points (eqs. 3.11-3.12 and the sharp rules), one row per vertex laid out by
+    :class:`RingRows`; the parent and child rules blended by ``w`` (SPEC §6).
 
-
-def vertex_entries(t, rule, coef, sharp_mask):
-    """Triplets of one rule (SMOOTH, CREASE, CORNER) with per-vertex weight ``coef``."""
-    c = np.where(rule_mask(rule, coef), coef, 0.0)
-    if rule == SMOOTH:
-        return smooth_vertex_entries(t, c)
-    v = np.flatnonzero(c != 0)
-    if rule == CORNER:
-        return [v], [v], [c[v]]
-    rows, cols, vals = crease_entries(t.edge_vertices, sharp_mask, c)   # crease: 3/4 V + 1/8 ends
-    return [v] + rows, [v] + cols, [0.75 * c[v]] + vals
-
-
-def rule_mask(rule, coef):
-    return coef != 0
+    smooth ``(n-2)/n V + 1/n^2 sum(neighbours) + 1/n^2 sum(F)``; crease ``3/4 V + 1/8 (P_a + P_b)``
+    over the sharp spokes (those of the parent for the parent's rule, of the child for the
+    child's); corner ``V``."""
+    rr = RingRows(t)
+    coef = {r: np.where(rule_p == r, w, 0.0) + np.where(rule_c == r, 1.0 - w, 0.0)
+            for r in (SMOOTH, CREASE, CORNER)}
+    n = rr.n.astype(float)
+    inv2 = coef[SMOOTH] / np.maximum(n, 1.0) ** 2
+    self_w = coef[SMOOTH] * (n - 2.0) / np.maximum(n, 1.0) + 0.75 * coef[CREASE] + coef[CORNER]
+    o = rr.spoke_owner
+    e = rr.spoke_edge
+    end = rr.spoke_end(t.edge_vertices)
+    sharp_p = (s_edge[e] > 0) & (rule_p[o] == CREASE)
+    sharp_c = (s_child[e, end] > 0) & (rule_c[o] == CREASE)
+    spoke_w = inv2[o] + 0.125 * (np.where(sharp_p, w[o], 0.0) + np.where(sharp_c, 1.0 - w[o], 0.0))
+    face_w = inv2[rr.corner_owner]
+    idx, val = rr.fill(self_w, spoke_w, face_w, t.n_vertices)
+    return rr.start, idx, val
 
 
 @register
@@ -88,21 +84,10 @@ class CatmullClark(Subdivider):
         s_child = child_edge_sharpness(cage, s_edge)
         v_child = np.maximum(s_vertex - 1.0, 0.0)
         rule_p, rule_c, w = vertex_rules(cage, s_edge, s_vertex, s_child, v_child)
-        rows, cols, vals = edge_point_entries(t, s_edge, nv)
-        for rule in (SMOOTH, CREASE, CORNER):
-            coef = np.where(rule_p == rule, w, 0.0) + np.where(rule_c == rule, 1.0 - w, 0.0)
-            mask = np.where(rule_p == rule, 1, 0)  # which sharp edges the crease rule reads
-            sharp = _crease_edges(s_edge, s_child, rule_p == rule, rule_c == rule, t)
-            del mask
-            r, c, v = vertex_entries(t, rule, coef, sharp)
-            rows += r
-            cols += c
-            vals += v
-        f = np.arange(nf)
-        rows.append(nv + ne + f)
-        cols.append(nv + f)
-        vals.append(np.ones(nf))
-        B = coo(rows, cols, vals, (nv + ne + nf, nv + nf))
+        B = csr_from_blocks([vertex_rows(t, rule_p, rule_c, w, s_edge, s_child),
+                             edge_rows(t, s_edge),
+                             (np.arange(nf + 1), nv + np.arange(nf), np.ones(nf))],
+                            (nv + ne + nf, nv + nf))
         child_topo = refine_primal(t)
         edge_s = np.zeros(child_topo.n_edges)
         base = np.array(cage.edge_sharpness, dtype=float)
@@ -129,16 +114,6 @@ class CatmullClark(Subdivider):
         return limit_masks_quads(cage, classify(cage, effective_edge_sharpness(cage),
                                                 effective_vertex_sharpness(cage)),
                                  effective_edge_sharpness(cage))
-
-
-def _crease_edges(s_edge, s_child, parent_rule, child_rule, t):
-    """(n_e, 2): which edge ends the crease rule of each vertex reads (parent or child sharp)."""
-    ev = t.edge_vertices
-    out = np.zeros((len(s_edge), 2), dtype=bool)
-    for end in (0, 1):
-        v = ev[:, end]
-        out[:, end] = np.where(parent_rule[v], s_edge > 0, s_child[:, end] > 0)
-    return out
 
 
 def limit_masks_quads(cage, rule, s_edge):

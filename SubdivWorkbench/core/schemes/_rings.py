@@ -1,0 +1,77 @@
+"""Row layout of vertex rules over counter-clockwise rings, for building CSR matrices directly.
+
+A primal vertex rule's row is laid out ``[V, spoke_0 .. spoke_{n-1}, face_0 .. face_{m-1}]``:
+``m`` corners (faces) and ``n = m`` spokes, plus one on a boundary (the incoming boundary edge).
+Rows are then contiguous and already in row order, so no sort is needed to make the matrix.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+
+class RingRows:
+    """Slots of every vertex row (see the module docstring) of topology ``t``."""
+
+    def __init__(self, t):
+        nv = t.n_vertices
+        r_off, r_he = t.vertex_rings()
+        m = np.diff(r_off)
+        bd = t.boundary_vertex_mask
+        n = m + bd
+        length = 1 + n + m
+        start = np.zeros(nv + 1, dtype=np.int64)
+        np.cumsum(length, out=start[1:])
+        owner = np.repeat(np.arange(nv), m)
+        k = np.arange(len(r_he)) - r_off[owner]
+        bdv = np.flatnonzero(bd)
+        incoming = t.he_prev[r_he[r_off[bdv + 1] - 1]]
+        self.n_vertices = nv
+        self.start = start                       # row offsets (length nv + 1)
+        self.m = m
+        self.n = n
+        self.corner = r_he                       # corner half-edge of each face slot
+        self.corner_owner = owner
+        self.face_slot = start[owner] + 1 + n[owner] + k
+        self.spoke_owner = np.concatenate([owner, bdv])
+        self.spoke_slot = np.concatenate([start[owner] + 1 + k, start[bdv] + 1 + m[bdv]])
+        self.spoke_nb = np.concatenate([t.he_tip[r_he], t.face_indices[incoming]])
+        self.spoke_edge = np.concatenate([t.he_edge[r_he], t.he_edge[incoming]])
+        self.spoke_pos = np.concatenate([k, m[bdv]])   # ring position of each spoke
+        self.face = t.he_face[r_he]
+        self.nnz = int(start[-1])
+
+    def spoke_end(self, edge_vertices):
+        """0 or 1: which end of its edge the owner of each spoke is."""
+        return (edge_vertices[self.spoke_edge, 0] != self.spoke_owner).astype(np.int64)
+
+    def fill(self, self_w, spoke_w, face_w, face_col0):
+        """(indices, data) of the vertex rows: V, spoke neighbours, ``face_col0 + face``."""
+        idx = np.empty(self.nnz, dtype=np.int64)
+        val = np.zeros(self.nnz)
+        s = self.start[:-1]
+        idx[s] = np.arange(self.n_vertices)
+        val[s] = self_w
+        idx[self.spoke_slot] = self.spoke_nb
+        val[self.spoke_slot] = spoke_w
+        idx[self.face_slot] = face_col0 + self.face
+        val[self.face_slot] = face_w
+        return idx, val
+
+
+def csr_from_blocks(blocks, shape):
+    """CSR matrix from consecutive row blocks ``(row_offsets, indices, data)``; explicit zeros
+    are dropped."""
+    indptr = [np.zeros(1, dtype=np.int64)]
+    base = 0
+    for off, _, _ in blocks:
+        indptr.append(base + np.asarray(off[1:], dtype=np.int64))
+        base += int(off[-1])
+    indptr = np.concatenate(indptr)
+    indices = np.concatenate([b[1] for b in blocks])
+    data = np.concatenate([b[2] for b in blocks])
+    small = base < 2 ** 31 - 1 and shape[1] < 2 ** 31 - 1
+    dt = np.int32 if small else np.int64
+    m = sp.csr_matrix((data, indices.astype(dt), indptr.astype(dt)), shape=shape)
+    if (data == 0).any():
+        m.eliminate_zeros()
+    return m
