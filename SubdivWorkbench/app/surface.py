@@ -111,6 +111,7 @@ class SubdivSurface:
 
     def __init__(self, obj, **defaults):
         self.Type = TYPE
+        self._state_error = None
         obj.Proxy = self
         setup_properties(obj, defaults)
         self._reset()
@@ -131,21 +132,40 @@ class SubdivSurface:
     def loads(self, state):
         self._reset()
         self.Type = TYPE
-        check_state(state)
+        self._state_error = None
+        try:
+            check_state(state)
+        except ValueError as exc:
+            self._state_error = str(exc)
+            raise
         return None
 
     __getstate__ = dumps
     __setstate__ = loads
 
     def onDocumentRestored(self, obj):
-        """Migrations of older documents live here, in one place."""
+        """Checks and migrations of restored documents live here, in one place."""
+        error = getattr(self, "_state_error", "the stored proxy state could not be read "
+                                              "(not JSON, tampered with or from another program)")
         self._reset()
+        self._state_error = error
+        level = int(obj.Levels) if "Levels" in obj.PropertiesList else 0
         setup_properties(obj)
+        problems = [error] if error else []
+        if not 0 <= level <= MAX_LEVELS:
+            problems.append(f"Levels {level} in the file is outside 0..{MAX_LEVELS}; "
+                            f"set to {obj.Levels}")
+        if problems:
+            text = "Error: " + "; ".join(problems)
+            _set_if_changed(obj, "Status", text)
+            FreeCAD.Console.PrintError(f"{obj.Label}: {text}\n")
 
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
         start = time.perf_counter()
         try:
+            if getattr(self, "_state_error", None):
+                raise CageError(f"not recomputed: {self._state_error}; recreate the object")
             cage, notes = self.build_cage(obj)
             pos, reused = self._compute(obj, cage)
             mesh = convert.mesh_from_arrays(pos, self._triangles, neighbours=self._neighbours)
