@@ -16,8 +16,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
-from SubdivWorkbench.core import Cage  # noqa: E402
-from SubdivWorkbench.core import io  # noqa: E402
+from SubdivWorkbench.core import Cage, io  # noqa: E402
 
 
 # ---- mesh building blocks -------------------------------------------------------------------
@@ -79,7 +78,7 @@ def extrude(points, faces, region, offset, layers=1):
 
 
 def merge_faces(faces, i, j):
-    """Faces ``i`` and ``j`` (sharing one edge) as one polygon (in place of ``i``; ``j`` removed)."""
+    """Faces ``i`` and ``j`` (sharing one edge) as one polygon, in place of ``i``; ``j`` removed."""
     fi, fj = list(faces[i]), list(faces[j])
     shared = [(fi[k], fi[(k + 1) % len(fi)]) for k in range(len(fi))
               if (fi[(k + 1) % len(fi)], fi[k]) in

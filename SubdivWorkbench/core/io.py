@@ -95,7 +95,8 @@ def write(cage, path, format=None):
     fmt = writable_format(path, format)
     if cage.points is None:
         raise CageError(f"{path}: the cage has no points to write")
-    payload = {"obj": _obj_bytes, "off": _off_bytes, "ply": _ply_bytes, "stl": _stl_bytes}[fmt](cage)
+    encode = {"obj": _obj_bytes, "off": _off_bytes, "ply": _ply_bytes, "stl": _stl_bytes}[fmt]
+    payload = encode(cage)
     try:
         with open(path, "wb") as fh:
             fh.write(payload)
@@ -338,7 +339,7 @@ def _obj_tags(tags, n_faces):
             raise CageError(f"{where}: tag {name!r}: bad number in {' '.join(values)!r}") from None
         strings = values[ni + nf:]
 
-        def need(ok, text):
+        def need(ok, text, where=where, name=name):
             if not ok:
                 raise CageError(f"{where}: tag {name!r}: {text}")
 
@@ -574,7 +575,7 @@ def _ply_ascii_mixed(chunk, props, name):
     for n, line in enumerate(chunk):
         toks, t = line.split(), 0
         try:
-            for pname, ptype, itype in props:
+            for pname, _, itype in props:
                 if itype is None:
                     out[pname].append(float(toks[t]))
                     t += 1
