@@ -1,0 +1,405 @@
+"""Loop subdivision of triangle cages (SPEC §7), with boundaries, creases and semi-sharp creases.
+
+Refined points are ``[vertex points (n_v); edge points (n_e)]`` over the old points; the topology
+is :func:`refine_loop` (each triangle splits into four, by index arithmetic). Sharpness, boundary
+modes, holes and the blending of rules follow OpenSubdiv (see :mod:`._sharp`).
+
+- Edge point ``3/8 (P_i + P_j) + 1/8 (P_k + P_l)`` (k, l opposite the edge); crease/boundary the
+  midpoint; semi-sharp ``w * midpoint + (1 - w) * smooth``.
+- Vertex point ``(1 - n beta) V + beta sum(neighbours)``,
+  ``beta = (5/8 - (3/8 + 1/4 cos(2 pi / n))^2) / n``; crease ``3/4 V + 1/8 (P_a + P_b)``; corner ``V``.
+- Limit position ``(1 - n chi) V + chi sum(neighbours)``, ``chi = 1 / (n + 3 / (8 beta))``; crease
+  ``2/3 V + 1/6 (P_a + P_b)``; corner ``V``; dart (one sharp edge): the exact weights, the left
+  eigenvector of its 1-ring subdivision matrix (:func:`dart_limit_weights`).
+- Limit tangents (OpenSubdiv's ``Sdc::Scheme<SCHEME_LOOP>`` limit masks): interior
+  ``sum cos(2 pi k / n) P_k``, ``sum sin(2 pi k / n) P_k`` over the counter-clockwise spokes;
+  crease/boundary along ``3/2 (P_a - P_b)`` (``a`` the leading sharp spoke) and across the
+  counter-clockwise span between the two sharp spokes (regular boundary: the B-spline weights,
+  otherwise Biermann et al.); corner ``3 (P_0 - V)``, ``3 (P_1 - V)``. Normal ``T1 x T2``, outwards
+  for counter-clockwise faces.
+
+Holes (``t hole`` faces, boundary mode ``none``): faces stay in the output topology and are flagged
+in ``Cage.face_holes``; :func:`visible_faces` gives the faces to emit, and ``cage.triangles()`` of a
+Loop output lists the faces in order, so ``cage.triangles()[visible_faces(cage)]`` drops them.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..cage import Cage
+from ..errors import fail
+from ..stencils import Step, coo
+from ..topology import INDEX, Topology
+from . import register
+from ._sharp import (CORNER, CREASE, SMOOTH, LevelSharpness, classify, effective_edge_sharpness,
+                     effective_vertex_sharpness, visible_faces)
+from .base import Subdivider
+
+__all__ = ["Loop", "refine_loop", "loop_beta", "loop_limit_masks", "dart_limit_weights",
+           "visible_faces"]
+
+
+def triangle_paths(t):
+    """Fill ``he_next`` / ``he_prev`` of an all-triangle topology by arithmetic (face ``h // 3``)."""
+    c = t._cache
+    if "he_next" not in c:
+        h = np.arange(t.n_halfedges, dtype=INDEX)
+        nxt, prv = np.empty_like(h), np.empty_like(h)
+        nxt[0::3], nxt[1::3], nxt[2::3] = h[1::3], h[2::3], h[0::3]
+        prv[0::3], prv[1::3], prv[2::3] = h[2::3], h[0::3], h[1::3]
+        c["he_next"], c["he_prev"] = nxt, prv
+    return t
+
+
+def level_arrays(t):
+    """Per-level arrays of a triangle topology that :func:`refine_loop` carries by arithmetic.
+
+    ``{"edge_he": (n_e, 2) the half-edges of each edge (second -1 on a boundary), "primary":
+    whether half-edge h is its edge's ``edge_he[e, 0]``, "rank": (n_e, 2) the slot of edge e among
+    the edges of ``edge_vertices[e, end]``}``; ``he_edge``, ``edge_vertices``, ``valence`` and
+    the boundary masks are put in the topology's cache. A cage's arrays are found once (one sort).
+    """
+    triangle_paths(t)
+    a = t._cache.get("loop")
+    if a is None:
+        eh = t.edge_he
+        he = t.he_edge
+        ev = t.edge_vertices
+        primary = eh[he, 0] == np.arange(t.n_halfedges)
+        ends = ev.ravel()
+        order = np.argsort(ends, kind="stable")
+        first = np.zeros(t.n_vertices + 1, dtype=np.int64)
+        np.cumsum(np.bincount(ends, minlength=t.n_vertices), out=first[1:])
+        rank = np.empty(len(ends), dtype=INDEX)
+        rank[order] = np.arange(len(ends)) - first[ends[order]]
+        a = t._cache["loop"] = {"edge_he": eh, "primary": primary, "rank": rank.reshape(-1, 2)}
+    return a
+
+
+def refine_loop(t):
+    """The 1 -> 4 triangle split by index arithmetic (``t`` all triangles).
+
+    Child vertices: the ``n_v`` old ones, then one per edge (``n_v + e``). Child faces: one per old
+    corner ``h`` (face ``h``: ``V, E(h), E(prev h)``), then the middle triangle of each old face f
+    (face ``n_h + f``: ``E(h_0), E(h_1), E(h_2)``); the child half-edges of face F are
+    ``3F .. 3F+2``. Old edge ``e`` splits into child edges ``2e`` (at ``edge_vertices[e, 0]``) and
+    ``2e + 1``; the inner edge of corner ``h`` is child edge ``2 n_e + h``. The child's edges,
+    their half-edges, ends, valences and boundary follow from the parent's without a sort and
+    without twins (those are built only if asked for).
+    """
+    A = level_arrays(t)
+    nv, ne, nh = t.n_vertices, t.n_edges, t.n_halfedges
+    nxt, prv, edge = t.he_next, t.he_prev, t.he_edge
+    prim, eh, rank = A["primary"], A["edge_he"], A["rank"]
+    ev = t.edge_vertices
+    bd = t.boundary_edge_mask
+    h = np.arange(nh, dtype=INDEX)
+    e_ids = np.arange(ne, dtype=INDEX)
+    fi = np.empty(4 * nh, dtype=INDEX)
+    fi[0:3 * nh:3] = t.face_indices
+    fi[1:3 * nh:3] = nv + edge
+    fi[2:3 * nh:3] = nv + edge[prv]
+    fi[3 * nh:] = nv + edge
+    # child half-edge -> child edge, and which half-edges are their edge's first
+    p_prv = prim[prv]
+    che = np.empty(4 * nh, dtype=INDEX)
+    che[0:3 * nh:3] = 2 * edge + ~prim                  # V -> E(h): 2e at edge_vertices[e, 0]
+    che[1:3 * nh:3] = 2 * ne + h                        # E(h) -> E(prev h)
+    che[2:3 * nh:3] = 2 * edge[prv] + p_prv             # E(prev h) -> V
+    che[3 * nh:] = 2 * ne + nxt                         # middle: E(h) -> E(next h)
+    cprim = np.zeros(4 * nh, dtype=bool)
+    cprim[0:3 * nh:3] = prim
+    cprim[1:3 * nh:3] = True
+    cprim[2:3 * nh:3] = p_prv
+    a, b = eh[:, 0], eh[:, 1]
+    inner = b >= 0
+    bb = np.maximum(b, 0)
+    ceh = np.empty((2 * ne + nh, 2), dtype=INDEX)
+    ceh[0:2 * ne:2, 0] = 3 * a
+    ceh[0:2 * ne:2, 1] = np.where(inner, 3 * nxt[bb] + 2, -1)
+    ceh[1:2 * ne:2, 0] = 3 * nxt[a] + 2
+    ceh[1:2 * ne:2, 1] = np.where(inner, 3 * bb, -1)
+    ceh[2 * ne:, 0] = 3 * h + 1
+    ceh[2 * ne:, 1] = 3 * nh + prv
+    cev = np.empty((2 * ne + nh, 2), dtype=INDEX)
+    cev[0:2 * ne:2, 0] = ev[:, 0]
+    cev[0:2 * ne:2, 1] = nv + e_ids
+    cev[1:2 * ne:2, 0] = nv + e_ids
+    cev[1:2 * ne:2, 1] = ev[:, 1]
+    cev[2 * ne:, 0] = nv + edge
+    cev[2 * ne:, 1] = nv + edge[prv]
+    crank = np.empty((2 * ne + nh, 2), dtype=INDEX)
+    crank[0:2 * ne:2, 0] = rank[:, 0]
+    crank[0:2 * ne:2, 1] = 0
+    crank[1:2 * ne:2, 0] = 1
+    crank[1:2 * ne:2, 1] = rank[:, 1]
+    crank[2 * ne:, 0] = np.where(prim, 2, 4)           # slots at E(e): 2e, 2e+1, the inner edges
+    crank[2 * ne:, 1] = np.where(p_prv, 3, 5)          # of corners a, next a, b, next b
+    n_ce = 2 * ne + nh
+
+    def twins_and_edges():
+        ct = np.full(4 * nh, -1, dtype=INDEX)
+        ct[ceh[:, 0]] = ceh[:, 1]
+        two = ceh[:, 1] >= 0
+        ct[ceh[two, 1]] = ceh[two, 0]
+        return ct, ceh
+
+    offsets = 3 * np.arange(4 * nh // 3 + 1, dtype=INDEX)
+    child = Topology(nv + ne, offsets, fi, None, None, n_edges=n_ce, lazy=twins_and_edges)
+    c = child._cache
+    c["he_edge"] = che
+    c["edge_vertices"] = cev
+    c["bd_edges"] = np.concatenate([np.repeat(bd, 2), np.zeros(nh, dtype=bool)])
+    c["valence"] = np.concatenate([t.valence, np.where(bd, 4, 6)])
+    c["bd_vertices"] = np.concatenate([t.boundary_vertex_mask, bd])
+    c["loop"] = {"edge_he": ceh, "primary": cprim, "rank": crank}
+    return triangle_paths(child)
+
+
+def loop_beta(n):
+    """Loop's vertex weight ``beta = (5/8 - (3/8 + 1/4 cos(2 pi / n))^2) / n`` (SPEC §7)."""
+    n = np.maximum(np.asarray(n, dtype=float), 1.0)
+    c = 0.375 + 0.25 * np.cos(2.0 * np.pi / n)
+    return (0.625 - c * c) / n
+
+
+def edge_rows(t, w):
+    """Edge points, 4 slots a row ``[P_i, P_j, P_k, P_l]`` (k, l opposite the edge):
+    ``(3/8 + w/8) (P_i + P_j) + (1 - w)/8 (P_k + P_l)`` (w = 0 smooth, 1 sharp)."""
+    A = level_arrays(t)
+    ev = t.edge_vertices
+    fi, prv = t.face_indices, t.he_prev
+    a, b = A["edge_he"][:, 0], A["edge_he"][:, 1]
+    inner = b >= 0
+    opp_a = fi[prv[a]]
+    opp_b = np.where(inner, fi[prv[np.maximum(b, 0)]], opp_a)
+    vw = 0.375 + 0.125 * w
+    ow = 0.125 * (1.0 - w)
+    idx = np.stack([ev[:, 0], ev[:, 1], opp_a, opp_b], axis=1)
+    val = np.stack([vw, vw, ow, np.where(inner, ow, 0.0)], axis=1)
+    return 4 * np.arange(t.n_edges + 1, dtype=np.int64), idx.ravel(), val.ravel()
+
+
+_BETA = loop_beta(np.arange(64))
+
+
+def vertex_rows(t, coef_smooth, coef_crease, coef_corner, ends):
+    """Vertex points, one row per vertex ``[V, neighbours by edge rank]``: the smooth rule
+    ``(1 - n beta) V + beta sum(neighbours)``, crease ``3/4 V + 1/8 (P_a + P_b)`` over the edge
+    ends in ``ends`` (n_e, 2), corner ``V``, each with its per-vertex weight."""
+    A = level_arrays(t)
+    nv = t.n_vertices
+    n = t.valence
+    ev = t.edge_vertices
+    rank = A["rank"]
+    start = np.zeros(nv + 1, dtype=np.int64)
+    np.cumsum(n + 1, out=start[1:])
+    beta = _BETA[n] if n.max(initial=0) < len(_BETA) else loop_beta(n)
+    bs = coef_smooth * beta
+    idx = np.empty(int(start[-1]), dtype=INDEX)
+    val = np.empty(int(start[-1]))
+    s0 = start[:-1]
+    idx[s0] = np.arange(nv, dtype=INDEX)
+    val[s0] = coef_smooth - n * bs + 0.75 * coef_crease + coef_corner
+    for end in (0, 1):
+        v = ev[:, end]
+        slot = start[v] + 1 + rank[:, end]
+        idx[slot] = ev[:, 1 - end]
+        w = bs[v]
+        if ends is not None:
+            w = w + np.where(ends[:, end], 0.125 * coef_crease[v], 0.0)
+        val[slot] = w
+    return start, idx, val
+
+
+def csr_rows(blocks, shape):
+    """CSR matrix of consecutive row blocks ``(row offsets, indices, data)``, zeros dropped."""
+    indptr, base = [np.zeros(1, dtype=np.int64)], 0
+    for off, _, _ in blocks:
+        indptr.append(base + off[1:])
+        base += int(off[-1])
+    small = base < 2 ** 31 - 1 and max(shape) < 2 ** 31 - 1
+    dt = np.int32 if small else np.int64
+    data = np.concatenate([b[2] for b in blocks])
+    m = sp.csr_matrix((data, np.concatenate([b[1] for b in blocks]).astype(dt, copy=False),
+                       np.concatenate(indptr).astype(dt, copy=False)), shape=shape)
+    if not data.all():
+        m.eliminate_zeros()
+    return m
+
+
+@register
+class Loop(Subdivider):
+    """Loop subdivision of a triangle cage (any other cage: use Catmull-Clark).
+
+    Boundary edges are infinitely sharp; ``edge-and-corner`` also pins boundary vertices with one
+    face; ``none`` gives the same points as ``edge-only`` and marks the faces at the boundary as
+    holes (:func:`visible_faces`). Edge and vertex sharpness as in :mod:`._sharp`.
+    """
+
+    name = "loop"
+
+    def grow(self, v, e, f, h, b):
+        return v + e, 2 * e + h, 4 * f, 4 * h, 2 * b
+
+    def check(self, cage):
+        bad = np.flatnonzero(cage.face_sizes != 3)
+        if len(bad):
+            fail("Loop subdivision needs a triangle cage (use the 'catmull-clark' scheme for quads "
+                 "and polygons, or triangulate the cage); faces that are not triangles", bad)
+
+    def step(self, cage):
+        t = cage.topology
+        level_arrays(t)
+        nv, ne = t.n_vertices, t.n_edges
+        sh = LevelSharpness(cage)
+        coef = {rule: (c, ends) for rule, c, ends in sh.vertex_terms()}
+        B = csr_rows([vertex_rows(t, coef[SMOOTH][0], coef[CREASE][0], coef[CORNER][0],
+                                  coef[CREASE][1]),
+                      edge_rows(t, sh.edge_weight)], (nv + ne, nv))
+        child_topo = refine_loop(t)
+        edge_s = np.zeros(child_topo.n_edges)
+        cs = sh.child_edge_values()
+        edge_s[0:2 * ne:2] = cs[:, 0]
+        edge_s[1:2 * ne:2] = cs[:, 1]
+        vert_s = np.zeros(child_topo.n_vertices)
+        vert_s[:nv] = sh.child_vertex_values()
+        child = Cage.from_topology(
+            None, child_topo, edge_sharpness=edge_s, vertex_sharpness=vert_s,
+            boundary=cage.boundary, crease_method=cage.crease_method,
+            default_knot=cage.default_knot,
+            face_holes=np.concatenate([np.repeat(sh.holes, 3), sh.holes]))
+        return Step(B), child
+
+    def limit_masks(self, cage):
+        self.check(cage)
+        t = triangle_paths(cage.topology)
+        s_edge = effective_edge_sharpness(cage)
+        rule = classify(cage, s_edge, effective_vertex_sharpness(cage))
+        return loop_limit_masks(t, rule, s_edge > 0)
+
+
+def dart_matrix(n):
+    """Loop's 1-ring subdivision matrix of a dart of valence n (spoke 0 sharp).
+
+    Roles ``[V, P_0 .. P_{n-1}]``: the smooth vertex rule, the sharp spoke's edge point the
+    midpoint, the other edge points ``3/8 (V + P_k) + 1/8 (P_{k-1} + P_{k+1})``."""
+    M = np.zeros((n + 1, n + 1))
+    beta = float(loop_beta(n))
+    M[0, 0] = 1.0 - n * beta
+    M[0, 1:] = beta
+    M[1, [0, 1]] = 0.5
+    for k in range(1, n):
+        M[1 + k, [0, 1 + k]] = 0.375
+        M[1 + k, 1 + (k - 1) % n] += 0.125
+        M[1 + k, 1 + (k + 1) % n] += 0.125
+    return M
+
+
+def dart_limit_weights(n):
+    """Limit weights ``[V, P_0 .. P_{n-1}]`` of a Loop dart: left eigenvector of eigenvalue 1."""
+    w, vl = np.linalg.eig(dart_matrix(n).T)
+    left = np.real(vl[:, np.argmin(np.abs(w - 1.0))])
+    return left / left.sum()
+
+
+def _spokes(t):
+    """Every spoke of every vertex: ``(vertex, ring position, neighbour, edge)``.
+
+    The corners' half-edges in counter-clockwise ring order, plus at each boundary vertex its
+    incoming boundary edge as the last spoke."""
+    r_pos = t.he_ring_position
+    bd = np.flatnonzero(t.he_twin < 0)
+    tip_bd = t.he_tip[bd]
+    v = np.concatenate([t.face_indices, tip_bd])
+    pos = np.concatenate([r_pos, t.vertex_face_count[tip_bd]])
+    nb = np.concatenate([t.he_tip, t.face_indices[bd]])
+    edge = np.concatenate([t.he_edge, t.he_edge[bd]])
+    return v, pos, nb, edge
+
+
+def loop_limit_masks(t, rule, sharp):
+    """``(L, T1, T2)``: Loop limit positions and tangents of a triangle mesh (module docstring).
+
+    ``rule`` per vertex (SMOOTH, CREASE, CORNER as from ``_sharp.classify``), ``sharp`` per edge.
+    """
+    nv = t.n_vertices
+    n = t.valence
+    sv, pos, nb, edge = _spokes(t)
+    sp_sharp = sharp[edge]
+    n_sharp = np.bincount(sv[sp_sharp], minlength=nv)
+    verts = np.arange(nv, dtype=INDEX)
+    L = [[], [], []]
+    T1 = [[], [], []]
+    T2 = [[], [], []]
+
+    def add(m, r, c, w):
+        m[0].append(r)
+        m[1].append(c)
+        m[2].append(np.broadcast_to(np.asarray(w, dtype=float), np.shape(r)))
+
+    # ---- smooth (and darts): positions and cos/sin tangents
+    smooth = rule == SMOOTH
+    dart = smooth & (n_sharp == 1)
+    regular = smooth & ~dart
+    beta = loop_beta(n)
+    chi = 1.0 / (n + 3.0 / (8.0 * np.where(beta > 0, beta, 1.0)))
+    s_sp = regular[sv]
+    add(L, verts[regular], verts[regular], 1.0 - n[regular] * chi[regular])
+    add(L, sv[s_sp], nb[s_sp], chi[sv[s_sp]])
+    if dart.any():
+        sharp_pos = np.zeros(nv, dtype=INDEX)
+        sharp_pos[sv[sp_sharp & dart[sv]]] = pos[sp_sharp & dart[sv]]
+        d_sp = dart[sv]
+        rel = (pos - sharp_pos[sv]) % np.maximum(n[sv], 1)
+        for k in np.unique(n[dart]):
+            w = dart_limit_weights(int(k))
+            dv = dart & (n == k)
+            sel = d_sp & (n[sv] == k)
+            add(L, verts[dv], verts[dv], w[0])
+            add(L, sv[sel], nb[sel], w[1 + rel[sel]])
+    t_sp = smooth[sv]
+    ang = 2.0 * np.pi * pos[t_sp] / n[sv[t_sp]]
+    add(T1, sv[t_sp], nb[t_sp], np.cos(ang))
+    add(T2, sv[t_sp], nb[t_sp], np.sin(ang))
+
+    # ---- corners: V; tangents along the first two spokes
+    corner = rule == CORNER
+    add(L, verts[corner], verts[corner], 1.0)
+    c_sp = corner[sv]
+    for T, p in ((T1, 0), (T2, 1)):
+        sel = c_sp & (pos == p)
+        add(T, sv[sel], nb[sel], 3.0)
+        add(T, verts[corner], verts[corner], -3.0)
+
+    # ---- creases (and boundaries): the cubic B-spline along the two sharp spokes
+    crease = rule == CREASE
+    cr_sp = crease[sv] & sp_sharp
+    add(L, verts[crease], verts[crease], 4.0 / 6.0)
+    add(L, sv[cr_sp], nb[cr_sp], 1.0 / 6.0)
+    idx = np.flatnonzero(cr_sp)
+    idx = idx[np.lexsort((pos[idx], sv[idx]))].reshape(-1, 2)   # (leading, trailing) per vertex
+    cv = sv[idx[:, 0]]
+    ce0 = np.zeros(nv, dtype=INDEX)
+    ce1 = np.zeros(nv, dtype=INDEX)
+    ce0[cv] = pos[idx[:, 0]]
+    ce1[cv] = pos[idx[:, 1]]
+    add(T1, cv, nb[idx[:, 0]], 1.5)
+    add(T1, cv, nb[idx[:, 1]], -1.5)
+    k = (ce1 - ce0 - 1)[cv]                       # smooth spokes between the two sharp ones
+    theta = np.pi / (k + 1.0)
+    root3 = np.sqrt(3.0)
+    w_v = np.select([k == 0, k == 1, k == 2], [-6.0, -3.0, -root3], 0.0)
+    w_end = np.select([k == 0, k == 1, k == 2], [3.0, 0.0, -root3 / 2], -3.0 * np.sin(theta))
+    add(T2, cv, cv, w_v)
+    add(T2, cv, nb[idx[:, 0]], w_end)
+    add(T2, cv, nb[idx[:, 1]], w_end)
+    inside = crease[sv] & (pos > ce0[sv]) & (pos < ce1[sv])
+    iv = sv[inside]
+    ki = (ce1 - ce0 - 1)[iv].astype(float)
+    th = np.pi / (ki + 1.0)
+    i = (pos[inside] - ce0[iv]).astype(float)
+    w_in = np.select([ki == 1, ki == 2], [3.0, root3],
+                     6.0 * (1.0 - np.cos(th)) * np.sin(i * th))
+    add(T2, iv, nb[inside], w_in)
+    return tuple(coo(m[0], m[1], m[2], (nv, nv)) for m in (L, T1, T2))
