@@ -1,0 +1,195 @@
+"""The workbench's commands (registered on import; ``COMMANDS`` lists them in toolbar order).
+
+Each command builds a call to the macro API (:mod:`SubdivWorkbench.app.api`) inside one
+transaction, so every action is one undo step. Menu texts and tooltips are marked with
+``QT_TRANSLATE_NOOP`` in the command's own context, as FreeCAD translates them.
+"""
+
+import FreeCAD
+import FreeCADGui
+
+from ..app import api
+from ..app.compat import QT_TRANSLATE_NOOP, translate
+from ..app.surface import is_subdiv_surface
+from . import icon_path
+from .panels import PrimitivePanel, transaction
+
+
+def selected_surfaces():
+    return [o for o in FreeCADGui.Selection.getSelection() if is_subdiv_surface(o)]
+
+
+def ask_export_path(obj):
+    """The file to export ``obj`` to (a save dialog; tests replace this function)."""
+    from PySide import QtGui
+    path, _ = QtGui.QFileDialog.getSaveFileName(
+        FreeCADGui.getMainWindow(), translate("Subdiv_Export", "Export subdivision mesh"),
+        f"{obj.Label}.stl", "STL (*.stl);;OBJ (*.obj);;PLY (*.ply)")
+    return path or None
+
+
+class _Command:
+    icon = "Workbench.svg"
+    menu = ""
+    tip = ""
+
+    def GetResources(self):
+        return {"Pixmap": icon_path(self.icon), "MenuText": self.menu, "ToolTip": self.tip}
+
+    def IsActive(self):
+        return FreeCAD.ActiveDocument is not None
+
+
+class SurfaceFromSelection(_Command):
+    icon = "SubdivSurface.svg"
+    menu = QT_TRANSLATE_NOOP("Subdiv_SurfaceFromSelection", "Subdivision surface")
+    tip = QT_TRANSLATE_NOOP("Subdiv_SurfaceFromSelection",
+                            "Make a subdivision surface on each selected object (a Part shape "
+                            "with planar polygon faces, a Mesh or another subdivision surface)")
+
+    def IsActive(self):
+        return bool(FreeCADGui.Selection.getSelection())
+
+    def Activated(self):
+        doc = FreeCAD.ActiveDocument
+        sources = FreeCADGui.Selection.getSelection()
+
+        def make():
+            return [api.make_subdiv_surface(source=s, doc=doc) for s in sources]
+        made = transaction(doc, translate("Subdiv_SurfaceFromSelection", "Subdivision surface"),
+                           make)
+        FreeCADGui.Selection.clearSelection()
+        for obj in made:
+            FreeCADGui.Selection.addSelection(obj)
+
+
+class CagePrimitive(_Command):
+    def __init__(self, kind, menu, tip):
+        self.kind = kind
+        self.icon = f"Cage{kind.capitalize()}.svg"
+        self.menu, self.tip = menu, tip
+
+    def IsActive(self):
+        return True
+
+    def Activated(self):
+        if FreeCAD.ActiveDocument is None:
+            FreeCAD.newDocument()
+        FreeCADGui.Control.showDialog(PrimitivePanel(self.kind))
+
+
+class EditEdges(_Command):
+    icon = "EditEdges.svg"
+    menu = QT_TRANSLATE_NOOP("Subdiv_EditEdges", "Edit cage edges")
+    tip = QT_TRANSLATE_NOOP("Subdiv_EditEdges", "Knot spacings and sharpness of the selected "
+                            "surface's cage edges (0 spacing or infinite sharpness = crease)")
+
+    def IsActive(self):
+        return len(selected_surfaces()) == 1
+
+    def Activated(self):
+        FreeCADGui.ActiveDocument.setEdit(selected_surfaces()[0].Name, 0)
+
+
+class ChangeLevel(_Command):
+    def __init__(self, step, icon, menu, tip):
+        self.step, self.icon, self.menu, self.tip = step, icon, menu, tip
+
+    def IsActive(self):
+        return bool(selected_surfaces())
+
+    def Activated(self):
+        surfaces = selected_surfaces()
+        doc = surfaces[0].Document
+
+        def change():
+            for obj in surfaces:
+                obj.Levels = max(0, min(obj.Levels + self.step, 12))
+            doc.recompute()
+        transaction(doc, translate("Subdiv_Level", "Change subdivision level"), change)
+
+
+class ToggleCage(_Command):
+    icon = "ToggleCage.svg"
+    menu = QT_TRANSLATE_NOOP("Subdiv_ToggleCage", "Toggle cage")
+    tip = QT_TRANSLATE_NOOP("Subdiv_ToggleCage", "Show or hide the control cage of the "
+                            "selected subdivision surfaces")
+
+    def IsActive(self):
+        return bool(selected_surfaces())
+
+    def Activated(self):
+        surfaces = selected_surfaces()
+        doc = surfaces[0].Document
+
+        def toggle():
+            for obj in surfaces:
+                obj.ViewObject.ShowCage = not obj.ViewObject.ShowCage
+        transaction(doc, translate("Subdiv_ToggleCage", "Toggle cage"), toggle)
+
+
+class ToMesh(_Command):
+    icon = "ToMesh.svg"
+    menu = QT_TRANSLATE_NOOP("Subdiv_ToMesh", "Convert to mesh")
+    tip = QT_TRANSLATE_NOOP("Subdiv_ToMesh", "Copy the selected surfaces' limit meshes into "
+                            "plain Mesh features")
+
+    def IsActive(self):
+        return bool(selected_surfaces())
+
+    def Activated(self):
+        surfaces = selected_surfaces()
+        doc = surfaces[0].Document
+        transaction(doc, translate("Subdiv_ToMesh", "Convert to mesh"),
+                    lambda: [api.to_mesh_feature(o) for o in surfaces])
+
+
+class Export(_Command):
+    icon = "Export.svg"
+    menu = QT_TRANSLATE_NOOP("Subdiv_Export", "Export mesh...")
+    tip = QT_TRANSLATE_NOOP("Subdiv_Export", "Write the selected surface's mesh as STL, OBJ or "
+                            "PLY")
+
+    def IsActive(self):
+        return len(selected_surfaces()) == 1
+
+    def Activated(self):
+        obj = selected_surfaces()[0]
+        path = ask_export_path(obj)
+        if path:
+            api.export_mesh(obj, path)
+            FreeCAD.Console.PrintMessage(f"SubdivWorkbench: wrote {path}\n")
+
+
+_COMMANDS = {
+    "Subdiv_SurfaceFromSelection": SurfaceFromSelection(),
+    "Subdiv_CageCube": CagePrimitive(
+        "cube", QT_TRANSLATE_NOOP("Subdiv_CageCube", "Cage cube"),
+        QT_TRANSLATE_NOOP("Subdiv_CageCube", "A subdivision surface on a cube cage")),
+    "Subdiv_CageCylinder": CagePrimitive(
+        "cylinder", QT_TRANSLATE_NOOP("Subdiv_CageCylinder", "Cage cylinder"),
+        QT_TRANSLATE_NOOP("Subdiv_CageCylinder", "A subdivision surface on a capped cylinder "
+                          "cage with chosen sides and segments")),
+    "Subdiv_CageTorus": CagePrimitive(
+        "torus", QT_TRANSLATE_NOOP("Subdiv_CageTorus", "Cage torus"),
+        QT_TRANSLATE_NOOP("Subdiv_CageTorus", "A subdivision surface on a torus cage with "
+                          "chosen counts")),
+    "Subdiv_CagePlane": CagePrimitive(
+        "plane", QT_TRANSLATE_NOOP("Subdiv_CagePlane", "Cage plane grid"),
+        QT_TRANSLATE_NOOP("Subdiv_CagePlane", "A subdivision surface on an open grid of quads")),
+    "Subdiv_EditEdges": EditEdges(),
+    "Subdiv_LevelUp": ChangeLevel(
+        1, "LevelUp.svg", QT_TRANSLATE_NOOP("Subdiv_LevelUp", "Level up"),
+        QT_TRANSLATE_NOOP("Subdiv_LevelUp", "One more subdivision level")),
+    "Subdiv_LevelDown": ChangeLevel(
+        -1, "LevelDown.svg", QT_TRANSLATE_NOOP("Subdiv_LevelDown", "Level down"),
+        QT_TRANSLATE_NOOP("Subdiv_LevelDown", "One subdivision level less")),
+    "Subdiv_ToggleCage": ToggleCage(),
+    "Subdiv_ToMesh": ToMesh(),
+    "Subdiv_Export": Export(),
+}
+
+for _name, _cmd in _COMMANDS.items():
+    FreeCADGui.addCommand(_name, _cmd)
+
+COMMANDS = list(_COMMANDS)
