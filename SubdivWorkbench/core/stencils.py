@@ -16,6 +16,8 @@ import scipy.sparse as sp
 
 def coo(rows, cols, vals, shape):
     """CSR matrix from concatenated triplet lists (duplicates are summed)."""
+    if isinstance(rows, list) and not rows:
+        return sp.csr_matrix(shape)
     rows = np.concatenate(rows) if isinstance(rows, list) else rows
     cols = np.concatenate(cols) if isinstance(cols, list) else cols
     vals = np.concatenate(vals) if isinstance(vals, list) else vals

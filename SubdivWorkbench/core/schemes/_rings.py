@@ -44,18 +44,31 @@ class RingRows:
         """0 or 1: which end of its edge the owner of each spoke is."""
         return (edge_vertices[self.spoke_edge, 0] != self.spoke_owner).astype(np.int64)
 
-    def fill(self, self_w, spoke_w, face_w, face_col0):
-        """(indices, data) of the vertex rows: V, spoke neighbours, ``face_col0 + face``."""
-        idx = np.empty(self.nnz, dtype=np.int64)
-        val = np.zeros(self.nnz)
-        s = self.start[:-1]
-        idx[s] = np.arange(self.n_vertices)
-        val[s] = self_w
+    def columns(self, face_col0=0, face_cols=None):
+        """Column of every slot: V, the spoke neighbours, ``face_col0 + face`` (or
+        ``face_cols``, one per corner, e.g. the vertex opposite in a quad)."""
+        idx = np.empty(self.nnz, dtype=np.int32 if self.nnz < 2 ** 31 else np.int64)
+        idx[self.start[:-1]] = np.arange(self.n_vertices)
         idx[self.spoke_slot] = self.spoke_nb
+        idx[self.face_slot] = face_col0 + self.face if face_cols is None else face_cols
+        return idx
+
+    def values(self, self_w, spoke_w, face_w):
+        """Weights of every slot from per-vertex, per-spoke and per-corner weights."""
+        val = np.empty(self.nnz)
+        val[self.start[:-1]] = self_w
         val[self.spoke_slot] = spoke_w
-        idx[self.face_slot] = face_col0 + self.face
         val[self.face_slot] = face_w
-        return idx, val
+        return val
+
+    def fill(self, self_w, spoke_w, face_w, face_col0, face_cols=None):
+        """``(columns, values)`` of the vertex rows."""
+        return self.columns(face_col0, face_cols), self.values(self_w, spoke_w, face_w)
+
+    def matrix(self, idx, val, n_cols):
+        """CSR matrix of these rows (explicit zeros kept; ``idx`` may be shared)."""
+        dt = idx.dtype
+        return sp.csr_matrix((val, idx, self.start.astype(dt)), shape=(self.n_vertices, n_cols))
 
 
 def csr_from_blocks(blocks, shape):

@@ -8,11 +8,10 @@ columns ``[P; F]`` (``F`` the face points, see :mod:`..stencils`); the topology 
 import numpy as np
 
 from ..cage import Cage
-from ..stencils import Step, coo, rows_matrix
+from ..stencils import Step, rows_matrix
 from ..topology import refine_primal
 from . import register
-from ._sharp import (CORNER, CREASE, SMOOTH, child_edge_sharpness, classify, crease_entries,
-                     effective_edge_sharpness, effective_vertex_sharpness, vertex_rules)
+from ._sharp import (CORNER, CREASE, SMOOTH, child_edge_sharpness, classify, effective_edge_sharpness, effective_vertex_sharpness, vertex_rules)
 from ._rings import RingRows, csr_from_blocks
 from .base import Subdivider
 
@@ -119,60 +118,45 @@ class CatmullClark(Subdivider):
 def limit_masks_quads(cage, rule, s_edge):
     """Limit positions and tangents on an all-quad mesh (SPEC §2).
 
-    Interior: ``(n^2 V + 4 sum e_k + sum f_k) / (n (n + 5))`` and the tangents
-    ``sum A_n cos(2 pi k/n) e_k + (cos(2 pi k/n) + cos(2 pi (k+1)/n)) f_k`` (and shifted by one).
-    Crease / boundary: ``2/3 V + 1/6 (P_a + P_b)``, along ``P_a - P_b``, across from the
-    boundary B-spline (exact at regular vertices, a sine-weighted generalisation elsewhere).
-    Corner: ``V``.
+    Smooth: ``(n^2 V + 4 sum e_k + sum f_k) / (n (n + 5))`` and the tangents
+    ``sum A_n cos(2 pi k/n) e_k + (cos(2 pi k/n) + cos(2 pi (k+1)/n)) f_k`` (and shifted by one
+    spoke). The few feature vertices (darts, creases, boundaries, corners) get their weights from
+    :func:`feature_masks`. All three masks share one row layout (:class:`RingRows`, the face slots
+    holding the vertex opposite in each quad), so they are three CSR matrices on one index array.
     """
     t = cage.topology
     nv = t.n_vertices
-    h = np.arange(t.n_halfedges)
-    v = t.face_indices
-    e_nb = t.he_tip
-    f_nb = t.face_indices[t.he_next[t.he_next]]
-    n = t.valence.astype(float)
-    k = t.he_ring_position.astype(float)
-    bd = t.boundary_vertex_mask
+    rr = RingRows(t)
     sharp = s_edge > 0
     n_sharp = np.bincount(t.edge_vertices.ravel(), weights=np.repeat(sharp, 2).astype(float),
                           minlength=nv)
     dart = (rule == SMOOTH) & (n_sharp == 1)
     smooth = (rule == SMOOTH) & ~dart
-    # ---- positions
-    rows, cols, vals = _dart_positions(t, dart, sharp, k, e_nb, f_nb)
-    sv = smooth[v]
-    wn = 1.0 / (n * (n + 5.0))
-    rows += [np.flatnonzero(smooth), v[sv], v[sv]]
-    cols += [np.flatnonzero(smooth), e_nb[sv], f_nb[sv]]
-    vals += [n[smooth] ** 2 * wn[smooth], 4.0 * wn[v[sv]], wn[v[sv]]]
-    crease = rule == CREASE
-    ev = t.edge_vertices
-    r, c, w = crease_entries(ev, np.stack([sharp, sharp], 1), np.where(crease, 8.0 / 6.0, 0.0))
-    rows += [np.flatnonzero(crease)] + r
-    cols += [np.flatnonzero(crease)] + c
-    vals += [np.full(int(crease.sum()), 2.0 / 3.0)] + w
-    corner = rule == CORNER
-    rows.append(np.flatnonzero(corner))
-    cols.append(np.flatnonzero(corner))
-    vals.append(np.ones(int(corner.sum())))
-    L = coo(rows, cols, vals, (nv, nv))
-    # ---- tangents, smooth vertices
-    T = [[[], [], []], [[], [], []]]
-    nn = n[v]
-    A = 1.0 + np.cos(2 * np.pi / nn) + np.cos(np.pi / nn) * np.sqrt(2.0 * (9.0 + np.cos(2 * np.pi / nn)))
-    for i, shift in enumerate((0.0, 1.0)):
-        a0 = 2 * np.pi * (k - shift) / nn
-        a1 = 2 * np.pi * (k + 1 - shift) / nn
-        T[i][0] += [v[sv], v[sv]]
-        T[i][1] += [e_nb[sv], f_nb[sv]]
-        T[i][2] += [(A * np.cos(a0))[sv], (np.cos(a0) + np.cos(a1))[sv]]
-    # ---- crease / boundary / corner: per side of the sharp spokes
-    _sharp_tangents(t, rule, sharp, T)
-    T1 = coo(*T[0], (nv, nv))
-    T2 = coo(*T[1], (nv, nv))
-    del h, bd
-    return L, T1, T2
+    diag = t.face_indices[t.he_next[t.he_next[rr.corner]]]
+    n = rr.n.astype(float)
+    so, co = rr.spoke_owner, rr.corner_owner
+    wn = np.where(smooth, 1.0 / (n * (n + 5.0)), 0.0)
+    weights = [[n ** 2 * wn, 4.0 * wn[so], wn[co]]]
+    # per-valence tables: cos(2 pi k / n) and A_n, gathered instead of evaluated per spoke
+    nmax = int(rr.n.max()) if nv else 1
+    nn = np.arange(nmax + 1, dtype=float)
+    kk = np.arange(nmax + 2, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cos_t = np.cos(2 * np.pi * kk[None, :] / nn[:, None])
+        A = 1.0 + np.cos(2 * np.pi / nn) + np.cos(np.pi / nn) * np.sqrt(
+            2.0 * (9.0 + np.cos(2 * np.pi / nn)))
+    tangent = smooth | dart
+    ns, nc = rr.n[so], rr.n[co]
+    ck = rr.spoke_pos[:len(co)]
+    ts, tc = tangent[so], tangent[co]
+    for shift in (0, 1):
+        ks = (rr.spoke_pos - shift) % np.maximum(ns, 1)
+        kc = (ck - shift) % np.maximum(nc, 1)
+        weights.append([np.zeros(nv), np.where(ts, A[ns] * cos_t[ns, ks], 0.0),
+                        np.where(tc, cos_t[nc, kc] + cos_t[nc, kc + 1], 0.0)])
+    feature_masks(t, rr, rule, sharp, dart, diag, weights)
+    idx = rr.columns(face_cols=diag)
+    return tuple(rr.matrix(idx, rr.values(*w), nv) for w in weights)
 
 
 def dart_matrix(n):
@@ -206,139 +190,102 @@ def dart_limit_weights(n):
     return left / left.sum()
 
 
-def _dart_positions(t, dart, sharp, k, e_nb, f_nb):
-    """Triplets of the exact limit positions at darts (one sharp edge; grouped by valence)."""
-    rows, cols, vals = [], [], []
-    if not dart.any():
-        return rows, cols, vals
-    v_of = t.face_indices
-    n_of = t.valence[v_of]
-    # ring position of each dart's sharp spoke
-    he_sharp = sharp[t.he_edge] & dart[v_of]
-    sharp_pos = np.zeros(t.n_vertices, dtype=np.int64)
-    sharp_pos[v_of[he_sharp]] = k[he_sharp].astype(np.int64)
-    # a dart's sharp edge may be only the incoming one of a corner: not on quads in the interior
-    on = dart[v_of]
-    rel = (k.astype(np.int64) - sharp_pos[v_of]) % np.maximum(n_of, 1)
-    for n in np.unique(n_of[on]):
-        w = dart_limit_weights(int(n))
-        sel = on & (n_of == n)
-        verts = np.flatnonzero(dart & (t.valence == n))
-        rows += [verts, v_of[sel], v_of[sel]]
-        cols += [verts, e_nb[sel], f_nb[sel]]
-        vals += [np.full(len(verts), w[0]), w[1 + rel[sel]], w[1 + n + rel[sel]]]
-    return rows, cols, vals
+def feature_masks(t, rr, rule, sharp, dart, diag, weights):
+    """Add the weights of darts, creases, boundaries and corners to ``weights`` (for L, T1, T2:
+    ``[self (n_v), spokes, corners]`` in :class:`RingRows` order).
 
-
-def _sharp_tangents(t, rule, sharp, T):
-    """Tangent triplets of crease and corner vertices (added to ``T``)."""
+    Dart: the exact limit (:func:`dart_limit_weights`), smooth tangents. Crease / boundary:
+    ``2/3 V + 1/6 (P_a + P_b)``; along ``P_a - P_b``; across, on each side of the crease, the
+    boundary B-spline's ``sum 4 sin(q theta) e_q + (sin(q theta) + sin((q+1) theta)) f_q
+    - W (P_a + 4 V + P_b) / 6`` (``theta = pi / span``: exact at regular vertices), the two sides
+    subtracted so that their normals add. Corner: ``V``; tangents by a cos/sin fit of the spokes
+    (interior) or the two boundary spokes and the mean of the inside (boundary).
+    """
+    special = (rule != SMOOTH) | dart
+    if not special.any():
+        return
     nv = t.n_vertices
-    r_off, r_he = t.vertex_rings()
-    count = np.diff(r_off)
     bd = t.boundary_vertex_mask
-    n_sp = count + bd                                   # spokes: corners (+1 on a boundary)
-    # spoke arrays over all vertices: neighbour vertex, sharp flag, and the face diagonal after it
-    sp_v = np.repeat(np.arange(nv), n_sp)
-    sp_off = np.zeros(nv + 1, dtype=np.int64)
-    np.cumsum(n_sp, out=sp_off[1:])
-    pos = np.arange(len(sp_v)) - sp_off[sp_v]
-    he_of = np.full(len(sp_v), -1)
-    idx_corner = sp_off[np.repeat(np.arange(nv), count)] + (np.arange(len(r_he)) - r_off[
-        np.repeat(np.arange(nv), count)])
-    he_of[idx_corner] = r_he
-    nb = np.empty(len(sp_v), dtype=np.int64)
-    nb[idx_corner] = t.he_tip[r_he]
-    diag = np.full(len(sp_v), -1, dtype=np.int64)
-    diag[idx_corner] = t.face_indices[t.he_next[t.he_next[r_he]]]
-    is_sharp = np.zeros(len(sp_v), dtype=bool)
-    is_sharp[idx_corner] = sharp[t.he_edge[r_he]]
-    bdv = np.flatnonzero(bd)
-    last = sp_off[bdv + 1] - 1                          # the incoming boundary edge
-    last_he = t.he_prev[r_he[r_off[bdv + 1] - 1]]
-    nb[last] = t.face_indices[last_he]
-    is_sharp[last] = True
-    crease = rule[sp_v] == CREASE
-    corner = rule[sp_v] == CORNER
-    # index of the first sharp spoke of each vertex, and of the second
+    so = rr.spoke_owner
+    sel = np.flatnonzero(special[so])                      # spokes of feature vertices
+    o, p = so[sel], rr.spoke_pos[sel]
+    sh = sharp[rr.spoke_edge[sel]] | (bd[o] & ((p == 0) | (p == rr.m[o])))
+    csel = np.flatnonzero(special[rr.corner_owner])        # corners of feature vertices
+    co, cp = rr.corner_owner[csel], rr.spoke_pos[csel]
+    n = rr.n
+    L, T1, T2 = ([np.zeros(nv), np.zeros(len(sel)), np.zeros(len(csel))] for _ in range(3))
+    _dart_positions(L, dart, o, p, co, cp, sh, n)
+    # first and second sharp spoke of each vertex
     first = np.full(nv, -1)
-    sh_idx = np.flatnonzero(is_sharp)
-    first[sp_v[sh_idx[::-1]]] = pos[sh_idx[::-1]]
-    later = is_sharp & (pos > first[sp_v])
     second = np.full(nv, -1)
-    li = np.flatnonzero(later)
-    second[sp_v[li[::-1]]] = pos[li[::-1]]
-    vtx = sp_v
-    m = np.where(bd[vtx], n_sp[vtx] - 1, n_sp[vtx])     # ring length (angle period)
-    ia, ib = first[vtx], second[vtx]
-    rel = np.mod(pos - ia, np.maximum(m, 1))
-    j = np.mod(ib - ia, np.maximum(m, 1))
-    j = np.where(bd[vtx], n_sp[vtx] - 1, j)
-    # side 1: rel in [0, j]; side 2: rel in [j, m] (interior creases only)
+    shi = np.flatnonzero(sh)
+    first[o[shi[::-1]]] = p[shi[::-1]]
+    later = shi[p[shi] > first[o[shi]]]
+    second[o[later[::-1]]] = p[later[::-1]]
+    crease = rule == CREASE
+    ends = sh & crease[o]
+    L[0][crease] += 2.0 / 3.0
+    L[1][ends] += 1.0 / 6.0
+    T1[1][ends & (p == first[o])] += 1.0
+    T1[1][ends & (p == second[o])] -= 1.0
+    period = np.maximum(n, 1)
     for side in (1, 2):
-        if side == 1:
-            q = rel.astype(float)
-            span = j.astype(float)
-            on = crease & (rel <= j)
-        else:
-            q = (rel - j).astype(float)
-            span = (m - j).astype(float)
-            on = crease & ~bd[vtx] & ((rel >= j) | (rel == 0))
-            q = np.where(rel == 0, span, q)
+        j = np.where(bd, rr.m, np.mod(second - first, period))
+        span = (j if side == 1 else period - j).astype(float)
+        ok = crease & ((side == 1) | ~bd) & (first >= 0) & (second >= 0)
         theta = np.pi / np.maximum(span, 1.0)
-        inner_spoke = on & (q > 0) & (q < span)
-        w_e = np.where(inner_spoke, 4.0 * np.sin(q * theta), 0.0)
-        face_on = on & (q < span) & (diag >= 0)
-        w_f = np.where(face_on, np.sin(q * theta) + np.sin((q + 1) * theta), 0.0)
-        W = np.bincount(vtx, weights=w_e + w_f, minlength=nv)
         sign = 1.0 if side == 1 else -1.0
-        # T2 += sign * (sum w - W (Pa + 4V + Pb) / 6)
-        sel = np.flatnonzero(inner_spoke)
-        T[1][0] += [vtx[sel]]
-        T[1][1] += [nb[sel]]
-        T[1][2] += [sign * w_e[sel]]
-        sel = np.flatnonzero(face_on)
-        T[1][0] += [vtx[sel]]
-        T[1][1] += [diag[sel]]
-        T[1][2] += [sign * w_f[sel]]
-        ends = np.flatnonzero(crease & is_sharp & ((pos == ia) | (pos == ib)))
-        if side == 2:
-            ends = ends[~bd[vtx[ends]]]
-        T[1][0] += [vtx[ends]]
-        T[1][1] += [nb[ends]]
-        T[1][2] += [-sign * W[vtx[ends]] / 6.0]
-        cv = np.flatnonzero((rule == CREASE) & (bd | (side == 1)))
-        if side == 2:
-            cv = np.flatnonzero((rule == CREASE) & ~bd)
-        T[1][0] += [cv]
-        T[1][1] += [cv]
-        T[1][2] += [-sign * W[cv] * 4.0 / 6.0]
-    # T1 (along) = P_a - P_b
-    a_idx = np.flatnonzero(crease & is_sharp & (pos == ia))
-    b_idx = np.flatnonzero(crease & is_sharp & (pos == ib))
-    T[0][0] += [vtx[a_idx], vtx[b_idx]]
-    T[0][1] += [nb[a_idx], nb[b_idx]]
-    T[0][2] += [np.ones(len(a_idx)), -np.ones(len(b_idx))]
-    # corners: interior by a cos/sin fit of the spokes; boundary (e_0 - e_k) x (mean inside - mid)
-    ci = corner & ~bd[vtx]
-    ang = 2 * np.pi * pos / np.maximum(m, 1)
-    T[0][0] += [vtx[ci]]
-    T[0][1] += [nb[ci]]
-    T[0][2] += [np.cos(ang[ci])]
-    T[1][0] += [vtx[ci]]
-    T[1][1] += [nb[ci]]
-    T[1][2] += [np.sin(ang[ci])]
-    cb = corner & bd[vtx]
-    e0 = cb & (pos == 0)
-    ek = cb & (pos == n_sp[vtx] - 1)
-    T[0][0] += [vtx[e0], vtx[ek]]
-    T[0][1] += [nb[e0], nb[ek]]
-    T[0][2] += [np.ones(int(e0.sum())), -np.ones(int(ek.sum()))]
+
+        def local(pos, owner):
+            rel = np.mod(pos - first[owner], period[owner])
+            return (rel if side == 1 else rel - j[owner]).astype(float)
+
+        q = local(p, o)
+        on_s = ok[o] & (q > 0) & (q < span[o])
+        w_s = np.where(on_s, 4.0 * np.sin(q * theta[o]), 0.0)
+        qc = local(cp, co)
+        on_c = ok[co] & (qc >= 0) & (qc < span[co])
+        w_c = np.where(on_c, np.sin(qc * theta[co]) + np.sin((qc + 1) * theta[co]), 0.0)
+        W = np.bincount(o, weights=w_s, minlength=nv) + np.bincount(co, weights=w_c, minlength=nv)
+        T2[1] += sign * w_s
+        T2[2] += sign * w_c
+        e = ends & ok[o]
+        T2[1][e] -= sign * W[o[e]] / 6.0
+        T2[0][ok] -= sign * W[ok] * 4.0 / 6.0
+    corner = rule == CORNER
+    L[0][corner] += 1.0
+    ci = corner[o] & ~bd[o]
+    ang = 2 * np.pi * p / period[o]
+    T1[1][ci] += np.cos(ang[ci])
+    T2[1][ci] += np.sin(ang[ci])
+    cb = corner[o] & bd[o]
+    e0 = cb & (p == 0)
+    ek = cb & (p == rr.m[o])
+    T1[1][e0] += 1.0
+    T1[1][ek] -= 1.0
     inside = cb & ~e0 & ~ek
-    fin = cb & (diag >= 0)
-    cnt = np.bincount(vtx[inside], minlength=nv) + np.bincount(vtx[fin], minlength=nv)
-    cnt = np.maximum(cnt, 1).astype(float)
-    T[1][0] += [vtx[inside], vtx[fin], vtx[e0], vtx[ek]]
-    T[1][1] += [nb[inside], diag[fin], nb[e0], nb[ek]]
-    T[1][2] += [1.0 / cnt[vtx[inside]], 1.0 / cnt[vtx[fin]], -0.5 * np.ones(int(e0.sum())),
-                -0.5 * np.ones(int(ek.sum()))]
-    del he_of
+    cin = corner[co] & bd[co]
+    cnt = np.maximum(np.bincount(o[inside], minlength=nv) + np.bincount(co[cin], minlength=nv), 1)
+    T2[1][inside] += 1.0 / cnt[o[inside]]
+    T2[2][cin] += 1.0 / cnt[co[cin]]
+    T2[1][e0 | ek] -= 0.5
+    for w, f in zip(weights, (L, T1, T2)):
+        w[0] = np.where(special, f[0], w[0])
+        w[1][sel] = f[1]
+        w[2][csel] = f[2]
+
+
+def _dart_positions(L, dart, o, p, co, cp, sharp, n):
+    """Exact limit positions at darts (one sharp spoke), grouped by valence."""
+    if not dart.any():
+        return
+    sharp_pos = np.zeros(len(dart), dtype=np.int64)
+    ds = sharp & dart[o]
+    sharp_pos[o[ds]] = p[ds]
+    for val in np.unique(n[dart]):
+        w = dart_limit_weights(int(val))
+        s = dart[o] & (n[o] == val)
+        c = dart[co] & (n[co] == val)
+        L[0][dart & (n == val)] += w[0]
+        L[1][s] += w[1 + (p[s] - sharp_pos[o[s]]) % val]
+        L[2][c] += w[1 + val + (cp[c] - sharp_pos[co[c]]) % val]
