@@ -311,6 +311,7 @@ class Topology:
             return offsets, hs[order], pos
         builder = getattr(self, "_ring_builder", None)
         value = self._get("rings", build if builder is None else builder)
+        self._ring_builder = None
         return value[0], value[1]
 
     @property
@@ -368,8 +369,9 @@ def refine_primal(t):
     fi[1::4] = nv + edge
     fi[2::4] = nv + ne + t.he_face
     fi[3::4] = nv + edge[prv]
+    a = t.edge_he[:, 0]
 
-    def twins_and_edges():
+    def twins_and_edges():          # captures arrays only, so the parent level can be freed
         ctwin = np.empty(4 * nh, dtype=INDEX)
         tw = np.maximum(twin, 0)
         ctwin[0::4] = np.where(twin >= 0, 4 * nxt[tw] + 3, -1)
@@ -377,7 +379,6 @@ def refine_primal(t):
         ctwin[2::4] = 4 * prv + 1
         tp = twin[prv]
         ctwin[3::4] = np.where(tp >= 0, 4 * np.maximum(tp, 0), -1)
-        a = t.edge_he[:, 0]
         cedge = np.empty((2 * ne + nh, 2), dtype=INDEX)
         cedge[0:2 * ne:2, 0] = 4 * a                 # u -> E
         cedge[1:2 * ne:2, 0] = 4 * nxt[a] + 3        # E -> w
@@ -389,7 +390,13 @@ def refine_primal(t):
     child = Topology(nv + ne + t.n_faces, offsets, fi, None, None, n_edges=2 * ne + nh,
                      lazy=twins_and_edges)
     child._cache["quad"] = True
-    child._ring_builder = lambda: _primal_child_rings(t, child)
+    if "rings" in t._cache:
+        r_off, r_he, _ = t._cache["rings"]
+        edge_he, sizes = t.edge_he, t.face_sizes
+        child._ring_builder = lambda: _primal_child_rings(r_off, r_he, nxt, edge_he, sizes, child)
+    else:
+        child._ring_builder = lambda: _primal_child_rings(*t.vertex_rings(), t.he_next, t.edge_he,
+                                                          t.face_sizes, child)
     return child
 
 
@@ -473,16 +480,14 @@ def refine_dual(t):
     return child, boundary
 
 
-def _primal_child_rings(t, child):
+def _primal_child_rings(r_off, r_he, nxt, edge_he, face_sizes, child):
     """Counter-clockwise corner rings of a quad-split level from its parent's, by arithmetic.
 
     Old vertex v: ``4h`` for its old corners h, same order. Edge point of an interior edge
     ``a | b``: ``4a+1, 4 next(b)+3, 4b+1, 4 next(a)+3``; of a boundary edge
     ``4 next(a)+3, 4a+1`` (starting on the boundary). Face point: ``4h+2`` in face order.
     """
-    r_off, r_he = t.vertex_rings()
-    nxt = t.he_next
-    a, b = t.edge_he[:, 0], t.edge_he[:, 1]
+    a, b = edge_he[:, 0], edge_he[:, 1]
     inner = b >= 0
     bb = np.maximum(b, 0)
     e_ring = np.stack([np.where(inner, 4 * a + 1, 4 * nxt[a] + 3),
@@ -490,8 +495,8 @@ def _primal_child_rings(t, child):
                        4 * bb + 1, 4 * nxt[a] + 3], axis=1)
     e_count = np.where(inner, 4, 2)
     keep = np.arange(4)[None, :] < e_count[:, None]
-    corners = np.concatenate([4 * r_he, e_ring[keep], 4 * np.arange(t.n_halfedges, dtype=INDEX) + 2])
-    counts = np.concatenate([np.diff(r_off), e_count, t.face_sizes])
+    corners = np.concatenate([4 * r_he, e_ring[keep], 4 * np.arange(len(nxt), dtype=INDEX) + 2])
+    counts = np.concatenate([np.diff(r_off), e_count, face_sizes])
     offsets = np.zeros(child.n_vertices + 1, dtype=INDEX)
     np.cumsum(counts, out=offsets[1:])
     pos = np.empty(child.n_halfedges, dtype=INDEX)
