@@ -1,0 +1,125 @@
+"""Core benchmarks: refinement time, stencil re-application time and peak memory per scheme.
+
+    /usr/bin/python3 benchmarks/run.py [--cage examples/rook.obj] [--levels 5] [--repeat 3]
+
+Each case runs in a fresh child process so its peak memory (ru_maxrss) is its own. Figures are
+printed with the issue's targets (OpenSubdiv's C++ on this machine: 0.175 s refinement and 0.020 s
+stencil re-application for the rook to level 5). Other benchmark modules in this folder
+(``bench_*.py`` with a ``run()`` function) are run afterwards unless ``--core-only``.
+"""
+
+import argparse
+import importlib.util
+import json
+import os
+import resource
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, ROOT)
+
+TARGETS = {"refine": 0.25, "apply": 0.03, "memory_mb": 400.0}
+
+
+def measure(cage_path, scheme, levels, repeat):
+    """Time one scheme in this process; returns a dict of figures."""
+    import numpy as np
+
+    from SubdivWorkbench.core import Cage, make_subdivider
+    cage = Cage.from_file(cage_path)
+    sub = make_subdivider(scheme)
+    refine = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = sub.refine(cage, levels)
+        refine.append(time.perf_counter() - t0)
+    plan = sub.plan(cage, levels)
+    moved = cage.points + 0.01 * np.random.default_rng(0).standard_normal(cage.points.shape)
+    apply = []
+    for _ in range(max(repeat, 5)):
+        t0 = time.perf_counter()
+        plan.apply(moved)
+        apply.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    limit = sub.refine(cage, levels, limit=True)
+    limit_time = time.perf_counter() - t0
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return {"scheme": scheme, "levels": levels, "cage_vertices": cage.n_vertices,
+            "cage_faces": cage.n_faces, "vertices": out.n_vertices, "faces": out.n_faces,
+            "refine_s": min(refine), "apply_s": min(apply), "limit_s": limit_time,
+            "memory_mb": peak, "vertices_per_s": out.n_vertices / min(refine),
+            "limit_points": limit.n_vertices}
+
+
+def run_case(cage_path, scheme, levels, repeat):
+    cmd = [sys.executable, os.path.abspath(__file__), "--case", scheme, "--cage", cage_path,
+           "--levels", str(levels), "--repeat", str(repeat)]
+    res = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    if res.returncode != 0:
+        raise RuntimeError(f"{scheme}: {res.stderr.strip()}")
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+def core(args):
+    from SubdivWorkbench.core import available_schemes
+    schemes = [s for s in available_schemes() if s in ("catmull-clark", "doo-sabin")]
+    if args.schemes:
+        schemes = args.schemes.split(",")
+    print(f"cage {os.path.relpath(args.cage, ROOT)}, level {args.levels}, best of {args.repeat}")
+    print(f"{'scheme':16} {'vertices':>9} {'refine s':>9} {'apply s':>8} {'limit s':>8} "
+          f"{'peak MB':>8} {'Mvert/s':>8}")
+    results = {}
+    for scheme in schemes:
+        r = run_case(args.cage, scheme, args.levels, args.repeat)
+        results[scheme] = r
+        print(f"{scheme:16} {r['vertices']:9d} {r['refine_s']:9.3f} {r['apply_s']:8.4f} "
+              f"{r['limit_s']:8.3f} {r['memory_mb']:8.0f} {r['vertices_per_s'] / 1e6:8.2f}")
+    cc = results.get("catmull-clark")
+    if cc:
+        print(f"targets (rook, level 5): refine <= {TARGETS['refine']} s -> "
+              f"{cc['refine_s'] / TARGETS['refine']:.2f} of target; apply <= {TARGETS['apply']} s"
+              f" -> {cc['apply_s'] / TARGETS['apply']:.2f}; peak <= {TARGETS['memory_mb']:.0f} MB"
+              f" -> {cc['memory_mb'] / TARGETS['memory_mb']:.2f}")
+        print(f"vs OpenSubdiv C++ here (0.175 s / 0.020 s): refine x{cc['refine_s'] / 0.175:.2f},"
+              f" apply x{cc['apply_s'] / 0.020:.2f}")
+    if cc and "doo-sabin" in results:
+        print(f"Doo-Sabin / Catmull-Clark refine time: "
+              f"{results['doo-sabin']['refine_s'] / cc['refine_s']:.2f} (target <= 1.2)")
+    return results
+
+
+def others():
+    for name in sorted(os.listdir(HERE)):
+        if not (name.startswith("bench_") and name.endswith(".py")):
+            continue
+        spec = importlib.util.spec_from_file_location(name[:-3], os.path.join(HERE, name))
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        if hasattr(module, "run"):
+            print(f"\n== {name} ==")
+            module.run()
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--cage", default=os.path.join(ROOT, "examples", "rook.obj"))
+    p.add_argument("--levels", type=int, default=5)
+    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--schemes", default="")
+    p.add_argument("--case", default=None, help=argparse.SUPPRESS)
+    p.add_argument("--core-only", action="store_true")
+    args = p.parse_args(argv)
+    if args.case:
+        print(json.dumps(measure(args.cage, args.case, args.levels, args.repeat)))
+        return 0
+    core(args)
+    if not args.core_only:
+        others()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
