@@ -453,13 +453,13 @@ def refine_dual(t):
     ring_pos = t.he_ring_position
     v_start = nh + 4 * ne + v_off                   # first V-face half-edge of each vertex
     bdi = np.flatnonzero(is_bd)
+    va, wa = t.face_indices[a], t.he_tip[a]
 
-    def twins_and_edges():
+    def twins_and_edges():          # captures arrays only, so the parent level can be freed
         # the twin of every E-face half-edge; F- and V-face half-edges are their partners
         ep = np.empty((ne, 4), dtype=INDEX)
         ep[:, 0] = a                                                    # c(next a) -> c(a)
         ep[:, 2] = np.where(inner, bb, -1)                              # c(next b) -> c(b)
-        va, wa = t.face_indices[a], t.he_tip[a]
         nb_ = nxt[bb]
         ep[:, 1] = np.where(inner, v_start[va] + is_bd[va] + ring_pos[nb_], v_start[va])
         na = nxt[a]
@@ -477,6 +477,31 @@ def refine_dual(t):
 
     child = Topology(nh + 2 * nb, offsets, indices, None, None, n_edges=4 * ne + len(bdi),
                      lazy=twins_and_edges)
+    he_edge, face_indices = t.he_edge, t.face_indices
+    edge_first = t.edge_he[:, 0]
+
+    def rings():
+        # corner h: [F-face h, E-face of edge(prev h), V-face of its vertex, E-face of edge(h)];
+        # B0(s): [E-face B0 -> B1, V-face B0 -> c(s)]; B1(s): [V-face closing, E-face B1 -> ...]
+        e, ep_ = he_edge, he_edge[prv]
+        own = np.where(edge_first[e] == np.arange(nh), 1, 3)
+        prev_own = np.where(edge_first[ep_] == prv, 0, 2)
+        v = face_indices
+        corner = np.stack([np.arange(nh, dtype=INDEX), nh + 4 * ep_ + prev_own,
+                           v_start[v] + is_bd[v] + ring_pos, nh + 4 * e + own], axis=1)
+        es = he_edge[boundary]
+        vb, wb = face_indices[boundary], face_indices[nxt[boundary]]
+        bpts = np.stack([nh + 4 * es + 2, v_start[vb], v_start[wb + 1] - 1, nh + 4 * es + 3], 1)
+        corners = np.concatenate([corner.ravel(), bpts.ravel()])
+        counts = np.concatenate([np.full(nh, 4, dtype=INDEX), np.full(2 * nb, 2, dtype=INDEX)])
+        offs = np.zeros(len(counts) + 1, dtype=INDEX)
+        np.cumsum(counts, out=offs[1:])
+        pos = np.empty(len(indices), dtype=INDEX)
+        pos[corners] = np.concatenate([np.tile(np.arange(4, dtype=INDEX), nh),
+                                       np.tile(np.arange(2, dtype=INDEX), 2 * nb)])
+        return offs, corners, pos
+
+    child._ring_builder = rings
     return child, boundary
 
 
