@@ -10,6 +10,7 @@ limit boundary is the uniform quadratic B-spline of the cage's boundary polygon.
 """
 
 import numpy as np
+import scipy.sparse as sp
 
 from ..cage import Cage
 from ..stencils import Step, coo
@@ -48,6 +49,43 @@ def face_corner_entries(t, weights_of_size, row_of_he=None, scale=None):
     return rows, cols, vals
 
 
+def corner_matrix(t, weights_of_size, boundary, n_rows, boundary_weights=None):
+    """CSR matrix of the new corner points (rows ``h``: ``sum_j W[i, j] P_j`` over the face of
+    corner h, ``W = weights_of_size(n)``, an (n, n) array) and the
+    two points of each boundary half-edge (``boundary_weights``: (n_b, 4) ``[B0 at u, B0 at w,
+    B1 at w, B1 at u]``, Chaikin's 3/4, 1/4 by default), built straight in row order: the rows
+    of a face are contiguous, ``n`` entries each."""
+    sizes = t.face_sizes
+    nh = t.n_halfedges
+    per_face = sizes * sizes
+    f_start = np.zeros(t.n_faces + 1, dtype=np.int64)
+    np.cumsum(per_face, out=f_start[1:])
+    nnz = int(f_start[-1]) + 4 * len(boundary)
+    idx = np.empty(nnz, dtype=np.int32)
+    val = np.empty(nnz)
+    for n in np.unique(sizes):
+        faces = np.flatnonzero(sizes == n)
+        base = t.face_offsets[faces]
+        W = weights_of_size(int(n))
+        slot = f_start[faces][:, None, None] + (np.arange(n)[:, None] * n + np.arange(n))[None]
+        idx[slot] = t.face_indices[base[:, None, None] + np.arange(n)[None, None, :]]
+        val[slot] = W
+    he_face = t.he_face
+    i = np.arange(nh) - t.face_offsets[he_face]
+    indptr = np.empty(n_rows + 1, dtype=np.int64)
+    indptr[:nh] = f_start[he_face] + i * sizes[he_face]
+    b0 = int(f_start[-1])
+    u, w = t.face_indices[boundary], t.he_tip[boundary]
+    # per boundary half-edge u -> w: B0 = a u + b w, B1 = c w + d u (Chaikin: 3/4, 1/4)
+    bw = np.tile([0.75, 0.25, 0.75, 0.25], (len(boundary), 1)) if boundary_weights is None \
+        else np.asarray(boundary_weights, dtype=float).reshape(len(boundary), 4)
+    idx[b0:] = np.stack([u, w, w, u], axis=1).ravel()
+    val[b0:] = bw.ravel()
+    indptr[nh:nh + 2 * len(boundary)] = b0 + 2 * np.arange(2 * len(boundary))
+    indptr[-1] = nnz
+    return sp.csr_matrix((val, idx, indptr.astype(np.int32)), shape=(n_rows, t.n_vertices))
+
+
 def boundary_entries(t, boundary, row0):
     """Triplets of the Chaikin points of each boundary half-edge ``u -> w``."""
     u = t.face_indices[boundary]
@@ -69,9 +107,7 @@ class DooSabin(Subdivider):
     def step(self, cage):
         t = cage.topology
         child_topo, boundary = refine_dual(t)
-        rows, cols, vals = face_corner_entries(t, corner_weights)
-        r, c, v = boundary_entries(t, boundary, t.n_halfedges)
-        B = coo(rows + r, cols + c, vals + v, (child_topo.n_vertices, t.n_vertices))
+        B = corner_matrix(t, corner_weights, boundary, child_topo.n_vertices)
         child = Cage.from_topology(None, child_topo, boundary=cage.boundary,
                                    default_knot=cage.default_knot,
                                    face_holes=self._child_holes(cage, child_topo))
