@@ -159,6 +159,7 @@ class SubdivSurface:
             text = "Error: " + "; ".join(problems)
             _set_if_changed(obj, "Status", text)
             FreeCAD.Console.PrintError(f"{obj.Label}: {text}\n")
+        attach_view_provider(obj)
 
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
@@ -271,6 +272,33 @@ class SubdivSurface:
     def cage(self, obj):
         """The current control cage (with its per-edge values), built from the properties."""
         return self.build_cage(obj)[0]
+
+
+def attach_view_provider(obj):
+    """Give ``obj`` the cage view provider when the GUI is up and it has none (documents made
+    headless have no saved view provider). Deferred until the restore has finished: the GUI
+    document is restored after the objects, and a proxy set meanwhile hides the object."""
+    if not compat.gui_up():
+        return
+    from PySide import QtCore
+    QtCore.QTimer.singleShot(0, lambda: _attach_now(obj))
+
+
+def _attach_now(obj):
+    try:
+        vobj = obj.ViewObject
+    except Exception:            # the object was deleted in the meantime
+        return
+    from ..gui.view_surface import ViewProviderSubdivSurface
+    # without a saved view provider 0.20 leaves a placeholder (not None) in Proxy
+    if vobj is not None and not isinstance(getattr(vobj, "Proxy", None),
+                                           ViewProviderSubdivSurface):
+        visible = bool(vobj.Visibility)
+        ViewProviderSubdivSurface(vobj)
+        vobj.Visibility = visible
+    proxy = getattr(vobj, "Proxy", None) if vobj is not None else None
+    if isinstance(proxy, ViewProviderSubdivSurface) and not hasattr(proxy, "switch"):
+        proxy.attach(vobj)                   # 0.20 does not attach a proxy set after restore
 
 
 def stored_cage(obj):

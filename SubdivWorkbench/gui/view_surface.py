@@ -100,7 +100,7 @@ class ViewProviderSubdivSurface:
         for node in (light, pick, self.style, self.coords, self.material, binding, self.lines):
             sep.addChild(node)
         self.switch.addChild(sep)
-        self.switch.whichChild = 0 if vobj.ShowCage else -1
+        self._show(vobj)
         vobj.RootNode.addChild(self.switch)
         self.update_cage(vobj.Object)
 
@@ -132,9 +132,12 @@ class ViewProviderSubdivSurface:
                     "KnotSpacings"):
             self.update_cage(obj)
 
+    def _show(self, vobj):
+        self.switch.whichChild = 0 if (vobj.ShowCage and vobj.Visibility) else -1
+
     def onChanged(self, vobj, prop):
-        if prop == "ShowCage" and hasattr(self, "switch"):
-            self.switch.whichChild = 0 if vobj.ShowCage else -1
+        if prop in ("ShowCage", "Visibility") and hasattr(self, "switch"):
+            self._show(vobj)
         elif prop == "CageLineWidth" and hasattr(self, "style"):
             self.style.lineWidth = vobj.CageLineWidth
 
