@@ -11,7 +11,8 @@ from ..cage import Cage
 from ..stencils import Step, rows_matrix
 from ..topology import refine_primal
 from . import register
-from ._sharp import (CORNER, CREASE, SMOOTH, child_edge_sharpness, classify, effective_edge_sharpness, effective_vertex_sharpness, vertex_rules)
+from ._sharp import (CORNER, CREASE, SMOOTH, LevelSharpness, classify, effective_edge_sharpness,
+                     effective_vertex_sharpness)
 from ._rings import RingRows, csr_from_blocks
 from .base import Subdivider
 
@@ -78,28 +79,23 @@ class CatmullClark(Subdivider):
     def step(self, cage):
         t = cage.topology
         nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
-        s_edge = effective_edge_sharpness(cage)
-        s_vertex = effective_vertex_sharpness(cage)
-        s_child = child_edge_sharpness(cage, s_edge)
-        v_child = np.maximum(s_vertex - 1.0, 0.0)
-        rule_p, rule_c, w = vertex_rules(cage, s_edge, s_vertex, s_child, v_child)
-        B = csr_from_blocks([vertex_rows(t, rule_p, rule_c, w, s_edge, s_child),
-                             edge_rows(t, s_edge),
+        sh = LevelSharpness(cage)             # OpenSubdiv rules, weights, decay, holes (SPEC §6)
+        B = csr_from_blocks([vertex_rows(t, sh.rule_parent, sh.rule_child, sh.weight, sh.edge,
+                                         sh.edge_child),
+                             edge_rows(t, sh.edge_weight),
                              (np.arange(nf + 1), nv + np.arange(nf), np.ones(nf))],
                             (nv + ne + nf, nv + nf))
         child_topo = refine_primal(t)
         edge_s = np.zeros(child_topo.n_edges)
-        base = np.array(cage.edge_sharpness, dtype=float)
-        base[~np.isfinite(s_edge) & ~t.boundary_edge_mask] = np.inf
-        cs = child_edge_sharpness(cage, base)
+        cs = sh.child_edge_values()
         edge_s[0:2 * ne:2] = cs[:, 0]
         edge_s[1:2 * ne:2] = cs[:, 1]
         vert_s = np.zeros(child_topo.n_vertices)
-        vert_s[:nv] = np.maximum(np.asarray(cage.vertex_sharpness, dtype=float) - 1.0, 0.0)
+        vert_s[:nv] = sh.child_vertex_values()
         child = Cage.from_topology(
             None, child_topo, edge_sharpness=edge_s, vertex_sharpness=vert_s,
             boundary=cage.boundary, crease_method=cage.crease_method,
-            default_knot=cage.default_knot, face_holes=cage.face_holes[t.he_face])
+            default_knot=cage.default_knot, face_holes=sh.holes[t.he_face])
         return Step(B, face_point_matrix(t)), child
 
     def limit_masks(self, cage):
