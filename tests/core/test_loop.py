@@ -17,13 +17,14 @@ from scipy.spatial import cKDTree
 from SubdivWorkbench.core import Cage, CageError, available_schemes, make_subdivider
 from SubdivWorkbench.core import set_output_limit
 from SubdivWorkbench.core.schemes.base import OUTPUT_LIMIT
-from SubdivWorkbench.core.schemes.loop import refine_loop, visible_faces
 from SubdivWorkbench.core.topology import Topology
 
 from .refs import periodic_cubic
 
 INF = float("inf")
-LOOP = make_subdivider("loop")
+LOOP = make_subdivider("loop")      # first: the registry loads every scheme module only when empty
+
+from SubdivWorkbench.core.schemes.loop import refine_loop, visible_faces  # noqa: E402
 
 
 # ---- cages ---------------------------------------------------------------------------------
