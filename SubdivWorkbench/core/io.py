@@ -66,14 +66,11 @@ def read(path, format=None, **cage_options):
         raise CageError(f"{path}: cannot read: {exc.strerror or exc}") from None
     reader = {"obj": _read_obj, "off": _read_off, "ply": _read_ply, "stl": _read_stl,
               "openmesh": _read_openmesh}[fmt]
-    try:
-        points, offsets, indices, options, normals = reader(data, path)
-    except CageError as exc:
-        raise CageError(f"{path}: {exc}", exc.indices) from None
-    options = _merge_options(options, cage_options)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
+            points, offsets, indices, options, normals = reader(data, path)
+            options = _merge_options(options, cage_options)
             cage = Cage(points, (offsets, indices), **options)
         except CageError as exc:
             raise CageError(f"{path}: {exc}", exc.indices) from None
@@ -230,16 +227,111 @@ _OBJ_IGNORED = {"vt", "vp", "l", "p", "o", "g", "s", "usemtl", "mtllib", "cstype
 
 def _read_obj(data, path):
     text = _text(data, path).replace("\\\r\n", " ").replace("\\\n", " ")
+    if "#" in text:
+        text = re.sub(r"#[^\n]*", "", text)
+    fast = _read_obj_fast(text)
+    return fast if fast is not None else _read_obj_lines(text)
+
+
+def _obj_statements(text, head):
+    """Bodies of the lines that start with ``head``; ``text`` starts with a newline and has no
+    indented lines (a regex that starts with a literal is scanned for in C)."""
+    return re.findall("\n" + head + r"[ \t]+([^\n]*)", text)
+
+
+def _token_counts(lines_text):
+    """Number of whitespace-separated tokens on each line of ``lines_text`` (numpy, no loop)."""
+    b = np.frombuffer(lines_text.encode("latin-1", "replace"), dtype=np.uint8)
+    token = b > 32
+    start = np.flatnonzero(token[1:] & ~token[:-1]) + 1
+    if len(b) and token[0]:
+        start = np.concatenate([[0], start])
+    newline = np.flatnonzero(b == 10)
+    return np.bincount(np.searchsorted(newline, start), minlength=len(newline) + 1)
+
+
+def _fromstring(text, dtype):
+    """Numbers of ``text`` parsed in C; None where numpy stops early (the slow path explains)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            return np.fromstring(text, dtype=dtype, sep=" ")
+        except ValueError:
+            return None
+
+
+_OBJ_UNKNOWN_HEAD = re.compile(r"\n(?!(?:" + "|".join(
+    sorted(map(re.escape, _OBJ_IGNORED | {"v", "vn", "f", "t"}), key=len, reverse=True))
+    + r")(?:[ \t]|\n|$)|\n|$)")
+
+
+def _read_obj_fast(text):
+    """The common OBJ (no negative refs, well formed) with regexes and numpy; None otherwise,
+    and :func:`_read_obj_lines` then parses (and explains) it line by line."""
+    text = "\n" + text.replace("\r\n", "\n") + "\n"
+    if re.search(r"\n[ \t]", text) or _OBJ_UNKNOWN_HEAD.search(text):
+        return None                # indented lines, unknown statements: the line parser
+    v_lines, f_bodies = _obj_statements(text, "v"), _obj_statements(text, "f")
+    if not v_lines or not f_bodies:
+        return None
+    xyz = _fromstring(" ".join(v_lines), float)
+    if xyz is None or xyz.size != 3 * len(v_lines):
+        return None
+    ftext = "\n".join(f_bodies)
+    if "-" in ftext:
+        return None
+    sizes = _token_counts(ftext).astype(INDEX)
+    if len(sizes) != len(f_bodies):
+        return None
+    n_tok, n = int(sizes.sum()), len(v_lines)
+    refs, normal_refs = _fromstring(ftext, INDEX), None
+    slashes = ftext.count("/")
+    if slashes:
+        doubles = ftext.count("//")
+        if doubles == n_tok and slashes == 2 * n_tok:          # v//n
+            table = _fromstring(ftext.replace("//", " "), INDEX)
+            width = 2
+        elif doubles == 0 and slashes in (n_tok, 2 * n_tok):   # v/t or v/t/n
+            table = _fromstring(ftext.replace("/", " "), INDEX)
+            width = 1 + slashes // n_tok
+        else:
+            table, width = _fromstring(re.sub(r"/\S*", "", ftext), INDEX), 1
+        if table is None or table.size != width * n_tok:
+            return None
+        table = table.reshape(n_tok, width)
+        refs = table[:, 0]
+        if width == 2 and doubles or width == 3:
+            normal_refs = table[:, -1]
+    if refs is None or refs.size != n_tok or n_tok == 0 or refs.min() < 1 or refs.max() > n:
+        return None
+    indices = refs - 1
+    normals = None
+    if normal_refs is not None and np.array_equal(normal_refs - 1, indices):
+        vn_lines = _obj_statements(text, "vn")
+        vn = _fromstring(" ".join(vn_lines), float) if len(vn_lines) == n else None
+        if vn is not None and vn.size == 3 * n:
+            normals = vn.reshape(n, 3)
+    tags = []
+    if re.search(r"\nt[ \t]", text):
+        for number, line in enumerate(text[1:].splitlines(), 1):
+            toks = line.split()
+            if toks and toks[0] == "t":
+                tags.append((number, toks[1:]))
+    options = _obj_tags(tags, len(sizes))
+    return xyz.reshape(n, 3), _offsets(sizes), indices, options, normals
+
+
+def _read_obj_lines(text):
+    """Any OBJ, one line at a time: negative refs, and errors with their line numbers."""
     v_lines, vn_lines = [], []
     f_bodies, f_lines, f_nv, f_nn = [], [], [], []
     tags = []
     unknown = {}
     for number, line in enumerate(text.splitlines(), 1):
-        if "#" in line:
-            line = line.split("#", 1)[0]
-        head, _, body = line.strip().partition(" ")
-        if not head:
+        parts = line.split(None, 1)
+        if not parts:
             continue
+        head, body = parts[0], parts[1] if len(parts) > 1 else ""
         if head == "v":
             v_lines.append(body)
         elif head == "f":
@@ -255,7 +347,7 @@ def _read_obj(data, path):
             unknown.setdefault(head, number)
     if unknown:
         warnings.warn("ignored OBJ statements: " + ", ".join(
-            f"{k!r} (line {n})" for k, n in list(unknown.items())[:5]), stacklevel=3)
+            f"{k!r} (line {n})" for k, n in list(unknown.items())[:5]), stacklevel=4)
     points = _obj_vectors(v_lines, "v")
     if not f_bodies:
         raise CageError("no faces ('f' lines) in the file")
@@ -712,14 +804,23 @@ def _read_stl(data, path):
 def weld(points):
     """Merge exactly coincident points: ``(unique points in first-seen order, index per point)``.
 
-    ``-0.0`` and ``0.0`` are the same point.
+    ``-0.0`` and ``0.0`` are the same point. One stable lexicographic sort of the rows (what
+    ``np.unique(axis=0)`` does, without its structured-dtype detour).
     """
-    p = np.ascontiguousarray(np.asarray(points, dtype=float) + 0.0)
-    uniq, first, inverse = np.unique(p, axis=0, return_index=True, return_inverse=True)
-    order = np.argsort(first)
-    rank = np.empty(len(order), dtype=INDEX)
-    rank[order] = np.arange(len(order), dtype=INDEX)
-    return uniq[order], rank[np.asarray(inverse).ravel()]
+    p = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 3) + 0.0)
+    n = len(p)
+    order = np.lexsort((p[:, 2], p[:, 1], p[:, 0]))
+    sp = p[order]
+    new = np.ones(n, dtype=bool)
+    new[1:] = (sp[1:] != sp[:-1]).any(axis=1)
+    group = np.cumsum(new) - 1
+    first = order[new]                        # stable sort: a group's first row is seen first
+    by_first = np.argsort(first, kind="stable")
+    rank = np.empty(len(first), dtype=INDEX)
+    rank[by_first] = np.arange(len(first), dtype=INDEX)
+    index = np.empty(n, dtype=INDEX)
+    index[order] = rank[group]
+    return sp[new][by_first], index
 
 
 def _stl_bytes(cage):

@@ -327,3 +327,40 @@ def test_unknown_tags_and_unused_points_warn_and_name_the_file(tmp_path):
     messages = " | ".join(str(w.message) for w in caught)
     assert cage.n_vertices == 3
     assert "vertexedit" in messages and "dropped 1 unused points" in messages and path in messages
+
+
+# ---- the two OBJ parsers ----------------------------------------------------------------------
+def parsers_agree(text):
+    """Both OBJ parsers on ``text`` (comments already out): the fast one must not decline."""
+    fast = io._read_obj_fast(text)
+    assert fast is not None
+    slow = io._read_obj_lines(text)
+    for a, b in zip(fast[:3], slow[:3]):
+        np.testing.assert_array_equal(a, b)
+    assert fast[3] == slow[3]
+    if slow[4] is None:
+        assert fast[4] is None
+    else:
+        np.testing.assert_array_equal(fast[4], slow[4])
+    return fast
+
+
+def test_fast_obj_parser_agrees_with_the_line_parser(tmp_path):
+    pts, faces = open_sheet()
+    cage = Cage(pts * np.pi, faces, sharpness={(0, 1): 3.0}, knots={(1, 2): 0.5}, holes=[1])
+    cage.normals = np.tile([0.0, 0.0, 1.0], (cage.n_vertices, 1))
+    path = str(tmp_path / "sheet.obj")
+    cage.write(path)
+    text = "".join(ln for ln in open(path) if not ln.startswith("#"))
+    got = parsers_agree(text)
+    assert got[4] is not None and got[3]["holes"] == [1]
+    # v/t/n references with per-vertex normals, tabs, CRLF line ends
+    vtn = ("v 0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\nvt 0 0\r\nvn 0 0 1\r\nvn 0 0 1\r\nvn 0 0 1\r\n"
+           "f\t1/1/1 2/1/2 3/1/3\r\n")
+    got = parsers_agree(vtn)
+    assert got[2].tolist() == [0, 1, 2] and got[4].shape == (3, 3)
+    # the fast parser declines what it cannot do alone (the line parser then does it)
+    assert io._read_obj_fast("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n") is None
+    assert io._read_obj_fast("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nfoo bar\n") is None
+    assert io._read_obj_fast("v 0 0 0\n v 1 0 0\nv 0 1 0\nf 1 2 3\n") is None
+    assert io._read_obj_fast("v 0 0 0 1\nv 1 0 0 1\nv 0 1 0 1\nf 1 2 3\n") is None
