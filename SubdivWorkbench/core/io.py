@@ -708,8 +708,33 @@ def _ply_binary(body, elements, order):
                     values[name] = {pname: (np.arange(count + 1, dtype=INDEX) * k,
                                             table["i"].astype(INDEX).ravel())}
                     continue
+            if ct.itemsize == 1:                    # mixed sizes, byte counts: scan counts
+                values[name], pos = _ply_byte_counted(body, pos, count, pname, it, name)
+                continue
         values[name], pos = _ply_binary_walk(body, pos, count, props, order, name)
     return values
+
+
+def _ply_byte_counted(body, pos, count, pname, it, name):
+    """A list element with one-byte counts and mixed sizes: a loop over the counts only (plain
+    ints), then every index gathered at once."""
+    size = it.itemsize
+    starts, sizes = [0] * count, [0] * count
+    try:
+        for f in range(count):
+            k = body[pos]
+            starts[f], sizes[f] = pos + 1, k
+            pos += 1 + k * size
+    except IndexError:
+        raise CageError(f"the PLY file ends inside element {name!r}") from None
+    if pos > len(body):
+        raise CageError(f"the PLY file ends inside element {name!r}")
+    sizes = np.asarray(sizes, dtype=INDEX)
+    offsets = _offsets(sizes)
+    within = np.arange(offsets[-1], dtype=INDEX) - np.repeat(offsets[:-1], sizes)
+    at = np.repeat(np.asarray(starts, dtype=INDEX), sizes) + size * within
+    raw = np.frombuffer(body, dtype=np.uint8)[at[:, None] + np.arange(size)]
+    return {pname: (offsets, raw.copy().view(it).ravel().astype(INDEX))}, pos
 
 
 def _ply_binary_walk(body, pos, count, props, order, name):

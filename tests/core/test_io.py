@@ -364,3 +364,18 @@ def test_fast_obj_parser_agrees_with_the_line_parser(tmp_path):
     assert io._read_obj_fast("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nfoo bar\n") is None
     assert io._read_obj_fast("v 0 0 0\n v 1 0 0\nv 0 1 0\nf 1 2 3\n") is None
     assert io._read_obj_fast("v 0 0 0 1\nv 1 0 0 1\nv 0 1 0 1\nf 1 2 3\n") is None
+
+
+def test_binary_ply_with_face_properties_and_short_counts(tmp_path):
+    head = ("ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty double x\n"
+            "property double y\nproperty double z\nelement face 8\nproperty uchar flags\n"
+            "property list ushort int vertex_indices\nend_header\n").encode()
+    faces = b"".join(struct.pack("<BH", 9, len(f)) + struct.pack(f"<{len(f)}i", *f)
+                     for f in PRISM_FACES)
+    path = tmp_path / "prism.ply"
+    path.write_bytes(head + np.asarray(PRISM_POINTS, "<f8").tobytes() + faces)
+    cage = io.read(str(path))
+    assert cage.faces == PRISM_FACES
+    np.testing.assert_array_equal(cage.points, PRISM_POINTS)
+    path.write_bytes(head + np.asarray(PRISM_POINTS, "<f8").tobytes() + faces[:-3])
+    assert "ends inside element 'face'" in error_of(str(path))
