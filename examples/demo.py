@@ -112,10 +112,12 @@ def draw_mesh(ax, mesh, cage=None, frame=None, color=(0.56, 0.69, 0.86)):
     light = right * 0.35 + up * 0.6 + d
     light /= np.linalg.norm(light)
     half = (light + d) / np.linalg.norm(light + d)
-    diffuse = np.clip(n @ light, 0.0, 1.0)
+    fill = -right * 0.8 + up * 0.2 + d * 0.6            # a weaker light from the other side
+    fill /= np.linalg.norm(fill)
+    diffuse = np.clip(n @ light, 0.0, 1.0) + 0.3 * np.clip(n @ fill, 0.0, 1.0)
     spec = np.clip(n @ half, 0.0, 1.0) ** 40
     base = np.where((facing < 0)[:, None], np.array([0.86, 0.62, 0.50]), np.array(color))
-    rgb = np.clip(base * (0.22 + 0.78 * diffuse)[:, None] + 0.35 * spec[:, None], 0.0, 1.0)
+    rgb = np.clip(base * (0.25 + 0.7 * diffuse)[:, None] + 0.3 * spec[:, None], 0.0, 1.0)
     depth = corners.mean(axis=1) @ d
     order = np.argsort(depth)
     screen = np.stack([corners @ right, corners @ up], axis=-1)[order]
