@@ -120,3 +120,18 @@ def test_crease_normals_lie_between_the_two_sides():
     fd = fd_normals(out)
     a = angle_deg(out.normals, fd)
     assert np.nanmax(a[~out.topology.boundary_vertex_mask]) < 3.0
+
+
+def test_dart_normals_and_positions():
+    """A crease that stops inside the surface ends in a dart: exact position, smooth normal."""
+    pts, faces = open_grid(8, 8, seed=4)
+    n = 8
+    crease = {(i * n + 4, (i + 1) * n + 4): INF for i in range(1, 4)}     # ends at (4, 4)
+    c1 = subdivide(Cage(pts, faces, sharpness=crease), "catmull-clark", 1)
+    lim = make_subdivider("catmull-clark").refine(c1, 0, limit=True)
+    dart = 4 * n + 4
+    assert np.linalg.norm(deep_limit(c1, dart) - lim.points[dart]) < 1e-9
+    out = subdivide(Cage(pts, faces, sharpness=crease), "catmull-clark", 4, limit=True)
+    assert np.allclose(np.linalg.norm(out.normals, axis=1), 1.0)
+    a = angle_deg(out.normals, fd_normals(out))
+    assert a[dart] < 3.0

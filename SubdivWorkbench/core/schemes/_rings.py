@@ -15,15 +15,17 @@ class RingRows:
     def __init__(self, t):
         nv = t.n_vertices
         r_off, r_he = t.vertex_rings()
-        m = np.diff(r_off)
+        m = np.diff(r_off).astype(np.int32)
         bd = t.boundary_vertex_mask
         n = m + bd
-        length = 1 + n + m
         start = np.zeros(nv + 1, dtype=np.int64)
-        np.cumsum(length, out=start[1:])
-        owner = np.repeat(np.arange(nv), m)
-        k = np.arange(len(r_he)) - r_off[owner]
-        bdv = np.flatnonzero(bd)
+        np.cumsum(1 + n + m, out=start[1:])
+        small = start[-1] < 2 ** 31 - 1
+        I = np.int32 if small else np.int64
+        start = start.astype(I)
+        owner = np.repeat(np.arange(nv, dtype=I), m)
+        k = np.arange(len(r_he), dtype=I) - r_off[owner].astype(I)
+        bdv = np.flatnonzero(bd).astype(I)
         incoming = t.he_prev[r_he[r_off[bdv + 1] - 1]]
         self.n_vertices = nv
         self.start = start                       # row offsets (length nv + 1)
@@ -31,9 +33,10 @@ class RingRows:
         self.n = n
         self.corner = r_he                       # corner half-edge of each face slot
         self.corner_owner = owner
-        self.face_slot = start[owner] + 1 + n[owner] + k
+        first = start[owner] + 1 + k
+        self.face_slot = first + n[owner]
         self.spoke_owner = np.concatenate([owner, bdv])
-        self.spoke_slot = np.concatenate([start[owner] + 1 + k, start[bdv] + 1 + m[bdv]])
+        self.spoke_slot = np.concatenate([first, start[bdv] + 1 + m[bdv]])
         self.spoke_nb = np.concatenate([t.he_tip[r_he], t.face_indices[incoming]])
         self.spoke_edge = np.concatenate([t.he_edge[r_he], t.he_edge[incoming]])
         self.spoke_pos = np.concatenate([k, m[bdv]])   # ring position of each spoke
@@ -42,7 +45,7 @@ class RingRows:
 
     def spoke_end(self, edge_vertices):
         """0 or 1: which end of its edge the owner of each spoke is."""
-        return (edge_vertices[self.spoke_edge, 0] != self.spoke_owner).astype(np.int64)
+        return (edge_vertices[self.spoke_edge, 0] != self.spoke_owner).astype(np.int8)
 
     def columns(self, face_col0=0, face_cols=None):
         """Column of every slot: V, the spoke neighbours, ``face_col0 + face`` (or
@@ -52,6 +55,20 @@ class RingRows:
         idx[self.spoke_slot] = self.spoke_nb
         idx[self.face_slot] = face_col0 + self.face if face_cols is None else face_cols
         return idx
+
+    def slot_codes(self, nmax):
+        """Per slot ``n * (2K + 1) + role``, ``K = nmax + 1``: role 0 for V, ``1 + k`` for spoke
+        k, ``1 + K + k`` for corner k. Weights that depend only on the valence and the slot are
+        then ``table.take(codes)``."""
+        K = nmax + 1
+        W = 2 * K + 1
+        code = np.empty(self.nnz, dtype=np.int32)
+        code[self.start[:-1]] = self.n * W
+        base = self.n[self.spoke_owner] * W + 1
+        code[self.spoke_slot] = base + self.spoke_pos
+        m = len(self.face_slot)
+        code[self.face_slot] = base[:m] + K + self.spoke_pos[:m]
+        return code
 
     def values(self, self_w, spoke_w, face_w):
         """Weights of every slot from per-vertex, per-spoke and per-corner weights."""
@@ -67,8 +84,8 @@ class RingRows:
 
     def matrix(self, idx, val, n_cols):
         """CSR matrix of these rows (explicit zeros kept; ``idx`` may be shared)."""
-        dt = idx.dtype
-        return sp.csr_matrix((val, idx, self.start.astype(dt)), shape=(self.n_vertices, n_cols))
+        return sp.csr_matrix((val, idx, self.start.astype(idx.dtype, copy=False)),
+                             shape=(self.n_vertices, n_cols))
 
 
 def csr_from_blocks(blocks, shape):

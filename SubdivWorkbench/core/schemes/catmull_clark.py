@@ -116,43 +116,67 @@ def limit_masks_quads(cage, rule, s_edge):
 
     Smooth: ``(n^2 V + 4 sum e_k + sum f_k) / (n (n + 5))`` and the tangents
     ``sum A_n cos(2 pi k/n) e_k + (cos(2 pi k/n) + cos(2 pi (k+1)/n)) f_k`` (and shifted by one
-    spoke). The few feature vertices (darts, creases, boundaries, corners) get their weights from
-    :func:`feature_masks`. All three masks share one row layout (:class:`RingRows`, the face slots
-    holding the vertex opposite in each quad), so they are three CSR matrices on one index array.
+    spoke). These weights depend only on the valence and the slot, so each mask's values are one
+    gather from a small table (:func:`smooth_limit_tables`). The few feature vertices (darts,
+    creases, boundaries, corners) then get their weights from :func:`feature_masks`. All three
+    masks share one row layout (:class:`RingRows`, the face slots holding the vertex opposite in
+    each quad), so they are three CSR matrices on one index array.
     """
     t = cage.topology
     nv = t.n_vertices
     rr = RingRows(t)
     sharp = s_edge > 0
-    n_sharp = np.bincount(t.edge_vertices.ravel(), weights=np.repeat(sharp, 2).astype(float),
-                          minlength=nv)
+    if (sharp & ~t.boundary_edge_mask).any():
+        n_sharp = np.bincount(t.edge_vertices.ravel(), weights=np.repeat(sharp, 2).astype(float),
+                              minlength=nv)
+    else:
+        n_sharp = 2.0 * t.boundary_vertex_mask
     dart = (rule == SMOOTH) & (n_sharp == 1)
-    smooth = (rule == SMOOTH) & ~dart
     diag = t.face_indices[t.he_next[t.he_next[rr.corner]]]
-    n = rr.n.astype(float)
-    so, co = rr.spoke_owner, rr.corner_owner
-    wn = np.where(smooth, 1.0 / (n * (n + 5.0)), 0.0)
-    weights = [[n ** 2 * wn, 4.0 * wn[so], wn[co]]]
-    # per-valence tables: cos(2 pi k / n) and A_n, gathered instead of evaluated per spoke
-    nmax = int(rr.n.max()) if nv else 1
-    nn = np.arange(nmax + 1, dtype=float)
-    kk = np.arange(nmax + 2, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cos_t = np.cos(2 * np.pi * kk[None, :] / nn[:, None])
-        A = 1.0 + np.cos(2 * np.pi / nn) + np.cos(np.pi / nn) * np.sqrt(
-            2.0 * (9.0 + np.cos(2 * np.pi / nn)))
-    tangent = smooth | dart
-    ns, nc = rr.n[so], rr.n[co]
-    ck = rr.spoke_pos[:len(co)]
-    ts, tc = tangent[so], tangent[co]
-    for shift in (0, 1):
-        ks = (rr.spoke_pos - shift) % np.maximum(ns, 1)
-        kc = (ck - shift) % np.maximum(nc, 1)
-        weights.append([np.zeros(nv), np.where(ts, A[ns] * cos_t[ns, ks], 0.0),
-                        np.where(tc, cos_t[nc, kc] + cos_t[nc, kc + 1], 0.0)])
-    feature_masks(t, rr, rule, sharp, dart, diag, weights)
     idx = rr.columns(face_cols=diag)
-    return tuple(rr.matrix(idx, rr.values(*w), nv) for w in weights)
+    nmax = int(rr.n.max()) if nv else 1
+    code = rr.slot_codes(nmax)
+    features = feature_masks(t, rr, rule, sharp, dart, diag)
+    out = []
+    for which, table in enumerate(smooth_limit_tables(nmax)):
+        val = table.take(code)
+        if features is not None:
+            special, sel, csel, parts = features
+            if which:                       # darts keep the smooth tangents
+                keep = ~dart
+                special = special & keep
+                sel = sel[keep[rr.spoke_owner[sel]]]
+                csel = csel[keep[rr.corner_owner[csel]]]
+                part = [parts[which][0], parts[which][1][keep[rr.spoke_owner[features[1]]]],
+                        parts[which][2][keep[rr.corner_owner[features[2]]]]]
+            else:
+                part = parts[which]
+            v = np.flatnonzero(special)
+            val[rr.start[v]] = part[0][v]
+            val[rr.spoke_slot[sel]] = part[1]
+            val[rr.face_slot[csel]] = part[2]
+        out.append(rr.matrix(idx, val, nv))
+    return tuple(out)
+
+
+def smooth_limit_tables(nmax):
+    """Weights of the smooth limit masks L, T1, T2 by ``(valence n, slot)`` (see
+    :meth:`RingRows.slot_codes`): flattened tables to gather from."""
+    K = nmax + 1
+    n = np.arange(nmax + 1, dtype=float)[:, None]
+    k = np.arange(K, dtype=float)[None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        wn = 1.0 / (n * (n + 5.0))
+        A = 1.0 + np.cos(2 * np.pi / n) + np.cos(np.pi / n) * np.sqrt(2 * (9 + np.cos(2 * np.pi / n)))
+        tables = []
+        L = np.concatenate([n * n * wn, np.broadcast_to(4 * wn, (nmax + 1, K)),
+                            np.broadcast_to(wn, (nmax + 1, K))], axis=1)
+        tables.append(L)
+        for shift in (0.0, 1.0):
+            c0 = np.cos(2 * np.pi * (k - shift) / n)
+            c1 = np.cos(2 * np.pi * (k + 1 - shift) / n)
+            tables.append(np.concatenate([np.zeros((nmax + 1, 1)), A * c0, c0 + c1], axis=1))
+    return [np.nan_to_num(x).ravel() for x in tables]
 
 
 def dart_matrix(n):
@@ -186,9 +210,10 @@ def dart_limit_weights(n):
     return left / left.sum()
 
 
-def feature_masks(t, rr, rule, sharp, dart, diag, weights):
-    """Add the weights of darts, creases, boundaries and corners to ``weights`` (for L, T1, T2:
-    ``[self (n_v), spokes, corners]`` in :class:`RingRows` order).
+def feature_masks(t, rr, rule, sharp, dart, diag):
+    """Weights of darts, creases, boundaries and corners: ``(special vertex mask, their spokes,
+    their corners, [L, T1, T2])``, each ``[self (n_v), spoke weights, corner weights]`` for the
+    selected spokes and corners of :class:`RingRows` (None where there are none).
 
     Dart: the exact limit (:func:`dart_limit_weights`), smooth tangents. Crease / boundary:
     ``2/3 V + 1/6 (P_a + P_b)``; along ``P_a - P_b``; across, on each side of the crease, the
@@ -199,7 +224,7 @@ def feature_masks(t, rr, rule, sharp, dart, diag, weights):
     """
     special = (rule != SMOOTH) | dart
     if not special.any():
-        return
+        return None
     nv = t.n_vertices
     bd = t.boundary_vertex_mask
     so = rr.spoke_owner
@@ -265,10 +290,7 @@ def feature_masks(t, rr, rule, sharp, dart, diag, weights):
     T2[1][inside] += 1.0 / cnt[o[inside]]
     T2[2][cin] += 1.0 / cnt[co[cin]]
     T2[1][e0 | ek] -= 0.5
-    for w, f in zip(weights, (L, T1, T2)):
-        w[0] = np.where(special, f[0], w[0])
-        w[1][sel] = f[1]
-        w[2][csel] = f[2]
+    return special, sel, csel, (L, T1, T2)
 
 
 def _dart_positions(L, dart, o, p, co, cp, sharp, n):
