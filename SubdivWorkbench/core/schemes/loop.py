@@ -57,22 +57,30 @@ def level_arrays(t):
     ``{"edge_he": (n_e, 2) the half-edges of each edge (second -1 on a boundary), "primary":
     whether half-edge h is its edge's ``edge_he[e, 0]``, "rank": (n_e, 2) the slot of edge e among
     the edges of ``edge_vertices[e, end]``}``; ``he_edge``, ``edge_vertices``, ``valence`` and
-    the boundary masks are put in the topology's cache. A cage's arrays are found once (one sort).
+    the boundary masks are put in the topology's cache. A cage's arrays are found once (one sort);
+    a refined level's are made when first asked for (the last level usually never is).
     """
     triangle_paths(t)
-    a = t._cache.get("loop")
+    c = t._cache
+    a = c.get("loop")
     if a is None:
-        eh = t.edge_he
-        he = t.he_edge
-        ev = t.edge_vertices
-        primary = eh[he, 0] == np.arange(t.n_halfedges)
-        ends = ev.ravel()
-        order = np.argsort(ends, kind="stable")
-        first = np.zeros(t.n_vertices + 1, dtype=np.int64)
-        np.cumsum(np.bincount(ends, minlength=t.n_vertices), out=first[1:])
-        rank = np.empty(len(ends), dtype=INDEX)
-        rank[order] = np.arange(len(ends)) - first[ends[order]]
-        a = t._cache["loop"] = {"edge_he": eh, "primary": primary, "rank": rank.reshape(-1, 2)}
+        pending = c.pop("loop_pending", None)
+        if pending is not None:
+            a, known = pending()
+            for key, value in known.items():
+                c.setdefault(key, value)
+        else:
+            eh = t.edge_he
+            ev = t.edge_vertices
+            primary = eh[t.he_edge, 0] == np.arange(t.n_halfedges)
+            ends = ev.ravel()
+            order = np.argsort(ends, kind="stable")
+            first = np.zeros(t.n_vertices + 1, dtype=np.int64)
+            np.cumsum(np.bincount(ends, minlength=t.n_vertices), out=first[1:])
+            rank = np.empty(len(ends), dtype=INDEX)
+            rank[order] = np.arange(len(ends)) - first[ends[order]]
+            a = {"edge_he": eh, "primary": primary, "rank": rank.reshape(-1, 2)}
+        c["loop"] = a
     return a
 
 
@@ -84,60 +92,68 @@ def refine_loop(t):
     (face ``n_h + f``: ``E(h_0), E(h_1), E(h_2)``); the child half-edges of face F are
     ``3F .. 3F+2``. Old edge ``e`` splits into child edges ``2e`` (at ``edge_vertices[e, 0]``) and
     ``2e + 1``; the inner edge of corner ``h`` is child edge ``2 n_e + h``. The child's edges,
-    their half-edges, ends, valences and boundary follow from the parent's without a sort and
-    without twins (those are built only if asked for).
+    their half-edges, ends, valences and boundary follow from the parent's without a sort, when
+    first asked for; its twins only when those are.
     """
     A = level_arrays(t)
     nv, ne, nh = t.n_vertices, t.n_edges, t.n_halfedges
     nxt, prv, edge = t.he_next, t.he_prev, t.he_edge
     prim, eh, rank = A["primary"], A["edge_he"], A["rank"]
-    ev = t.edge_vertices
-    bd = t.boundary_edge_mask
-    h = np.arange(nh, dtype=INDEX)
-    e_ids = np.arange(ne, dtype=INDEX)
+    ev, bd = t.edge_vertices, t.boundary_edge_mask
+    valence, bdv = t.valence, t.boundary_vertex_mask
     fi = np.empty(4 * nh, dtype=INDEX)
     fi[0:3 * nh:3] = t.face_indices
     fi[1:3 * nh:3] = nv + edge
     fi[2:3 * nh:3] = nv + edge[prv]
     fi[3 * nh:] = nv + edge
-    # child half-edge -> child edge, and which half-edges are their edge's first
-    p_prv = prim[prv]
-    che = np.empty(4 * nh, dtype=INDEX)
-    che[0:3 * nh:3] = 2 * edge + ~prim                  # V -> E(h): 2e at edge_vertices[e, 0]
-    che[1:3 * nh:3] = 2 * ne + h                        # E(h) -> E(prev h)
-    che[2:3 * nh:3] = 2 * edge[prv] + p_prv             # E(prev h) -> V
-    che[3 * nh:] = 2 * ne + nxt                         # middle: E(h) -> E(next h)
-    cprim = np.zeros(4 * nh, dtype=bool)
-    cprim[0:3 * nh:3] = prim
-    cprim[1:3 * nh:3] = True
-    cprim[2:3 * nh:3] = p_prv
-    a, b = eh[:, 0], eh[:, 1]
-    inner = b >= 0
-    bb = np.maximum(b, 0)
-    ceh = np.empty((2 * ne + nh, 2), dtype=INDEX)
-    ceh[0:2 * ne:2, 0] = 3 * a
-    ceh[0:2 * ne:2, 1] = np.where(inner, 3 * nxt[bb] + 2, -1)
-    ceh[1:2 * ne:2, 0] = 3 * nxt[a] + 2
-    ceh[1:2 * ne:2, 1] = np.where(inner, 3 * bb, -1)
-    ceh[2 * ne:, 0] = 3 * h + 1
-    ceh[2 * ne:, 1] = 3 * nh + prv
-    cev = np.empty((2 * ne + nh, 2), dtype=INDEX)
-    cev[0:2 * ne:2, 0] = ev[:, 0]
-    cev[0:2 * ne:2, 1] = nv + e_ids
-    cev[1:2 * ne:2, 0] = nv + e_ids
-    cev[1:2 * ne:2, 1] = ev[:, 1]
-    cev[2 * ne:, 0] = nv + edge
-    cev[2 * ne:, 1] = nv + edge[prv]
-    crank = np.empty((2 * ne + nh, 2), dtype=INDEX)
-    crank[0:2 * ne:2, 0] = rank[:, 0]
-    crank[0:2 * ne:2, 1] = 0
-    crank[1:2 * ne:2, 0] = 1
-    crank[1:2 * ne:2, 1] = rank[:, 1]
-    crank[2 * ne:, 0] = np.where(prim, 2, 4)           # slots at E(e): 2e, 2e+1, the inner edges
-    crank[2 * ne:, 1] = np.where(p_prv, 3, 5)          # of corners a, next a, b, next b
     n_ce = 2 * ne + nh
 
+    def arrays():
+        h = np.arange(nh, dtype=INDEX)
+        e_ids = np.arange(ne, dtype=INDEX)
+        # child half-edge -> child edge, and which half-edges are their edge's first
+        p_prv = prim[prv]
+        che = np.empty(4 * nh, dtype=INDEX)
+        che[0:3 * nh:3] = 2 * edge + ~prim              # V -> E(h): 2e at edge_vertices[e, 0]
+        che[1:3 * nh:3] = 2 * ne + h                    # E(h) -> E(prev h)
+        che[2:3 * nh:3] = 2 * edge[prv] + p_prv         # E(prev h) -> V
+        che[3 * nh:] = 2 * ne + nxt                     # middle: E(h) -> E(next h)
+        cprim = np.zeros(4 * nh, dtype=bool)
+        cprim[0:3 * nh:3] = prim
+        cprim[1:3 * nh:3] = True
+        cprim[2:3 * nh:3] = p_prv
+        a, b = eh[:, 0], eh[:, 1]
+        inner = b >= 0
+        bb = np.maximum(b, 0)
+        ceh = np.empty((n_ce, 2), dtype=INDEX)
+        ceh[0:2 * ne:2, 0] = 3 * a
+        ceh[0:2 * ne:2, 1] = np.where(inner, 3 * nxt[bb] + 2, -1)
+        ceh[1:2 * ne:2, 0] = 3 * nxt[a] + 2
+        ceh[1:2 * ne:2, 1] = np.where(inner, 3 * bb, -1)
+        ceh[2 * ne:, 0] = 3 * h + 1
+        ceh[2 * ne:, 1] = 3 * nh + prv
+        cev = np.empty((n_ce, 2), dtype=INDEX)
+        cev[0:2 * ne:2, 0] = ev[:, 0]
+        cev[0:2 * ne:2, 1] = nv + e_ids
+        cev[1:2 * ne:2, 0] = nv + e_ids
+        cev[1:2 * ne:2, 1] = ev[:, 1]
+        cev[2 * ne:, 0] = nv + edge
+        cev[2 * ne:, 1] = nv + edge[prv]
+        crank = np.empty((n_ce, 2), dtype=INDEX)
+        crank[0:2 * ne:2, 0] = rank[:, 0]
+        crank[0:2 * ne:2, 1] = 0
+        crank[1:2 * ne:2, 0] = 1
+        crank[1:2 * ne:2, 1] = rank[:, 1]
+        crank[2 * ne:, 0] = np.where(prim, 2, 4)       # slots at E(e): 2e, 2e+1, the inner edges
+        crank[2 * ne:, 1] = np.where(p_prv, 3, 5)      # of corners a, next a, b, next b
+        known = {"he_edge": che, "edge_vertices": cev,
+                 "bd_edges": np.concatenate([np.repeat(bd, 2), np.zeros(nh, dtype=bool)]),
+                 "valence": np.concatenate([valence, np.where(bd, 4, 6)]),
+                 "bd_vertices": np.concatenate([bdv, bd])}
+        return {"edge_he": ceh, "primary": cprim, "rank": crank}, known
+
     def twins_and_edges():
+        ceh = level_arrays(child)["edge_he"]
         ct = np.full(4 * nh, -1, dtype=INDEX)
         ct[ceh[:, 0]] = ceh[:, 1]
         two = ceh[:, 1] >= 0
@@ -146,14 +162,8 @@ def refine_loop(t):
 
     offsets = 3 * np.arange(4 * nh // 3 + 1, dtype=INDEX)
     child = Topology(nv + ne, offsets, fi, None, None, n_edges=n_ce, lazy=twins_and_edges)
-    c = child._cache
-    c["he_edge"] = che
-    c["edge_vertices"] = cev
-    c["bd_edges"] = np.concatenate([np.repeat(bd, 2), np.zeros(nh, dtype=bool)])
-    c["valence"] = np.concatenate([t.valence, np.where(bd, 4, 6)])
-    c["bd_vertices"] = np.concatenate([t.boundary_vertex_mask, bd])
-    c["loop"] = {"edge_he": ceh, "primary": cprim, "rank": crank}
-    return triangle_paths(child)
+    child._cache["loop_pending"] = arrays
+    return child
 
 
 def loop_beta(n):
