@@ -5,7 +5,7 @@ write ``out/<cage>-<scheme>.obj`` and one shaded picture per cage (``out/<cage>.
 the FreeCAD step if the workbench has one, and print a summary table.
 
     /usr/bin/python3 examples/demo.py [--levels 3] [--outdir out] [--cages rook,cube]
-                                      [--schemes catmull-clark] [--readme]
+                                      [--schemes catmull-clark] [--readme] [--skip STEP]
 
 The work is a list of steps (:data:`STEPS`), each ``step(ctx)`` with ``ctx`` a :class:`Context`;
 append to it (or call :func:`add_step`) to add work. ``--readme`` also writes the README picture
@@ -276,6 +276,9 @@ def main(argv=None):
     parser.add_argument("--schemes", help="comma-separated subset of the available schemes")
     parser.add_argument("--readme", action="store_true",
                         help="also write " + os.path.relpath(README_PICTURE, ROOT))
+    parser.add_argument("--skip", action="append", default=[], metavar="STEP",
+                        choices=[s.__name__ for s in STEPS],
+                        help="leave out a step (e.g. freecad_step); repeatable")
     args = parser.parse_args(argv)
     ctx = Context(outdir=os.path.abspath(args.outdir), levels=args.levels, readme=args.readme)
     if args.cages:
@@ -292,7 +295,7 @@ def main(argv=None):
     log(f"SubdivWorkbench demo: {len(ctx.cages)} cages x {len(ctx.schemes)} schemes "
         f"({', '.join(ctx.schemes)}), {ctx.levels} levels, limit surface -> "
         f"{os.path.relpath(ctx.outdir)}/")
-    return run(ctx)
+    return run(ctx, [s for s in STEPS if s.__name__ not in args.skip])
 
 
 if __name__ == "__main__":

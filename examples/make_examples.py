@@ -315,6 +315,8 @@ def example_text(name):
     """The OBJ text of example ``name``, as committed."""
     import tempfile
     description, cage = EXAMPLES[name]()
+    # 9 decimals: the files do not depend on the last bits of this machine's sin and cos
+    cage = cage.with_points(np.round(cage.points, 9) + 0.0)
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, name + ".obj")
         io.write(cage, path)

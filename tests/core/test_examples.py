@@ -93,7 +93,8 @@ def test_committed_examples_match_the_generator():
 
 def test_demo_makes_surfaces_and_pictures(tmp_path):
     done = subprocess.run([sys.executable, os.path.join(EXAMPLES, "demo.py"), "--cages",
-                           "cube,grid_open", "--levels", "2", "--outdir", str(tmp_path)],
+                           "cube,grid_open", "--levels", "2", "--outdir", str(tmp_path),
+                           "--skip", "freecad_step"],                # tested in tests/app
                           capture_output=True, text=True, timeout=300, cwd=str(tmp_path))
     assert done.returncode == 0, done.stdout + done.stderr
     made = sorted(os.listdir(tmp_path))
