@@ -44,12 +44,12 @@ def run(cage_path=None, levels=5, repeat=5):
     counts = {}
     for _ in range(repeat):                           # alternate, so both see the same machine
         for key, sub, cage in (("cc", cc, quads), ("loop", loop, tris)):
-            t, out = _best(lambda: sub.refine(cage, levels), 1)
+            t, out = _best(lambda sub=sub, cage=cage: sub.refine(cage, levels), 1)
             times[key].append(t)
             counts[key] = out.n_vertices
     plans = {"cc": cc.plan(quads, levels), "loop": loop.plan(tris, levels)}
     moved = quads.points + 0.01 * np.random.default_rng(0).standard_normal(quads.points.shape)
-    apply = {k: _best(lambda: p.apply(moved), max(repeat, 5))[0] for k, p in plans.items()}
+    apply = {k: _best(lambda p=p: p.apply(moved), max(repeat, 5))[0] for k, p in plans.items()}
     refine = {k: min(v) for k, v in times.items()}
     ratio = refine["loop"] / refine["cc"]
     print(f"cage {os.path.relpath(cage_path, ROOT)}: {quads.n_faces} faces, Loop on its "

@@ -196,7 +196,9 @@ def test_arithmetic_topology_matches_a_sorted_build(make):
     for _ in range(3):
         child = refine_loop(t)
         ref = Topology.from_faces(child.n_vertices, child.face_offsets, child.face_indices)
-        key = lambda ev: np.sort(np.sort(ev, axis=1).astype(np.int64) @ [child.n_vertices, 1])
+        def key(ev, nv=child.n_vertices):
+            return np.sort(np.sort(ev, axis=1).astype(np.int64) @ [nv, 1])
+
         assert child.n_edges == ref.n_edges
         assert np.array_equal(key(child.edge_vertices), key(ref.edge_vertices))
         assert np.array_equal(child.he_twin, ref.he_twin)
@@ -503,7 +505,7 @@ def test_output_size_is_refused_before_allocating():
         set_output_limit(old)
 
 
-# ---- boundary modes and holes ---------------------------------------------------------------------
+# ---- boundary modes and holes ------------------------------------------------------------------
 def test_boundary_modes():
     pts, faces = tri_grid(3, 4)
     corner = 3                                   # (0, n-1): one face, neighbours 2 and 7

@@ -246,8 +246,8 @@ def test_transition_weight_is_the_mean_of_the_vanishing_sharpness():
 
 
 # ---- boundary modes and holes (both schemes) ---------------------------------------------------
-@pytest.mark.parametrize("sub, make", [(CC, lambda: open_grid(5, 4)), (LOOP, lambda: tri_grid(5, 4))],
-                         ids=["cc", "loop"])
+@pytest.mark.parametrize("sub, make", [(CC, lambda: open_grid(5, 4)),
+                                       (LOOP, lambda: tri_grid(5, 4))], ids=["cc", "loop"])
 def test_boundary_modes_for_both_schemes(sub, make):
     pts, faces = make()
     t = Cage(pts, faces).topology

@@ -9,19 +9,21 @@ The semantics are OpenSubdiv's (``Sdc::Crease``, ``Sdc::Scheme::ComputeEdgeVerte
   every face at a boundary vertex that has a boundary edge not tagged infinitely sharp a *hole*
   (:func:`effective_holes`): the face stays in the topology (it still shapes its neighbours) and is
   flagged in ``Cage.face_holes``, which its children inherit.
-- Decay per level (``uniform``): ``s -> s - 1`` when ``s > 1``, else 0; ``inf`` stays ``inf``. Vertex
-  sharpness always decays uniformly. ``chaikin``, per end of an edge: with ``k`` other semi-sharp
-  (``0 < s < inf``) edges at that end of mean ``a``: ``max(0, 3/4 s + 1/4 a - 1)``, or ``s - 1`` when
-  ``k = 0``.
-- Vertex rule from the number of edges with sharpness ``> 0``: 0 or 1 (dart) SMOOTH, 2 CREASE, 3 or
-  more CORNER; vertex sharpness ``> 0`` makes a CORNER. The parent rule uses this level's values, the
-  child rule the decayed ones (the child edge at this vertex's end). Where they differ the masks are
-  blended: parent weight = mean parent sharpness of the features (edges and the vertex) that are
-  sharp now and smooth in the child, clamped to 1 (``ComputeFractionalWeightAtVertex``).
+- Decay per level (``uniform``): ``s -> s - 1`` when ``s > 1``, else 0; ``inf`` stays ``inf``.
+  Vertex sharpness always decays uniformly. ``chaikin``, per end of an edge: with ``k`` other
+  semi-sharp (``0 < s < inf``) edges at that end of mean ``a``: ``max(0, 3/4 s + 1/4 a - 1)``,
+  or ``s - 1`` when ``k = 0``.
+- Vertex rule from the number of edges with sharpness ``> 0``: 0 or 1 (dart) SMOOTH, 2 CREASE,
+  3 or more CORNER; vertex sharpness ``> 0`` makes a CORNER. The parent rule uses this level's
+  values, the child rule the decayed ones (the child edge at this vertex's end). Where they
+  differ the masks are blended: parent weight = mean parent sharpness of the features (edges and
+  the vertex) that are sharp now and smooth in the child, clamped to 1
+  (``ComputeFractionalWeightAtVertex``). This weight jumps where features of different sharpness
+  meet at a vertex (OpenSubdiv's surfaces do too); a crease of one sharpness s is continuous in s.
 - Edge point: smooth rule for ``s = 0``; midpoint if both child edges are still sharp; otherwise
-  ``w * midpoint + (1 - w) * smooth`` with ``w = min(s, 1)``. (OpenSubdiv uses ``w = s`` unclamped; the
-  two differ only with ``chaikin`` when ``s > 1`` and one child decays to 0, where OpenSubdiv
-  extrapolates past the midpoint. We follow SPEC §6: ``s >= 1`` is sharp.)
+  ``w * midpoint + (1 - w) * smooth`` with ``w = min(s, 1)``. (OpenSubdiv uses ``w = s``
+  unclamped; the two differ only with ``chaikin`` when ``s > 1`` and one child decays to 0,
+  where OpenSubdiv extrapolates past the midpoint. We follow SPEC §6: ``s >= 1`` is sharp.)
 """
 
 import numpy as np
@@ -55,8 +57,9 @@ def effective_vertex_sharpness(cage):
 
 
 def effective_holes(cage):
-    """Faces not emitted: ``cage.face_holes`` and, for boundary mode ``none``, the faces at a boundary
-    vertex with a boundary edge whose own sharpness is finite (OpenSubdiv's ``VTX_BOUNDARY_NONE``).
+    """Faces not emitted: ``cage.face_holes`` and, for boundary mode ``none``, the faces at a
+    boundary vertex with a boundary edge whose own sharpness is finite (OpenSubdiv's
+    ``VTX_BOUNDARY_NONE``).
 
     The rule gives the same faces at every level (children of holes stay holes), so it may be
     applied to a refined cage as well as to the cage."""
@@ -179,7 +182,7 @@ class LevelSharpness:
         self.cage = cage
         self.edge = effective_edge_sharpness(cage)
         self.vertex = effective_vertex_sharpness(cage)
-        self.plain = not (self.edge[~t.boundary_edge_mask] > 0).any() and not (self.vertex > 0).any()
+        self.plain = not ((self.edge[~t.boundary_edge_mask] > 0).any() or (self.vertex > 0).any())
         if self.plain:                       # only boundaries: no decay, no blending
             inf = np.isinf(self.edge)
             self.edge_child = np.where(inf, np.inf, 0.0)[:, None].repeat(2, axis=1)
@@ -198,9 +201,9 @@ class LevelSharpness:
         self.holes = effective_holes(cage)
 
     def vertex_terms(self):
-        """``(rule, coef, ends)`` for SMOOTH, CREASE and CORNER: the per-vertex weight of that rule's
-        mask, and for CREASE the (n_e, 2) mask of the edge ends it reads (parent's sharp edges where
-        the parent rule is a crease, else the child's)."""
+        """``(rule, coef, ends)`` for SMOOTH, CREASE and CORNER: the per-vertex weight of that
+        rule's mask, and for CREASE the (n_e, 2) mask of the edge ends it reads (the parent's
+        sharp edges where the parent rule is a crease, else the child's)."""
         out = []
         p, c, w = self.rule_parent, self.rule_child, self.weight
         ev = self.cage.topology.edge_vertices
@@ -217,8 +220,8 @@ class LevelSharpness:
         return out
 
     def child_edge_values(self):
-        """(n_e, 2) sharpness stored on the child edges: :attr:`edge_child`, except on boundary edges,
-        which keep their own (decayed) value (they are infinitely sharp whatever it is)."""
+        """(n_e, 2) sharpness stored on the child edges: :attr:`edge_child`, except on boundary
+        edges, which keep their own (decayed) value (they are infinitely sharp whatever it is)."""
         cs = self.edge_child
         bd = self.cage.topology.boundary_edge_mask
         if bd.any():

@@ -7,7 +7,8 @@ modes, holes and the blending of rules follow OpenSubdiv (see :mod:`._sharp`).
 - Edge point ``3/8 (P_i + P_j) + 1/8 (P_k + P_l)`` (k, l opposite the edge); crease/boundary the
   midpoint; semi-sharp ``w * midpoint + (1 - w) * smooth``.
 - Vertex point ``(1 - n beta) V + beta sum(neighbours)``,
-  ``beta = (5/8 - (3/8 + 1/4 cos(2 pi / n))^2) / n``; crease ``3/4 V + 1/8 (P_a + P_b)``; corner ``V``.
+  ``beta = (5/8 - (3/8 + 1/4 cos(2 pi / n))^2) / n``; crease ``3/4 V + 1/8 (P_a + P_b)``;
+  corner ``V``.
 - Limit position ``(1 - n chi) V + chi sum(neighbours)``, ``chi = 1 / (n + 3 / (8 beta))``; crease
   ``2/3 V + 1/6 (P_a + P_b)``; corner ``V``; dart (one sharp edge): the exact weights, the left
   eigenvector of its 1-ring subdivision matrix (:func:`dart_limit_weights`).
@@ -40,7 +41,7 @@ __all__ = ["Loop", "refine_loop", "loop_beta", "loop_limit_masks", "dart_limit_w
 
 
 def triangle_paths(t):
-    """Fill ``he_next`` / ``he_prev`` of an all-triangle topology by arithmetic (face ``h // 3``)."""
+    """Fill ``he_next`` / ``he_prev`` of an all-triangle topology by arithmetic (face h // 3)."""
     c = t._cache
     if "he_next" not in c:
         h = np.arange(t.n_halfedges, dtype=INDEX)
