@@ -24,39 +24,36 @@ sys.path.insert(0, ROOT)
 TARGETS = {"refine": 0.25, "apply": 0.03, "memory_mb": 400.0}
 
 
-def measure(cage_path, scheme, levels, repeat):
-    """Time one scheme in this process; returns a dict of figures."""
+def measure(cage_path, scheme, levels, repeat, limit):
+    """Time one scheme in this process; returns a dict of figures. With ``limit`` only the
+    limit refinement is measured, so each process's peak memory is its own case's."""
     import numpy as np
 
     from SubdivWorkbench.core import Cage, make_subdivider
     cage = Cage.from_file(cage_path)
     sub = make_subdivider(scheme)
-    refine = []
+    times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        out = sub.refine(cage, levels)
-        refine.append(time.perf_counter() - t0)
-    plan = sub.plan(cage, levels)
+        out = sub.refine(cage, levels, limit=limit)
+        times.append(time.perf_counter() - t0)
+    plan = sub.plan(cage, levels, limit=limit)
     moved = cage.points + 0.01 * np.random.default_rng(0).standard_normal(cage.points.shape)
     apply = []
     for _ in range(max(repeat, 5)):
         t0 = time.perf_counter()
         plan.apply(moved)
         apply.append(time.perf_counter() - t0)
-    t0 = time.perf_counter()
-    limit = sub.refine(cage, levels, limit=True)
-    limit_time = time.perf_counter() - t0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return {"scheme": scheme, "levels": levels, "cage_vertices": cage.n_vertices,
             "cage_faces": cage.n_faces, "vertices": out.n_vertices, "faces": out.n_faces,
-            "refine_s": min(refine), "apply_s": min(apply), "limit_s": limit_time,
-            "memory_mb": peak, "vertices_per_s": out.n_vertices / min(refine),
-            "limit_points": limit.n_vertices}
+            "time_s": min(times), "apply_s": min(apply), "memory_mb": peak,
+            "vertices_per_s": out.n_vertices / min(times)}
 
 
-def run_case(cage_path, scheme, levels, repeat):
+def run_case(cage_path, scheme, levels, repeat, limit=False):
     cmd = [sys.executable, os.path.abspath(__file__), "--case", scheme, "--cage", cage_path,
-           "--levels", str(levels), "--repeat", str(repeat)]
+           "--levels", str(levels), "--repeat", str(repeat)] + (["--limit"] if limit else [])
     res = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
     if res.returncode != 0:
         raise RuntimeError(f"{scheme}: {res.stderr.strip()}")
@@ -69,25 +66,27 @@ def core(args):
     if args.schemes:
         schemes = args.schemes.split(",")
     print(f"cage {os.path.relpath(args.cage, ROOT)}, level {args.levels}, best of {args.repeat}")
-    print(f"{'scheme':16} {'vertices':>9} {'refine s':>9} {'apply s':>8} {'limit s':>8} "
-          f"{'peak MB':>8} {'Mvert/s':>8}")
+    print(f"{'scheme':16} {'vertices':>9} {'refine s':>9} {'apply s':>8} {'peak MB':>8} "
+          f"{'Mvert/s':>8} | {'limit s':>8} {'apply s':>8} {'peak MB':>8}")
     results = {}
     for scheme in schemes:
         r = run_case(args.cage, scheme, args.levels, args.repeat)
+        lim = run_case(args.cage, scheme, args.levels, args.repeat, limit=True)
         results[scheme] = r
-        print(f"{scheme:16} {r['vertices']:9d} {r['refine_s']:9.3f} {r['apply_s']:8.4f} "
-              f"{r['limit_s']:8.3f} {r['memory_mb']:8.0f} {r['vertices_per_s'] / 1e6:8.2f}")
+        print(f"{scheme:16} {r['vertices']:9d} {r['time_s']:9.3f} {r['apply_s']:8.4f} "
+              f"{r['memory_mb']:8.0f} {r['vertices_per_s'] / 1e6:8.2f} | {lim['time_s']:8.3f} "
+              f"{lim['apply_s']:8.4f} {lim['memory_mb']:8.0f}")
     cc = results.get("catmull-clark")
     if cc:
         print(f"targets (rook, level 5): refine <= {TARGETS['refine']} s -> "
-              f"{cc['refine_s'] / TARGETS['refine']:.2f} of target; apply <= {TARGETS['apply']} s"
+              f"{cc['time_s'] / TARGETS['refine']:.2f} of target; apply <= {TARGETS['apply']} s"
               f" -> {cc['apply_s'] / TARGETS['apply']:.2f}; peak <= {TARGETS['memory_mb']:.0f} MB"
               f" -> {cc['memory_mb'] / TARGETS['memory_mb']:.2f}")
-        print(f"vs OpenSubdiv C++ here (0.175 s / 0.020 s): refine x{cc['refine_s'] / 0.175:.2f},"
+        print(f"vs OpenSubdiv C++ here (0.175 s / 0.020 s): refine x{cc['time_s'] / 0.175:.2f},"
               f" apply x{cc['apply_s'] / 0.020:.2f}")
     if cc and "doo-sabin" in results:
         print(f"Doo-Sabin / Catmull-Clark refine time: "
-              f"{results['doo-sabin']['refine_s'] / cc['refine_s']:.2f} (target <= 1.2)")
+              f"{results['doo-sabin']['time_s'] / cc['time_s']:.2f} (target <= 1.2)")
     return results
 
 
@@ -110,10 +109,11 @@ def main(argv=None):
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--schemes", default="")
     p.add_argument("--case", default=None, help=argparse.SUPPRESS)
+    p.add_argument("--limit", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--core-only", action="store_true")
     args = p.parse_args(argv)
     if args.case:
-        print(json.dumps(measure(args.cage, args.case, args.levels, args.repeat)))
+        print(json.dumps(measure(args.cage, args.case, args.levels, args.repeat, args.limit)))
         return 0
     core(args)
     if not args.core_only:

@@ -104,8 +104,7 @@ class CatmullClark(Subdivider):
             # the limit of a vertex is that of its child: go through one step
             step, child = self.step(cage)
             m = step.matrix()[:cage.n_vertices]
-            return tuple((x[:cage.n_vertices] @ m).tocsr() for x in self.limit_masks(
-                child.with_points(np.zeros((child.n_vertices, 3)))))
+            return tuple((x[:cage.n_vertices] @ m).tocsr() for x in self.limit_masks(child))
         return limit_masks_quads(cage, classify(cage, effective_edge_sharpness(cage),
                                                 effective_vertex_sharpness(cage)),
                                  effective_edge_sharpness(cage))

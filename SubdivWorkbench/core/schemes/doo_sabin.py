@@ -13,9 +13,10 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..cage import Cage
-from ..stencils import Step, coo
+from ..stencils import Step
 from ..topology import refine_dual
 from . import register
+from ._rings import RingRows
 from .base import Subdivider
 
 
@@ -124,44 +125,88 @@ class DooSabin(Subdivider):
 
 
 def dual_limit_masks(cage, weights_of_size):
-    """Limit positions and tangents of a dual scheme at the vertices of ``cage``.
+    """Limit positions and tangents of Doo-Sabin at the vertices of ``cage``.
 
     Interior vertex: the centroid of its V-face one level down (every face converges to its
-    centroid, SPEC §3) and that V-face's tangent plane ``sum cos(2 pi r/m) Q_r``,
-    ``sum sin(2 pi r/m) Q_r`` over its corners ``Q_r`` in ring order. Boundary vertex: the
-    quadratic B-spline of the boundary polygon, ``(P_a + 6 V + P_b) / 8``; tangents along
-    ``P_b - P_a`` and into the surface towards the mean of its interior corners.
+    centroid, SPEC §3), ``Q_r`` its corners in ring order (``Q_r = sum_j alpha_ij P_j`` over face
+    r), and that V-face's tangent plane ``sum cos(2 pi r/m) Q_r``, ``sum sin(2 pi r/m) Q_r``.
+    Boundary vertex: the quadratic B-spline of the boundary polygon, ``(P_a + 6 V + P_b) / 8``;
+    tangents along ``P_b - P_a`` and into the surface towards the mean of its corners ``Q_r``.
+
+    Each row is laid out ``[V, spokes, the other vertices of each corner's face]`` (a spoke
+    collects ``alpha_1`` from the two faces beside it), so the three masks are CSR matrices on one
+    index array, built without sorting. ``weights_of_size(n)`` must be circulant (depend on
+    ``i - j`` only), as Doo-Sabin's is.
     """
     t = cage.topology
     nv = t.n_vertices
-    v_of = t.face_indices
-    m = t.vertex_face_count.astype(float)
+    rr = RingRows(t)
     bd = t.boundary_vertex_mask
-    r = t.he_ring_position.astype(float)
-    ang = 2.0 * np.pi * r / m[v_of]
-    inner = ~bd[v_of]
-    results = []
-    for weight in (np.where(inner, 1.0 / m[v_of], 0.0), np.where(inner, np.cos(ang), 0.0),
-                   np.where(inner, np.sin(ang), 0.0)):
-        rows, cols, vals = face_corner_entries(t, weights_of_size, row_of_he=v_of, scale=weight)
-        results.append([rows, cols, vals])
-    # boundary vertices: the outgoing boundary half-edge s (v -> b), incoming p (a -> v)
-    s = np.flatnonzero(t.he_twin < 0)
-    v = v_of[s]
-    b = t.he_tip[s]
-    start_of = np.full(nv, -1)
-    start_of[t.he_tip[s]] = s
-    a = v_of[start_of[v]]
-    L, T1, T2 = results
-    L[0] += [v, v, v]
-    L[1] += [a, v, b]
-    L[2] += [np.full(len(v), 1 / 8), np.full(len(v), 6 / 8), np.full(len(v), 1 / 8)]
-    T1[0] += [v, v]
-    T1[1] += [b, a]
-    T1[2] += [np.ones(len(v)), -np.ones(len(v))]
-    bw = np.where(~inner, 1.0 / m[v_of], 0.0)
-    rows, cols, vals = face_corner_entries(t, weights_of_size, row_of_he=v_of, scale=bw)
-    T2[0] += rows + [v, v, v]
-    T2[1] += cols + [a, v, b]
-    T2[2] += vals + [np.full(len(v), -1 / 8), np.full(len(v), -6 / 8), np.full(len(v), -1 / 8)]
-    return tuple(coo(*x, (nv, nv)) for x in (L, T1, T2))
+    m = rr.m.astype(float)
+    co, pos = rr.corner_owner, rr.spoke_pos[:len(rr.corner_owner)]
+    size = t.face_sizes[rr.face]
+    extra = size - 3                                          # face vertices not next to v
+    per_v = np.bincount(co, weights=extra, minlength=nv).astype(np.int64)
+    start = np.zeros(nv + 1, dtype=np.int64)
+    np.cumsum(1 + rr.n + per_v, out=start[1:])
+    before = np.cumsum(extra) - extra                          # others of earlier corners
+    first_extra = before - before[np.searchsorted(co, co)]     # ... of this vertex only
+    nnz = int(start[-1])
+    idx = np.empty(nnz, dtype=np.int32)
+    idx[start[:-1]] = np.arange(nv)
+    spoke_slot = start[rr.spoke_owner] + 1 + rr.spoke_pos
+    idx[spoke_slot] = rr.spoke_nb
+    # the other vertices of each corner's face, d = 2 .. n - 2 steps round from the corner
+    other_slot, other_corner, other_d = [], [], []
+    for n in np.unique(size[size > 3]):
+        c = np.flatnonzero(size == n)
+        d = np.arange(2, n - 1)
+        f = rr.face[c]
+        i = rr.corner[c] - t.face_offsets[f]
+        he = t.face_offsets[f][:, None] + (i[:, None] + d[None, :]) % n
+        slot = (start[co[c]] + 1 + rr.n[co[c]] + first_extra[c])[:, None] + (d - 2)[None, :]
+        idx[slot] = t.face_indices[he]
+        other_slot.append(slot.ravel())
+        other_corner.append(np.repeat(c, len(d)))
+        other_d.append(np.tile(d, len(c)))
+    other_slot = np.concatenate(other_slot) if other_slot else np.zeros(0, dtype=np.int64)
+    other_corner = np.concatenate(other_corner) if other_corner else np.zeros(0, dtype=np.int64)
+    other_d = np.concatenate(other_d) if other_d else np.zeros(0, dtype=np.int64)
+    nmax = int(t.face_sizes.max())
+    alpha = np.zeros((nmax + 1, nmax + 1))                    # alpha[n, d]
+    for n in np.unique(t.face_sizes):
+        alpha[n, :n] = weights_of_size(int(n))[0]
+    a0, a1 = alpha[size, 0], alpha[size, 1]
+    # the corner before each spoke: spoke k lies between corners k - 1 and k
+    so, sp = rr.spoke_owner, rr.spoke_pos
+    ring_start = t.vertex_rings()[0]
+    k_after = np.where(sp < rr.m[so], ring_start[so] + sp, -1)                 # corner k
+    prev = sp - 1
+    prev = np.where(prev < 0, np.where(bd[so], -1, rr.m[so] - 1), prev)
+    k_before = np.where(prev >= 0, ring_start[so] + prev, -1)                  # corner k - 1
+    ang = 2.0 * np.pi * pos / np.maximum(m[co], 1.0)
+    inner = ~bd[co]
+    coefs = (np.where(inner, 1.0 / np.maximum(m[co], 1.0), 0.0), np.where(inner, np.cos(ang), 0.0),
+             np.where(inner, np.sin(ang), 0.0))
+    # boundary: L (P_a + 6V + P_b)/8, T1 P_b - P_a, T2 mean of the corners - L; b is spoke 0
+    bfirst = bd[so] & (sp == 0)
+    blast = bd[so] & (sp == rr.m[so])
+    extra_self = (np.where(bd, 0.75, 0.0), np.zeros(nv), np.where(bd, -0.75, 0.0))
+    extra_spoke = (np.where(bfirst | blast, 0.125, 0.0),
+                   np.where(bfirst, 1.0, 0.0) - np.where(blast, 1.0, 0.0),
+                   np.where(bfirst | blast, -0.125, 0.0))
+    coefs = (coefs[0], coefs[1], coefs[2] + np.where(~inner, 1.0 / np.maximum(m[co], 1.0), 0.0))
+    out = []
+    for c, es, ep in zip(coefs, extra_self, extra_spoke):
+        val = np.empty(nnz)
+        val[start[:-1]] = np.bincount(co, weights=c * a0, minlength=nv) + es
+        spoke_w = ep + np.where(k_after >= 0, (c * a1)[np.maximum(k_after, 0)], 0.0) \
+            + np.where(k_before >= 0, (c * a1)[np.maximum(k_before, 0)], 0.0)
+        val[spoke_slot] = spoke_w
+        val[other_slot] = c[other_corner] * alpha[size[other_corner], other_d]
+        out.append(sp_csr(val, idx, start, nv))
+    return tuple(out)
+
+
+def sp_csr(val, idx, start, n):
+    return sp.csr_matrix((val, idx, start.astype(idx.dtype)), shape=(n, n))
