@@ -108,6 +108,8 @@ class Cage:
 
     # ---- internal construction ----------------------------------------------------------------
     def _init(self, points, topology):
+        self._edge_sharpness = self._vertex_sharpness = self._edge_knots = None
+        self._face_holes = None
         self._points = points
         self.topology = topology
         self.normals = None
@@ -189,14 +191,11 @@ class Cage:
         self.boundary = boundary
         self.crease_method = crease_method
         self.default_knot = default_knot
-        self.edge_sharpness = (np.zeros(topology.n_edges) if edge_sharpness is None
-                               else edge_sharpness)
-        self.vertex_sharpness = (np.zeros(topology.n_vertices) if vertex_sharpness is None
-                                 else vertex_sharpness)
-        self.edge_knots = (np.full((topology.n_edges, 2), np.nan) if edge_knots is None
-                           else edge_knots)
-        self.face_holes = (np.zeros(topology.n_faces, dtype=bool) if face_holes is None
-                           else face_holes)
+        # None stands for the default (no sharpness, knots unset, no holes), made on first use
+        self._edge_sharpness = edge_sharpness
+        self._vertex_sharpness = vertex_sharpness
+        self._edge_knots = edge_knots
+        self._face_holes = face_holes
         return self
 
     def with_points(self, points):
@@ -211,10 +210,60 @@ class Cage:
         return new
 
     def _attributes(self):
-        return dict(edge_sharpness=self.edge_sharpness, vertex_sharpness=self.vertex_sharpness,
-                    edge_knots=self.edge_knots, boundary=self.boundary,
+        return dict(edge_sharpness=self._edge_sharpness, vertex_sharpness=self._vertex_sharpness,
+                    edge_knots=self._edge_knots, boundary=self.boundary,
                     crease_method=self.crease_method, default_knot=self.default_knot,
-                    face_holes=self.face_holes)
+                    face_holes=self._face_holes)
+
+    # ---- per-element attributes (arrays aligned with edges, vertices, faces) ------------------
+    @property
+    def edge_sharpness(self):
+        """(n_e,) sharpness of each edge of ``edges`` (0 smooth, inf infinitely sharp)."""
+        if self._edge_sharpness is None:
+            self._edge_sharpness = np.zeros(self.n_edges)
+        return self._edge_sharpness
+
+    @edge_sharpness.setter
+    def edge_sharpness(self, value):
+        self._edge_sharpness = value
+
+    @property
+    def vertex_sharpness(self):
+        """(n_v,) corner sharpness of each vertex."""
+        if self._vertex_sharpness is None:
+            self._vertex_sharpness = np.zeros(self.n_vertices)
+        return self._vertex_sharpness
+
+    @vertex_sharpness.setter
+    def vertex_sharpness(self, value):
+        self._vertex_sharpness = value
+
+    @property
+    def edge_knots(self):
+        """(n_e, 2) knot interval at each end of each edge (NaN: not set, ``default_knot``)."""
+        if self._edge_knots is None:
+            self._edge_knots = np.full((self.n_edges, 2), np.nan)
+        return self._edge_knots
+
+    @edge_knots.setter
+    def edge_knots(self, value):
+        self._edge_knots = value
+
+    @property
+    def face_holes(self):
+        """(n_f,) bool: faces kept in the topology but not part of the surface."""
+        if self._face_holes is None:
+            self._face_holes = np.zeros(self.n_faces, dtype=bool)
+        return self._face_holes
+
+    @face_holes.setter
+    def face_holes(self, value):
+        self._face_holes = value
+
+    @property
+    def has_knots(self):
+        """Whether any knot interval was set (else every interval is ``default_knot``)."""
+        return self._edge_knots is not None and not np.isnan(self._edge_knots).all()
 
     # ---- accessors --------------------------------------------------------------------------
     @property

@@ -17,18 +17,24 @@ from ._rings import RingRows, csr_from_blocks
 from .base import Subdivider
 
 
+def _or_none(values):
+    """None for an all-default (zero / False) attribute array: the child makes it when asked."""
+    return values if values.any() else None
+
+
 def face_point_matrix(t):
     """F = centroid of each face (eq. 3.9): (n_f x n_v)."""
     return rows_matrix(t.face_offsets, t.face_indices, 1.0 / t.face_sizes[t.he_face], t.n_vertices)
 
 
-def edge_rows(t, s):
+def edge_rows(t, w):
     """Edge points (eq. 3.10), 4 slots a row ``[P_i, P_j, F_L, F_R]``: smooth
-    ``(P_i + P_j + F_L + F_R)/4``, sharp the midpoint, semi-sharp ``s * midpoint + (1 - s) *
-    smooth``. Columns ``[P; F]``."""
+    ``(P_i + P_j + F_L + F_R)/4``, sharp the midpoint, semi-sharp ``w * midpoint + (1 - w) *
+    smooth`` with ``w`` the midpoint's weight (``_sharp.LevelSharpness.edge_weight``).
+    Columns ``[P; F]``."""
     nv, ne = t.n_vertices, t.n_edges
     ev, ef = t.edge_vertices, t.edge_faces
-    w = np.clip(s, 0.0, 1.0)
+    w = np.asarray(w, dtype=float)
     inner = ef[:, 1] >= 0
     w = np.where(inner, w, 1.0)
     idx = np.stack([ev[:, 0], ev[:, 1], nv + ef[:, 0], nv + np.where(inner, ef[:, 1], ef[:, 0])], 1)
@@ -93,9 +99,9 @@ class CatmullClark(Subdivider):
         vert_s = np.zeros(child_topo.n_vertices)
         vert_s[:nv] = sh.child_vertex_values()
         child = Cage.from_topology(
-            None, child_topo, edge_sharpness=edge_s, vertex_sharpness=vert_s,
+            None, child_topo, edge_sharpness=_or_none(edge_s), vertex_sharpness=_or_none(vert_s),
             boundary=cage.boundary, crease_method=cage.crease_method,
-            default_knot=cage.default_knot, face_holes=sh.holes[t.he_face])
+            default_knot=cage.default_knot, face_holes=_or_none(sh.holes[t.he_face]))
         return Step(B, face_point_matrix(t)), child
 
     def limit_masks(self, cage):

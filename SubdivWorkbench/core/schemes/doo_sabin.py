@@ -116,6 +116,8 @@ class DooSabin(Subdivider):
 
     @staticmethod
     def _child_holes(cage, child_topo):
+        if not cage.face_holes.any():
+            return None
         holes = np.zeros(child_topo.n_faces, dtype=bool)
         holes[:cage.n_faces] = cage.face_holes
         return holes
