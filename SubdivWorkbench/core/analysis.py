@@ -398,8 +398,10 @@ def eigenvectors(scheme, valence, **kw):
 
 def closed_form_subdominant(scheme, n):
     """Published subdominant eigenvalues: Catmull-Clark (SPEC §2), Doo-Sabin 1/2 (the n-gon's
-    circulant ``alpha``: 1, 1/2, 1/2, 1/4, ...), Loop ``3/8 + cos(2 pi/n)/4``; None otherwise."""
+    circulant ``alpha``: 1, 1/2, 1/2, 1/4, ...), Loop ``3/8 + cos(2 pi/n)/4``; the NURSS schemes
+    with equal intervals are their uniform schemes. None otherwise."""
     c = math.cos(2 * math.pi / n)
+    scheme = {"nurss-cubic": "catmull-clark", "nurss-quadratic": "doo-sabin"}.get(scheme, scheme)
     if scheme == "catmull-clark":
         return 5 / 16 + (c + math.cos(math.pi / n) * math.sqrt(2 * (9 + c))) / 16
     if scheme == "doo-sabin":
@@ -514,7 +516,9 @@ def format_curve_table(rows):
              f"{'degree':>6} {'size':>4}  eigenvalues  (check)"]
     for r in rows:
         vals = ", ".join(_fmt(v) for v in r["eigenvalues"])
-        lines.append(f"{r['degree']:>6} {r['size']:>4}  {vals}  ({'ok' if r['ok'] else 'FAILS'})")
+        failed = [k for k, v in r["checks"].items() if not v]
+        lines.append(f"{r['degree']:>6} {r['size']:>4}  {vals}  "
+                     f"({'ok' if r['ok'] else 'FAILS: ' + ', '.join(failed)})")
     return "\n".join(lines)
 
 

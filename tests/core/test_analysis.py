@@ -175,6 +175,20 @@ def test_loop(n):
     assert A.check_spectrum(values)["ok"]
 
 
+# ---- NURSS --------------------------------------------------------------------------------------
+@pytest.mark.parametrize("nurss,uniform", [("nurss-cubic", "catmull-clark"),
+                                           ("nurss-quadratic", "doo-sabin")])
+def test_nurss_with_equal_intervals_is_the_uniform_scheme(nurss, uniform):
+    for n in (3, 5, 7):
+        np.testing.assert_allclose(A.local_matrix(nurss, n), A.local_matrix(uniform, n),
+                                   atol=1e-12)
+        np.testing.assert_allclose(A.local_matrix(nurss, n, intervals=[1.0] * n),
+                                   A.local_matrix(uniform, n), atol=1e-12)
+    S = A.local_matrix(nurss, 5, intervals=[1, 2, 1, 3, 1], level=1)
+    np.testing.assert_allclose(S.sum(axis=1), 1, atol=1e-12)
+    assert A.eigenvalues(nurss, 5, intervals=[1, 2, 1, 3, 1], level=1)[0] == pytest.approx(1)
+
+
 # ---- checks, eigenvectors, maps, reports ------------------------------------------------------
 def test_check_spectrum_names_what_fails():
     assert A.check_spectrum([1, 0.5, 0.5, 0.25])["ok"]
