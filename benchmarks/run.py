@@ -33,10 +33,14 @@ def measure(cage_path, scheme, levels, repeat, limit):
     cage = Cage.from_file(cage_path)
     sub = make_subdivider(scheme)
     times = []
+    out = None
     for _ in range(repeat):
+        out = None                                     # one output alive at a time
         t0 = time.perf_counter()
         out = sub.refine(cage, levels, limit=limit)
         times.append(time.perf_counter() - t0)
+    counts = out.n_vertices, out.n_faces
+    out = None
     plan = sub.plan(cage, levels, limit=limit)
     moved = cage.points + 0.01 * np.random.default_rng(0).standard_normal(cage.points.shape)
     apply = []
@@ -46,9 +50,9 @@ def measure(cage_path, scheme, levels, repeat, limit):
         apply.append(time.perf_counter() - t0)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return {"scheme": scheme, "levels": levels, "cage_vertices": cage.n_vertices,
-            "cage_faces": cage.n_faces, "vertices": out.n_vertices, "faces": out.n_faces,
+            "cage_faces": cage.n_faces, "vertices": counts[0], "faces": counts[1],
             "time_s": min(times), "apply_s": min(apply), "memory_mb": peak,
-            "vertices_per_s": out.n_vertices / min(times)}
+            "vertices_per_s": counts[0] / min(times)}
 
 
 def run_case(cage_path, scheme, levels, repeat, limit=False):
