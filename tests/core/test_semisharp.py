@@ -220,6 +220,21 @@ def test_chaikin_edge_whose_children_stay_sharp_is_a_crease():
     assert uni.edge_weight[e] == pytest.approx(0.9)
 
 
+def test_chaikin_edge_with_one_child_decayed_keeps_opensubdivs_weight_s():
+    """OpenSubdiv's ComputeEdgeVertexMask blends with the parent sharpness unclamped: s = 1.2 whose
+    child at one end decays to 0 (the other edge there is 0.2) weighs the midpoint by 1.2."""
+    pts, faces = open_grid(5, 5)
+    cage = Cage(pts, faces, sharpness={(6, 7): 0.2, (7, 8): 1.2}, crease_method="chaikin")
+    sh = LevelSharpness(cage)
+    e = cage.topology.edge_lookup([(7, 8)])[0]
+    ends = dict(zip(cage.edges[e].tolist(), sh.edge_child[e].tolist()))
+    assert ends[7] == 0.0 and ends[8] == pytest.approx(0.2)
+    assert sh.edge_weight[e] == pytest.approx(1.2)
+    smooth = CC.refine(Cage(pts, faces), 1).points[cage.n_vertices + e]
+    mid = 0.5 * (pts[7] + pts[8])
+    assert np.allclose(CC.refine(cage, 1).points[cage.n_vertices + e], 1.2 * mid - 0.2 * smooth)
+
+
 def test_transition_weight_is_the_mean_of_the_vanishing_sharpness():
     pts, faces = tri_grid(5, 5)
     v, a, b = 12, 7, 17

@@ -21,9 +21,10 @@ The semantics are OpenSubdiv's (``Sdc::Crease``, ``Sdc::Scheme::ComputeEdgeVerte
   (``ComputeFractionalWeightAtVertex``). This weight jumps where features of different sharpness
   meet at a vertex (OpenSubdiv's surfaces do too); a crease of one sharpness s is continuous in s.
 - Edge point: smooth rule for ``s = 0``; midpoint if both child edges are still sharp; otherwise
-  ``w * midpoint + (1 - w) * smooth`` with ``w = min(s, 1)``. (OpenSubdiv uses ``w = s``
-  unclamped; the two differ only with ``chaikin`` when ``s > 1`` and one child decays to 0,
-  where OpenSubdiv extrapolates past the midpoint. We follow SPEC §6: ``s >= 1`` is sharp.)
+  ``s * midpoint + (1 - s) * smooth``. With ``uniform`` that is ``s <= 1``; with ``chaikin`` an
+  edge of ``s < 1`` may stay sharp, and one of ``s > 1`` whose child at one end decays to 0 gets
+  the weight ``s > 1`` (``ComputeEdgeVertexMask`` does not clamp it; kept, so that surfaces are
+  OpenSubdiv's to rounding, checked against its library).
 """
 
 import numpy as np
@@ -172,7 +173,8 @@ class LevelSharpness:
     edge : (n_e,) effective edge sharpness; ``vertex`` : (n_v,) effective vertex sharpness
     edge_child : (n_e, 2) child edge sharpness at ``edge_vertices[e, 0]`` / ``[e, 1]``
     vertex_child : (n_v,) decayed vertex sharpness
-    edge_weight : (n_e,) weight of the midpoint in each edge point (0 smooth .. 1 sharp)
+    edge_weight : (n_e,) weight of the midpoint in each edge point (0 smooth, 1 sharp; above 1
+        in OpenSubdiv's Chaikin case, see the module docstring)
     rule_parent, rule_child, weight : per vertex rules and the parent rule's weight
     holes : (n_f,) faces not emitted (:func:`effective_holes`)
     """
@@ -194,8 +196,8 @@ class LevelSharpness:
         else:
             self.edge_child = child_edge_sharpness(cage, self.edge)
             self.vertex_child = decay(self.vertex)
-            both = (self.edge_child > 0).all(axis=1)
-            self.edge_weight = np.where(both, 1.0, np.minimum(self.edge, 1.0))
+            both = (self.edge_child > 0).all(axis=1)       # child crease (inf: both inf)
+            self.edge_weight = np.where(both, 1.0, self.edge)
             self.rule_parent, self.rule_child, self.weight = vertex_rules(
                 cage, self.edge, self.vertex, self.edge_child, self.vertex_child)
         self.holes = effective_holes(cage)
