@@ -28,31 +28,31 @@ def params_after(scheme, faces, levels, degree):
     return make_subdivider(scheme).refine(Cage(flat, faces), levels).points[:, :2]
 
 
+@pytest.mark.parametrize("scheme, degree", [("catmull-clark", 3), ("doo-sabin", 2)])
 @pytest.mark.parametrize("levels", [1, 2, 3])
-def test_catmull_clark_refined_net_is_the_same_bicubic(grid, levels):
+def test_refined_net_is_the_same_tensor_product_bspline(grid, scheme, degree, levels):
+    """Catmull-Clark: bicubic, Doo-Sabin: biquadratic. Control point i of the cage sits at its
+    Greville abscissa i, so the knots are at ``i - (degree + 1) / 2``; the refined net is the
+    same spline with knot spacing ``h = 2^-levels``."""
     pts, faces, _ = grid
-    cage = Cage(pts, faces)
-    out = make_subdivider("catmull-clark").refine(cage, levels)
-    uv = params_after("catmull-clark", faces, levels, 3)
+    out = make_subdivider(scheme).refine(Cage(pts, faces), levels)
+    uv = params_after(scheme, faces, levels, degree)
     h = 2.0 ** -levels
-    # interior lattice: vertices whose parameters lie on the refined lattice inside [2, M-3]
-    lat = np.round(uv / h)
-    inside = (uv >= 1.0 - 1e-9).all(1) & (uv <= M - 2 + 1e-9).all(1)
-    assert np.allclose(uv[inside], lat[inside] * h, atol=1e-12), "parameters are not a lattice"
-    ku = lat[inside].astype(int)
-    k0 = ku.min(0)
-    shape = ku.max(0) - k0 + 1
+    inside = (uv >= 1.0 - 1e-9).all(1) & (uv <= M - 2.0 + 1e-9).all(1)
+    first = uv[inside].min(0)                    # centre of the first refined control point
+    lat = (uv[inside] - first) / h
+    assert np.allclose(lat, np.round(lat), atol=1e-9), "parameters are not a lattice"
+    ku = np.round(lat).astype(int)
+    shape = ku.max(0) + 1
     net = np.full((shape[0], shape[1], 3), np.nan)
-    net[ku[:, 0] - k0[0], ku[:, 1] - k0[1]] = out.points[inside]
+    net[ku[:, 0], ku[:, 1]] = out.points[inside]
     assert not np.isnan(net).any()
-    # original spline: control point i at Greville i -> knots at i - 2 + k; refined: spacing h
     rng = np.random.default_rng(7)
-    u = rng.uniform(3.0, M - 4.0, 400)
-    v = rng.uniform(3.0, M - 4.0, 400)
-    ref = tensor_eval(pts.reshape(M, M, 3), 3, u, v, offset=-2.0)
-    off = k0 * h - 2 * h
-    got = tensor_eval(net, 3, u - off[0] + (-2 * h), v - off[1] + (-2 * h), spacing=h,
-                      offset=-2 * h)
+    lo, hi = (degree + 1) / 2 + 0.5, M - (degree + 1) / 2 - 1.5
+    u, v = rng.uniform(lo, hi, 400), rng.uniform(lo, hi, 400)
+    half = (degree + 1) / 2
+    ref = tensor_eval(pts.reshape(M, M, 3), degree, u, v, offset=-half)
+    got = tensor_eval(net, degree, u - first[0], v - first[1], spacing=h, offset=-half * h)
     assert np.abs(got - ref).max() < 1e-12
 
 
@@ -88,33 +88,6 @@ def _bspline_normals(net, degree, uv, offset):
         out.append(np.stack(cols, -1))
     nrm = np.cross(out[0], out[1])
     return nrm / np.linalg.norm(nrm, axis=1, keepdims=True)
-
-
-@pytest.mark.parametrize("levels", [1, 2, 3])
-def test_doo_sabin_refined_net_is_the_same_biquadratic(grid, levels):
-    pts, faces, _ = grid
-    out = make_subdivider("doo-sabin").refine(Cage(pts, faces), levels)
-    uv = params_after("doo-sabin", faces, levels, 2)
-    h = 2.0 ** -levels
-    # quadratic Greville abscissae: control point i at i; refined points at (k + 1/2) h - 1/2 + ...
-    inside = (uv >= 1.0).all(1) & (uv <= M - 2.0).all(1)
-    shift = uv[inside].min(0)
-    lat = (uv - shift) / h
-    assert np.allclose(lat[inside], np.round(lat[inside]), atol=1e-9), "not a lattice"
-    ku = np.round(lat[inside]).astype(int)
-    k0 = ku.min(0)
-    shape = ku.max(0) - k0 + 1
-    net = np.full((shape[0], shape[1], 3), np.nan)
-    net[ku[:, 0] - k0[0], ku[:, 1] - k0[1]] = out.points[inside]
-    assert not np.isnan(net).any()
-    # quadratic with control point i centred at i: knots at i - 1.5 + k
-    rng = np.random.default_rng(3)
-    u = rng.uniform(2.5, M - 3.5, 400)
-    v = rng.uniform(2.5, M - 3.5, 400)
-    ref = tensor_eval(pts.reshape(M, M, 3), 2, u, v, offset=-1.5)
-    first = shift + k0 * h                       # centre of the first refined control point
-    got = tensor_eval(net, 2, u - first[0], v - first[1], spacing=h, offset=-1.5 * h)
-    assert np.abs(got - ref).max() < 1e-12
 
 
 def test_doo_sabin_limit_points_on_the_biquadratic(grid):
