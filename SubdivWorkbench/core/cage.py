@@ -360,10 +360,18 @@ class Cage:
         p = self._points
         return float(np.linalg.norm(p.max(axis=0) - p.min(axis=0))) if len(p) else 0.0
 
+    def edge_ids(self, pairs):
+        """Edge index (into ``edges``) of each vertex pair, either order; -1 where not an edge."""
+        return self.topology.edge_lookup(pairs)
+
+    @property
+    def n_boundary_loops(self):
+        """Number of closed loops of boundary edges."""
+        return _count_boundary_loops(self.topology)
+
     def genus(self):
         """Genus of a connected orientable surface, counting boundary loops."""
-        loops = _count_boundary_loops(self.topology)
-        return (2 - self.euler_characteristic - loops) // 2
+        return (2 - self.euler_characteristic - self.n_boundary_loops) // 2
 
     def __repr__(self):
         return (f"<Cage {self.n_vertices} vertices, {self.n_edges} edges, {self.n_faces} faces, "

@@ -117,3 +117,15 @@ def test_unknown_scheme_lists_the_available_ones():
 def test_negative_levels():
     with pytest.raises(CageError, match="levels"):
         make_subdivider("doo-sabin").refine(Cage(CUBE_POINTS, CUBE_FACES), -1)
+
+
+def test_edge_ids_and_boundary_loops():
+    c = Cage(CUBE_POINTS, CUBE_FACES)
+    ids = c.edge_ids([(0, 1), (1, 0), (0, 3), (0, 99)])
+    assert ids[0] == ids[1] >= 0 and ids[2] == -1 and ids[3] == -1
+    assert set(c.edges[ids[0]].tolist()) == {0, 1}
+    assert c.n_boundary_loops == 0 and c.genus() == 0
+    # an open box (cube without its top face z = 1) has one boundary loop of 4 edges
+    top = [f for f in CUBE_FACES if all(v & 1 for v in f)]
+    open_box = Cage(CUBE_POINTS, [f for f in CUBE_FACES if f not in top])
+    assert open_box.n_boundary_loops == 1 and len(open_box.boundary_edges) == 4
