@@ -269,17 +269,22 @@ class Loop(Subdivider):
                                   coef[CREASE][1]),
                       edge_rows(t, sh.edge_weight)], (nv + ne, nv))
         child_topo = refine_loop(t)
-        edge_s = np.zeros(child_topo.n_edges)
+        edge_s = vert_s = holes = None          # None: all default, made by the child if asked
         cs = sh.child_edge_values()
-        edge_s[0:2 * ne:2] = cs[:, 0]
-        edge_s[1:2 * ne:2] = cs[:, 1]
-        vert_s = np.zeros(child_topo.n_vertices)
-        vert_s[:nv] = sh.child_vertex_values()
+        if cs.any():
+            edge_s = np.zeros(child_topo.n_edges)
+            edge_s[0:2 * ne:2] = cs[:, 0]
+            edge_s[1:2 * ne:2] = cs[:, 1]
+        cv = sh.child_vertex_values()
+        if cv.any():
+            vert_s = np.zeros(child_topo.n_vertices)
+            vert_s[:nv] = cv
+        if sh.holes.any():
+            holes = np.concatenate([np.repeat(sh.holes, 3), sh.holes])
         child = Cage.from_topology(
             None, child_topo, edge_sharpness=edge_s, vertex_sharpness=vert_s,
             boundary=cage.boundary, crease_method=cage.crease_method,
-            default_knot=cage.default_knot,
-            face_holes=np.concatenate([np.repeat(sh.holes, 3), sh.holes]))
+            default_knot=cage.default_knot, face_holes=holes)
         return Step(B), child
 
     def limit_masks(self, cage):
