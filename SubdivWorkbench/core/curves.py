@@ -421,10 +421,10 @@ def limit_bspline(points, degree, closed=False, intervals=None):
     Open curves: clamped knots, ``len(knots) == len(poles) + degree + 1``, from 0 to the end
     parameter (:func:`parameter_range`); ``poles[0]``, ``poles[-1]`` are the end points.
     Closed curves: periodic, ``len(knots) == len(poles) + 1`` (one period; pole i is the
-    coefficient of the basis function on ``[k_(i-l), k_(i+1)]``, indices periodic, which is OCCT's
-    periodic convention), the period starting at a knot that begins a group (so the poles may be
-    a rotation of the points); a closed curve with a knot of multiplicity above the degree comes
-    back clamped instead, opened at that knot. Interior knots have multiplicity <= degree;
+    coefficient of the basis function on ``[k_(i-l), k_(i+1)]``, indices periodic), the period
+    starting at a knot that begins a group (so the poles may be a rotation of the points); a
+    closed curve with a knot of multiplicity above the degree comes back clamped instead, opened
+    at that knot. Interior knots have multiplicity <= degree;
     :func:`part_arguments` gives the arguments of ``Part.BSplineCurve.buildFromPolesMultsKnots``.
     """
     p = _points(points)
@@ -458,7 +458,9 @@ def is_periodic(degree, knots, poles):
 def part_arguments(degree, knots, poles):
     """``(poles, mults, knots, periodic, degree)`` for OCCT's ``buildFromPolesMultsKnots``
     (distinct knots with multiplicities), from :func:`limit_bspline` data; poles as an (m, 3)
-    array (2-D points get z = 0)."""
+    array (2-D points get z = 0). For a periodic curve whose first knot has multiplicity m the
+    poles are rotated by m - 1 places: OCCT counts the flat knots from the first knot's last
+    copy (measured with FreeCAD 0.20.2)."""
     knots = np.asarray(knots, dtype=float)
     poles = np.asarray(poles, dtype=float)
     periodic = is_periodic(degree, knots, poles)
@@ -467,6 +469,8 @@ def part_arguments(degree, knots, poles):
     first, mults = _groups(knots)
     if periodic:
         mults[-1] = mults[0]
+        # OCCT counts a periodic curve's flat knots from the last copy of its first knot
+        poles = np.roll(poles, 1 - int(mults[0]), axis=0)
     return poles, mults.astype(int), knots[first], periodic, int(degree)
 
 
