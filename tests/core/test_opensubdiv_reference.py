@@ -1,0 +1,73 @@
+"""Surfaces against OpenSubdiv's own library (issue 6: a cage made elsewhere looks the same here).
+
+``osd_reference/reference.npz`` holds cages refined two levels, with their limit points and
+normals, by libosdCPU 3.5 (``osd_reference/osd_refine.cpp``, written by ``make_reference.py``):
+Loop and Catmull-Clark, semi-sharp edges of different sharpness meeting at vertices, semi-sharp
+corners, ``uniform`` and ``chaikin``, the three boundary modes, hole tags.
+
+Compared: every refined point (as sets: the two number edges differently), the number of hole
+faces, limit positions everywhere but at darts (OpenSubdiv applies the smooth limit mask there;
+ours is the exact limit, see test_loop), and limit normals where the tangent plane is one
+(smooth vertices; Loop's boundary creases too). At interior creases and corners the normal is
+one-sided, of a span that depends on how each library orders a vertex's faces.
+"""
+
+import os
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from SubdivWorkbench.core import Cage, make_subdivider
+from SubdivWorkbench.core.schemes._sharp import (SMOOTH, CREASE, classify,
+                                                 effective_edge_sharpness,
+                                                 effective_vertex_sharpness)
+
+REF = np.load(os.path.join(os.path.dirname(__file__), "osd_reference", "reference.npz"))
+CASES = range(int(REF["count"]))
+
+
+def case_cage(k):
+    g = lambda name: REF[f"{k}/{name}"]          # noqa: E731
+    offsets = np.concatenate([[0], np.cumsum(g("face_sizes"))])
+    faces = [tuple(g("face_indices")[a:b]) for a, b in zip(offsets[:-1], offsets[1:])]
+    cage = Cage(g("cage_points"), faces,
+                sharpness={tuple(p): s for p, s in zip(g("sharp_pairs").tolist(),
+                                                       g("sharp_values").tolist())},
+                corner_sharpness=dict(zip(g("corner_ids").tolist(), g("corner_values").tolist())),
+                boundary=str(g("boundary")), crease_method=str(g("method")),
+                holes=g("holes").tolist())
+    return str(g("scheme")), cage
+
+
+def name(k):
+    return f"{REF[f'{k}/scheme']}-{REF[f'{k}/method']}-{REF[f'{k}/boundary']}-{k}"
+
+
+@pytest.mark.parametrize("k", CASES, ids=[name(k) for k in CASES])
+def test_refined_points_holes_and_limits_are_opensubdivs(k):
+    scheme, cage = case_cage(k)
+    sub = make_subdivider(scheme)
+    levels = int(REF["levels"])
+    out = sub.refine(cage, levels)
+    osd = REF[f"{k}/osd_points"]
+    size = cage.bounding_size()
+    assert len(osd) == out.n_vertices
+    dist, idx = cKDTree(osd).query(out.points)          # our vertex i is OpenSubdiv's idx[i]
+    assert dist.max() < 1e-12 * size
+    assert len(np.unique(idx)) == len(idx)
+    assert int(out.face_holes.sum()) == int(REF[f"{k}/osd_hole_count"])
+    lim = sub.refine(cage, levels, limit=True)
+    s_edge = effective_edge_sharpness(out)
+    rule = classify(out, s_edge, effective_vertex_sharpness(out))
+    n_sharp = np.bincount(out.edges[s_edge > 0].ravel(), minlength=out.n_vertices)
+    dart = (rule == SMOOTH) & (n_sharp == 1)
+    assert dart.sum() < 0.05 * out.n_vertices
+    err = np.linalg.norm(lim.points - REF[f"{k}/osd_limit"][idx], axis=1)
+    assert err[~dart].max() < 1e-12 * size
+    one_plane = (rule == SMOOTH) & (n_sharp == 0)
+    if scheme == "loop":
+        one_plane |= (rule == CREASE) & out.topology.boundary_vertex_mask
+    cos = np.einsum("ij,ij->i", lim.normals, REF[f"{k}/osd_normals"][idx])
+    assert one_plane.sum() > 0.5 * out.n_vertices
+    assert np.arccos(np.clip(cos[one_plane], -1, 1)).max() < 1e-6
