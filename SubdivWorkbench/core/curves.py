@@ -242,12 +242,10 @@ def refinement_matrix(n, degree=3, closed=False, intervals=None):
     A = sp.csr_matrix((vals, (rows, cols - lo)), shape=(n_out, hi - lo))
     R = (A @ _extension_matrix(lo, hi, n, degree, closed)).tocsr()
     if not closed and degree % 2:                              # the ends are P_0, P_n-1 exactly
-        R = R.tolil()
-        R[0, :] = 0.0
-        R[n_out - 1, :] = 0.0
-        R[0, 0] = 1.0
-        R[n_out - 1, n - 1] = 1.0
-        R = R.tocsr()
+        keep = np.ones(n_out)
+        keep[[0, n_out - 1]] = 0.0
+        ends = sp.csr_matrix(([1.0, 1.0], ([0, n_out - 1], [0, n - 1])), shape=(n_out, n))
+        R = (sp.diags(keep) @ R + ends).tocsr()
     R.eliminate_zeros()
     return R, _refined_intervals(d, n, degree, closed)
 
