@@ -1,0 +1,579 @@
+"""Cubic NURSS: non-uniform Catmull-Clark (thesis 3.3.3, eqs. 3.17-3.22, fig. 3.25; SPEC §5).
+
+One knot interval ``d(e)`` per edge (``Cage.edge_knot``). Refined points are
+``[vertex points (n_v); edge points (n_e); face points (n_f)]`` over the columns ``[P; F]`` as in
+Catmull-Clark (``F`` the face points, see :mod:`..stencils`); the topology is
+:func:`..topology.refine_primal`.
+
+At a vertex P, ``sigma_P(e)`` is the sum of the intervals of the spokes two steps clockwise and two
+steps counter-clockwise from spoke ``e`` (valence 4: twice the spoke straight across). At a boundary
+vertex the spokes run from the outgoing to the incoming boundary edge and indices past either end
+are mirrored (``-1 -> 1``, ``m -> m - 2``): the missing spokes are reflections of the present ones,
+which keeps every sigma equal to ``2 d`` when all intervals are ``d``.
+
+- Face point (3.17-3.18): ``F = sum w_i P_i / sum w_i``, ``w_i = A_i B_i`` (SPEC §5); centroid when
+  ``sum w_i = 0``.
+- Edge point (3.19-3.21): ``E = a_L F_L + a_R F_R + (1 - a_L - a_R) M``; ``M`` the midpoint when its
+  denominator is 0, ``a = 0`` when ``s_L + s_R = 0`` (thesis 4.1.2).
+- Vertex point (3.22): ``(n-3)/n V + 3 sum(m_j M_j + f_j F_j) / (n sum(m_j + f_j))``; ``V`` when the
+  sum is 0.
+- New intervals (fig. 3.25): both halves of an edge get ``d/2``; the edge from the edge point of
+  ``e`` to the face point of ``f`` gets ``(d(prev_f e) + d(next_f e)) / 4``. Halves of zero are
+  zero, so zero intervals (features) persist.
+- Boundaries (not in the thesis, SPEC §5): the 1-D non-uniform cubic rules of SPEC §1 along each
+  boundary loop with its edges' intervals (with all intervals equal: Catmull-Clark's boundary
+  rule). ``edge-and-corner`` pins boundary vertices with one face (``V' = V``) and mirrors the
+  interval across them, so each boundary run between corners is an open B-spline that
+  interpolates its corners. Edge sharpness is not a NURSS notion and is ignored (with a warning):
+  zero intervals are NURSS' creases.
+
+Limit masks (:meth:`NurssCubic.limit_masks`):
+
+- Regular vertex whose neighbourhood is a tensor-product net (valence 4, its 1-ring faces have
+  equal opposite sides, the intervals beyond the ring match): exact, SPEC §1's curve limit and
+  tangent in both directions (``u`` along spoke 0, ``v`` along spoke 1).
+- Any other interior vertex (extraordinary, or valence 4 with non-tensor intervals): local
+  refinement of its 1-ring. The 1-ring of V at the next level depends only on the 1-ring now
+  (closed local subdivision ``S_k``, a (2n+1)-square matrix over ``[V, P_j, Q_j]``); from the
+  second level on its intervals follow exactly ``h -> h/2``, ``a_j -> (h_{j+1} + a_j)/4``,
+  ``b_j -> (h_j + b_j)/4`` and converge geometrically to a stationary pattern. The limit row is
+  ``l_inf S_K ... S_1 S_0``: ``S_0`` from this level's actual rules, ``S_1..S_K`` from the
+  interval recursion, ``K`` chosen so that the remaining non-stationarity is below ``1e-8`` of the
+  ring (the error shrinks like ``4^-K``), and ``l_inf`` the limit functional of the stationary
+  matrix (valence 4: exact tensor product; otherwise the vertex row of ``S_inf^(2^14)``). Tangents
+  the same way from ``S_inf``'s two subdominant left eigenvectors (real and imaginary parts of a
+  complex pair), oriented counter-clockwise.
+- Boundary vertex: the exact 1-D limit point and tangent of the boundary B-spline; across, the
+  uniform Catmull-Clark boundary tangent (exact for equal intervals, approximate otherwise).
+  Corner: ``V``, tangents along its two boundary edges.
+"""
+
+import warnings
+
+import numpy as np
+
+from ..cage import Cage
+from ..stencils import Step, coo, rows_matrix
+from ..topology import refine_primal
+from . import register
+from ._rings import RingRows, csr_from_blocks
+from ._sharp import effective_holes
+from .base import Subdivider
+
+#: relative non-stationarity left after the local refinement of the limit masks
+LIMIT_TOLERANCE = 1e-8
+
+
+def _div(num, den, fallback=0.0):
+    """``num / den`` where ``den > 0``, else ``fallback`` (the 0/0 guards of thesis 4.1.2)."""
+    ok = den > 0
+    if ok.all():
+        return num / den
+    return np.where(ok, num / np.where(ok, den, 1.0), fallback)
+
+
+# ---- 1-D rules (SPEC §1) ------------------------------------------------------------------------
+def curve_edge_weights(d_prev, d, d_next):
+    """Edge point of ``P_i P_{i+1}`` (interval ``d``): weights of ``(P_i, P_{i+1})``,
+    ``[(d + 2 d_next) P_i + (2 d_prev + d) P_{i+1}] / (2 (d_prev + d + d_next))``; midpoint at 0/0."""
+    den = 2.0 * (d_prev + d + d_next)
+    return _div(d + 2.0 * d_next, den, 0.5), _div(2.0 * d_prev + d, den, 0.5)
+
+
+def curve_vertex_weights(d_prev, d):
+    """Vertex point ``V_i = P_i / 2 + (d_i E_{i-1} + d_{i-1} E_i) / (2 (d_{i-1} + d_i))``:
+    weights of ``(P_i, E_{i-1}, E_i)``; ``V_i = P_i`` when both intervals are 0."""
+    den = 2.0 * (d_prev + d)
+    return np.where(den > 0, 0.5, 1.0), _div(d, den), _div(d_prev, den)
+
+
+def curve_limit_weights(d_pp, d_p, d, d_n):
+    """Limit point and tangent at ``P_i`` (SPEC §1) from ``d_{i-2}, d_{i-1}, d_i, d_{i+1}``:
+    two triples of weights of ``(P_{i-1}, P_i, P_{i+1})``. The tangent is ``L+ - L-`` (its
+    direction; ``P_{i+1} - P_{i-1}`` at a triple knot, where the limit is ``P_i``)."""
+    s = d_p + d
+    ok = s > 0
+    dm, dp = d_pp + d_p + d, d_p + d + d_n
+    lm_prev, lm_self = _div(d, dm), _div(d_pp + d_p, dm)
+    lp_self, lp_next = _div(d + d_n, dp), _div(d_p, dp)
+    a, b = _div(d, s), _div(d_p, s)
+    L = (np.where(ok, a * lm_prev, 0.0), np.where(ok, a * lm_self + b * lp_self, 1.0),
+         np.where(ok, b * lp_next, 0.0))
+    T = (np.where(ok, -lm_prev, -1.0), np.where(ok, lp_self - lm_self, 0.0),
+         np.where(ok, lp_next, 1.0))
+    return L, T
+
+
+def refine_closed_curve(points, intervals):
+    """One step of the non-uniform cubic rule on a closed polygon (``intervals[i]`` on edge
+    ``P_i P_{i+1}``): ``(points [V_0, E_0, V_1, E_1, ...], intervals)``."""
+    P = np.asarray(points, dtype=float)
+    d = np.asarray(intervals, dtype=float)
+    dp, dn = np.roll(d, 1), np.roll(d, -1)
+    w0, w1 = curve_edge_weights(dp, d, dn)
+    E = w0[:, None] * P + w1[:, None] * np.roll(P, -1, axis=0)
+    wv, wa, wb = curve_vertex_weights(dp, d)
+    V = wv[:, None] * P + wa[:, None] * np.roll(E, 1, axis=0) + wb[:, None] * E
+    out = np.empty((2 * len(P),) + P.shape[1:])
+    out[0::2], out[1::2] = V, E
+    return out, np.repeat(d / 2.0, 2)
+
+
+# ---- the surface rules ---------------------------------------------------------------------------
+def _reflect(i, n):
+    """Indices mirrored into ``0 .. n-1`` (``-1 -> 1``, ``n -> n - 2``)."""
+    for _ in range(4):
+        i = np.where(i < 0, -i, i)
+        i = np.where(i > n - 1, 2 * (n - 1) - i, i)
+    return np.clip(i, 0, np.maximum(n - 1, 0))
+
+
+def _corners(cage):
+    """Boundary vertices pinned by ``edge-and-corner`` (one incident face)."""
+    t = cage.topology
+    if cage.boundary != "edge-and-corner":
+        return np.zeros(t.n_vertices, dtype=bool)
+    return t.boundary_vertex_mask & (t.vertex_face_count == 1)
+
+
+class _Rules:
+    """Every weight of one level (eqs. 3.17-3.22 and the boundary curves), as arrays.
+
+    Per half-edge ``h``: ``dh`` its interval, ``so`` / ``st`` sigma at its origin / tip,
+    ``face_w`` its corner's normalised face-point weight. Per edge (primary half-edge ``a``):
+    ``mu0, mu1`` the M weights of ``edge_vertices[e, 0], [e, 1]``, ``aL, aR`` the weights of the
+    faces of ``a`` and of its twin, or the boundary curve weights. Per vertex row in
+    :class:`RingRows` order: ``self_w``, ``spoke_w``, ``vface_w``.
+    """
+
+    def __init__(self, t, d, corner):
+        self.t = t
+        nv, nh = t.n_vertices, t.n_halfedges
+        rr = self.rr = RingRows(t)
+        nxt, prv, twin, tip, fi = t.he_next, t.he_prev, t.he_twin, t.he_tip, t.face_indices
+        quad = t.is_quad
+        dh = self.dh = d[t.he_edge]
+        bd = t.boundary_vertex_mask
+        # ---- spokes around the origin of every half-edge: rot (ccw) and rot_cw (cw)
+        rot, rcw = t.he_rot, t.he_rot_cw
+        bh = self.boundary = np.flatnonzero(twin < 0)
+        if len(bh):
+            rot, rcw = np.maximum(rot, 0), np.maximum(rcw, 0)     # fixed below at the boundary
+        r2 = rot[rot]
+        h_next, h_prev, h_next2 = dh[rot], dh[rcw], dh[r2]
+        so = self.so = h_next2 + dh[rcw[rcw]]                      # sigma at the origin
+        last = np.zeros(nv)
+        if len(bh):
+            self._boundary_sigma(rr, d, bd, so, last)
+        st = self.st = (so[twin] if not len(bh) else
+                        np.where(twin >= 0, so[np.maximum(twin, 0)], last[tip]))
+        # ---- face points (3.17, 3.18): w_i = A_i B_i
+        go, gt = dh + so, dh + st
+        if quad:
+            go4, gt4 = go.reshape(-1, 4), gt.reshape(-1, 4)
+            w = ((gt4 + go4[:, [2, 3, 0, 1]]) * (go4[:, [3, 0, 1, 2]] + gt4[:, [1, 2, 3, 0]]))
+            self.face_w = _div(w, w.sum(axis=1, keepdims=True), 0.25).ravel()
+        else:
+            w = (gt + go[prv[prv]]) * (go[prv] + gt[nxt])
+            W = np.add.reduceat(w, t.face_offsets[:-1])[t.he_face]
+            self.face_w = _div(w, W, 1.0 / t.face_sizes[t.he_face])
+        # ---- edge points (3.19-3.21)
+        a, b = t.edge_he[:, 0], t.edge_he[:, 1]
+        inner = b >= 0
+        bb = np.where(inner, b, a) if len(bh) else b
+        soa, sta = so[a], st[a]
+        den = 2.0 * d + soa + sta
+        mu0, mu1 = _div(d + sta, den, 0.5), _div(d + soa, den, 0.5)
+        side = dh[prv] + dh[nxt]                  # the two sides of its face touching each edge
+        sL = side[a]
+        sR = side[bb] if not len(bh) else np.where(inner, side[bb], 0.0)
+        S = 2.0 * (sL + sR)
+        aL, aR = _div(sR, S), _div(sL, S)
+        # boundary: the 1-D rule along each loop
+        out_he = np.full(nv, -1, dtype=np.int64)
+        in_he = np.full(nv, -1, dtype=np.int64)
+        out_he[fi[bh]] = bh
+        in_he[tip[bh]] = bh
+        self.out_he, self.in_he = out_he, in_he
+        self.bw0, self.bw1 = np.zeros(nh), np.zeros(nh)
+        if len(bh):
+            u, wv_ = fi[bh], tip[bh]
+            d_b = dh[bh]
+            d_prev = np.where(corner[u], d_b, dh[in_he[u]])
+            d_next = np.where(corner[wv_], d_b, dh[out_he[wv_]])
+            bw0, bw1 = curve_edge_weights(d_prev, d_b, d_next)
+            eb = t.he_edge[bh]                      # their primary half-edge is bh itself
+            mu0[eb], mu1[eb], aL[eb], aR[eb] = bw0, bw1, 0.0, 0.0
+            self.bw0[bh], self.bw1[bh] = bw0, bw1
+        self.mu0, self.mu1, self.aL, self.aR = mu0, mu1, aL, aR
+        # ---- vertex points (3.22), per outgoing half-edge (spoke j of its origin)
+        mw = 0.5 * (h_prev + h_next) * so
+        fw = h_prev * h_next2                         # its face, between spokes j and j+1
+        total = np.bincount(fi, weights=mw + fw, minlength=nv)
+        nval = rr.n.astype(float)
+        coef = _div(3.0, nval * total)
+        if len(bh):
+            coef[bd] = 0.0
+        cM = coef[fi] * mw
+        den = go + gt                                 # 2 d + sigma_origin + sigma_tip
+        muV, muP = _div(gt, den, 0.5), _div(go, den, 0.5)
+        self_w = np.where(total > 0, (nval - 3.0) / np.maximum(nval, 1.0), 1.0)
+        self_w += np.bincount(fi, weights=cM * muV, minlength=nv)
+        nc = len(rr.corner)
+        spoke_w = np.zeros(len(rr.spoke_owner))
+        spoke_w[:nc] = (cM * muP)[rr.corner]
+        self.vface_w = (coef[fi] * fw)[rr.corner]
+        # boundary vertices: V = wv V + wa E_{i-1} + wb E_i along the loop
+        bv = np.flatnonzero(bd)
+        if len(bv):
+            s_, p_ = out_he[bv], in_he[bv]
+            wv, wa, wb = curve_vertex_weights(dh[p_], dh[s_])
+            pin = corner[bv]
+            wv, wa, wb = np.where(pin, 1.0, wv), np.where(pin, 0.0, wa), np.where(pin, 0.0, wb)
+            self_w[bv] = wv + wa * self.bw1[p_] + wb * self.bw0[s_]
+            # spokes: the outgoing boundary edge is ring position 0 (the vertex's first corner),
+            # the incoming one the extra spoke after the corners
+            spoke_w[t.vertex_rings()[0][bv]] = wb * self.bw1[s_]
+            spoke_w[nc:] = wa * self.bw0[p_]
+        self.self_w, self.spoke_w = self_w, spoke_w
+
+    @staticmethod
+    def _boundary_sigma(rr, d, bd, so, last):
+        """sigma at boundary vertices: spokes from the outgoing to the incoming boundary edge,
+        indices past either end mirrored (written into ``so`` and ``last``)."""
+        o, p = rr.spoke_owner, rr.spoke_pos
+        nc = len(rr.corner)
+        sel = np.flatnonzero(bd[o])
+        o, p = o[sel], p[sel]
+        n = rr.n[o]
+        sd = np.zeros(rr.nnz)
+        sd[rr.spoke_slot[sel]] = d[rr.spoke_edge[sel]]
+        base = rr.start[o] + 1
+        sig = sd[base + _reflect(p + 2, n)] + sd[base + _reflect(p - 2, n)]
+        corner_sel = sel < nc
+        so[rr.corner[sel[corner_sel]]] = sig[corner_sel]
+        last[o[~corner_sel]] = sig[~corner_sel]
+
+    # ---- matrix blocks -----------------------------------------------------------------------
+    def vertex_block(self):
+        rr, nv = self.rr, self.t.n_vertices
+        idx, val = rr.fill(self.self_w, self.spoke_w, self.vface_w, nv)
+        return rr.start, idx, val
+
+    def edge_block(self):
+        t = self.t
+        nv, ne = t.n_vertices, t.n_edges
+        ev, ef = t.edge_vertices, t.edge_faces
+        inner = ef[:, 1] >= 0
+        one = 1.0 - self.aL - self.aR
+        idx = np.stack([ev[:, 0], ev[:, 1], nv + ef[:, 0],
+                        nv + np.where(inner, ef[:, 1], ef[:, 0])], 1)
+        val = np.stack([one * self.mu0, one * self.mu1, self.aL, self.aR], 1)
+        return 4 * np.arange(ne + 1), idx.ravel(), val.ravel()
+
+    def face_matrix(self):
+        t = self.t
+        return rows_matrix(t.face_offsets, t.face_indices, self.face_w, t.n_vertices)
+
+    # ---- per half-edge views (limit masks) ---------------------------------------------------
+    def spoke_coefficients(self, R):
+        """M weights ``(muV, muP)`` and face weights ``(a_own, a_twin)`` of the edge points of
+        the spokes ``R`` (outgoing half-edges), oriented from their origin."""
+        t = self.t
+        e = t.he_edge[R]
+        prim = t.edge_he[e, 0] == R
+        muV = np.where(prim, self.mu0[e], self.mu1[e])
+        muP = np.where(prim, self.mu1[e], self.mu0[e])
+        return muV, muP, np.where(prim, self.aL[e], self.aR[e]), np.where(prim, self.aR[e],
+                                                                          self.aL[e])
+
+
+def child_knots(t, d, dh):
+    """(n_e', 2) intervals of the refined edges (fig. 3.25, SPEC §5), both ends equal:
+    ``2e, 2e+1 -> d/2``; ``2 n_e + h -> (d(prev h) + d(next h)) / 4``."""
+    ne = t.n_edges
+    k = np.empty(2 * ne + t.n_halfedges)
+    k[0:2 * ne:2] = 0.5 * d
+    k[1:2 * ne:2] = 0.5 * d
+    k[2 * ne:] = 0.25 * (dh[t.he_prev] + dh[t.he_next])
+    return np.stack([k, k], axis=1)
+
+
+def _warn_sharpness(cage, name):
+    if np.any(np.asarray(cage.edge_sharpness) > 0) or np.any(
+            np.asarray(cage.vertex_sharpness) > 0):
+        warnings.warn(f"{name}: edge and vertex sharpness are ignored (use zero knot intervals "
+                      f"for creases)", stacklevel=3)
+
+
+@register
+class NurssCubic(Subdivider):
+    """Cubic NURSS (non-uniform Catmull-Clark) of any polygon cage; see the module docstring."""
+
+    name = "nurss-cubic"
+
+    def grow(self, v, e, f, h, b):
+        return v + e + f, 2 * e + h, h, 4 * h, 2 * b
+
+    def check(self, cage):
+        cage.edge_knot()                    # raises on (i, j) != (j, i)
+        _warn_sharpness(cage, self.name)
+
+    def step(self, cage):
+        t = cage.topology
+        nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
+        d = cage.edge_knot()
+        r = _Rules(t, d, _corners(cage))
+        B = csr_from_blocks([r.vertex_block(), r.edge_block(),
+                             (np.arange(nf + 1), nv + np.arange(nf), np.ones(nf))],
+                            (nv + ne + nf, nv + nf))
+        A = r.face_matrix()
+        knots = child_knots(t, d, r.dh)
+        holes = effective_holes(cage)[t.he_face]
+        child = Cage.from_topology(None, refine_primal(t), edge_knots=knots,
+                                   boundary=cage.boundary, crease_method=cage.crease_method,
+                                   default_knot=cage.default_knot, face_holes=holes)
+        return Step(B, A), child
+
+    def limit_masks(self, cage):
+        t = cage.topology
+        nv = t.n_vertices
+        if not t.is_quad:
+            # the limit of a vertex is that of its child (primal: same index): one step first
+            step, child = self.step(cage)
+            M = step.matrix()
+            return tuple((x[:nv] @ M).tocsr() for x in self.limit_masks(child))
+        return limit_masks_quads(cage)
+
+
+# ---- limit masks -----------------------------------------------------------------------------
+def limit_masks_quads(cage):
+    """``(L, T1, T2)`` of an all-quad cage (see the module docstring)."""
+    t = cage.topology
+    nv = t.n_vertices
+    corner = _corners(cage)
+    r = _Rules(t, cage.edge_knot(), corner)
+    trip = [[[], [], []] for _ in range(3)]
+    _boundary_limits(t, r, corner, trip)
+    r_off, r_he = t.vertex_rings()
+    count = np.diff(r_off)
+    interior = ~t.boundary_vertex_mask
+    for n in np.unique(count[interior]):
+        vs = np.flatnonzero(interior & (count == n))
+        for lo in range(0, len(vs), 20000):
+            _interior_limits(t, r, vs[lo:lo + 20000], int(n), r_off, r_he, trip)
+    return tuple(coo(*x, (nv, nv)) for x in trip)
+
+
+def _emit(trip, rows, cols, vectors):
+    for k, vec in enumerate(vectors):
+        trip[k][0].append(np.broadcast_to(rows, cols.shape).ravel())
+        trip[k][1].append(cols.ravel())
+        trip[k][2].append(vec.ravel())
+
+
+def _boundary_limits(t, r, corner, trip):
+    """Boundary vertices: the 1-D limit along the loop; across, the uniform boundary tangent."""
+    bv = np.flatnonzero(t.boundary_vertex_mask)
+    if not len(bv):
+        return
+    nxt, tip, fi = t.he_next, t.he_tip, t.face_indices
+    dh = r.dh
+    s, p = r.out_he[bv], r.in_he[bv]
+    a, b = fi[p], tip[s]
+    d_p, d = dh[p], dh[s]
+    d_pp = np.where(corner[a], d_p, dh[r.in_he[a]])
+    d_n = np.where(corner[b], d, dh[r.out_he[b]])
+    (l0, l1, l2), (t0, t1, t2) = curve_limit_weights(d_pp, d_p, d, d_n)
+    pin = corner[bv]
+    cols3 = np.stack([a, bv, b], 1)
+    L = np.where(pin[:, None], [0.0, 1.0, 0.0], np.stack([l0, l1, l2], 1))
+    T1 = np.where(pin[:, None], [0.0, -1.0, 1.0], np.stack([t0, t1, t2], 1))
+    # across: sum 4 sin(q th) P_q + (sin(q th) + sin((q+1) th)) Q_q - W (P_a + 4 V + P_b) / 6
+    r_off, r_he = t.vertex_rings()
+    m = np.diff(r_off)[bv]
+    owner = np.repeat(np.arange(len(bv)), m)
+    q = (np.arange(m.sum()) - np.repeat(np.cumsum(m) - m, m)).astype(float)
+    R = r_he[np.repeat(r_off[bv], m) + q.astype(np.int64)]
+    th = np.pi / m[owner]
+    ws = np.where(q > 0, 4.0 * np.sin(q * th), 0.0)
+    wc = np.sin(q * th) + np.sin((q + 1) * th)
+    W = np.bincount(owner, weights=ws + wc, minlength=len(bv))
+    one = m == 1                                    # a single face: its far corner
+    wc = np.where(one[owner], 1.0, wc)
+    W = np.where(one, 1.0, W)
+    T2_3 = -W[:, None] * np.array([1.0, 4.0, 1.0]) / 6.0
+    # corners: along the two boundary edges
+    T2_3 = np.where(pin[:, None], [1.0, -1.0, 0.0], T2_3)
+    _emit(trip, bv[:, None], cols3, (L, T1, T2_3))
+    keep = ~pin[owner]
+    rows = bv[owner][keep]
+    trip[2][0] += [rows, rows]
+    trip[2][1] += [tip[R][keep], fi[nxt[nxt[R]]][keep]]
+    trip[2][2] += [ws[keep], wc[keep]]
+
+
+def _ring_roll(x, s):
+    """``x[:, j + s]`` (cyclic)."""
+    return np.roll(x, -s, axis=1)
+
+
+def _local_coefficients(h, a, b):
+    """Weights of the 1-ring rules of V when its neighbours are regular and stationary
+    (``c = h``, ``o_a = a``, ``o_b = b``: every level after the first), from the spokes ``h``,
+    the 1-ring face sides ``a_j = |P_j Q_j|``, ``b_j = |Q_j P_{j+1}|``; (N, n) arrays."""
+    n = h.shape[1]
+    R = _ring_roll
+    sV = R(h, 2) + R(h, -2)
+    h1 = R(h, 1)
+    dd = (h, a, b, h1)                       # face j: V->P_j, P_j->Q_j, Q_j->P_{j+1}, P_{j+1}->V
+    so = (sV, 2.0 * R(b, -1), 2.0 * b, 2.0 * h1)
+    st = (2.0 * h, 2.0 * a, 2.0 * R(a, 1), R(sV, 1))
+    go = [dd[i] + so[i] for i in range(4)]
+    gt = [dd[i] + st[i] for i in range(4)]
+    w = np.stack([(gt[i] + go[(i - 2) % 4]) * (go[(i - 1) % 4] + gt[(i + 1) % 4])
+                  for i in range(4)], axis=-1)
+    fw = _div(w, w.sum(axis=-1, keepdims=True), 0.25)
+    den = 4.0 * h + sV
+    muV, muP = _div(3.0 * h, den, 0.5), _div(h + sV, den, 0.5)
+    s_own, s_twin = h1 + a, R(h, -1) + R(b, -1)
+    S = 2.0 * (s_own + s_twin)
+    a_own, a_twin = _div(s_twin, S), _div(s_own, S)
+    mw = 0.5 * (R(h, -1) + h1) * sV
+    fv = R(h, -1) * R(h, 2)
+    total = (mw + fv).sum(axis=1)
+    coef = _div(3.0, n * total)[:, None]
+    cM = coef * mw
+    vc = np.where(total > 0, (n - 3.0) / n + (cM * muV).sum(axis=1), 1.0)
+    return fw, muV, muP, a_own, a_twin, vc, cM * muP, coef * fv
+
+
+def _left_apply(vec, co):
+    """Row vectors ``vec`` (N, 2n+1) times the ring matrices given by coefficients ``co``."""
+    fw, muV, muP, a_own, a_twin, vc, vP, vF = co
+    n = muV.shape[1]
+    lV, lE, lF = vec[:, 0], vec[:, 1:1 + n], vec[:, 1 + n:]
+    g = lV[:, None] * vF + lE * a_own + _ring_roll(lE * a_twin, 1) + lF
+    one = lE * (1.0 - a_own - a_twin)
+    out = np.empty_like(vec)
+    out[:, 0] = lV * vc + (one * muV).sum(axis=1) + (g * fw[..., 0]).sum(axis=1)
+    out[:, 1:1 + n] = lV[:, None] * vP + one * muP + g * fw[..., 1] + np.roll(
+        g * fw[..., 3], 1, axis=1)
+    out[:, 1 + n:] = g * fw[..., 2]
+    return out
+
+
+def _ring_matrix(co):
+    """Dense (N, 2n+1, 2n+1) ring matrices (rows V', E_j, F_j over columns V, P_j, Q_j)."""
+    n = co[1].shape[1]
+    N, m = len(co[1]), 2 * n + 1
+    eye = np.broadcast_to(np.eye(m), (N, m, m))
+    return np.stack([_left_apply(np.ascontiguousarray(eye[:, i]), co) for i in range(m)], 1)
+
+
+def _tensor_ring(u, v):
+    """(N, 9) weights on ``[V, P_0..P_3, Q_0..Q_3]`` of the product of the 1-D weights ``u``
+    (of ``P_2, V, P_0``) and ``v`` (of ``P_3, V, P_1``)."""
+    um, u0, up = u
+    vm, v0, vp = v
+    return np.stack([u0 * v0, up * v0, u0 * vp, um * v0, u0 * vm,
+                     up * vp, um * vp, um * vm, up * vm], axis=1)
+
+
+def _tensor_limit(c, h):
+    """Limit point and tangents of a tensor-product vertex: spokes ``h`` (N, 4), the intervals
+    ``c`` beyond the ring (N, 4, outward from ``P_j``)."""
+    Lu, Tu = curve_limit_weights(c[:, 2], h[:, 2], h[:, 0], c[:, 0])
+    Lv, Tv = curve_limit_weights(c[:, 3], h[:, 3], h[:, 1], c[:, 1])
+    return _tensor_ring(Lu, Lv), _tensor_ring(Tu, Lv), _tensor_ring(Lu, Tv)
+
+
+def _planar_ring(n):
+    """A regular planar layout of the ring ``[V, P_j, Q_j]`` (for orienting tangents)."""
+    ang = 2 * np.pi * np.arange(n) / n
+    P = np.stack([np.cos(ang), np.sin(ang)], 1)
+    Q = np.sqrt(2.0) * np.stack([np.cos(ang + np.pi / n), np.sin(ang + np.pi / n)], 1)
+    return np.vstack([[0.0, 0.0], P, Q])
+
+
+def _stationary_functionals(h):
+    """Limit and tangent functionals of the stationary ring matrix of spokes ``h`` (N, n)."""
+    N, n = h.shape
+    if n == 4:
+        return _tensor_limit(h, h)
+    S = _ring_matrix(_local_coefficients(h, _ring_roll(h, 1), h))
+    P = S.copy()
+    for _ in range(14):
+        P = P @ P
+    L = P[:, 0, :]
+    w, vl = np.linalg.eig(np.transpose(S, (0, 2, 1)))
+    order = np.argsort(-np.abs(w), axis=1)
+    # drop the eigenvalue 1 (largest modulus), keep the next two
+    i2, i3 = order[:, 1], order[:, 2]
+    ar = np.arange(N)
+    v2, v3 = vl[ar, :, i2], vl[ar, :, i3]
+    cplx = np.abs(w[ar, i2].imag) > 1e-12
+    T1 = np.real(v2)
+    T2 = np.where(cplx[:, None], np.imag(v2), np.real(v3))
+    X = _planar_ring(n)
+    a, b = T1 @ X, T2 @ X
+    z = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    T2 = np.where((z < 0)[:, None], -T2, T2)
+    # degenerate spectra: the uniform Catmull-Clark tangents instead
+    bad = ~(np.abs(z) > 1e-9 * (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1) + 1e-300))
+    if bad.any():
+        ang = 2 * np.pi * np.arange(n) / n
+        c1 = np.concatenate([[0.0], 4 * np.cos(ang), np.cos(ang) + np.roll(np.cos(ang), -1)])
+        c2 = np.concatenate([[0.0], 4 * np.sin(ang), np.sin(ang) + np.roll(np.sin(ang), -1)])
+        T1[bad], T2[bad] = c1, c2
+    return L, T1, T2
+
+
+def _interior_limits(t, r, vs, n, r_off, r_he, trip):
+    """Limit rows of interior vertices ``vs`` of valence ``n`` (see the module docstring)."""
+    nxt, prv, tip, fi = t.he_next, t.he_prev, t.he_tip, t.face_indices
+    pos = r_off[vs][:, None] + np.arange(n)
+    R = r_he[pos]                                           # spokes, ccw
+    nR, nnR = nxt[R], nxt[nxt[R]]
+    cols = np.concatenate([vs[:, None], tip[R], fi[nnR]], axis=1)
+    dh = r.dh
+    h, a, b = dh[R], dh[nR], dh[nnR]
+    # level-0 ring coefficients, gathered from this level's rules
+    fw = np.stack([r.face_w[R], r.face_w[nR], r.face_w[nnR], r.face_w[prv[R]]], axis=-1)
+    muV, muP, a_own, a_twin = r.spoke_coefficients(R)
+    # RingRows keeps the corners (and their spokes) in ring order: index = ring position
+    co0 = (fw, muV, muP, a_own, a_twin, r.self_w[vs], r.spoke_w[pos], r.vface_w[pos])
+    N = len(vs)
+    scale = np.maximum(h.max(axis=1), 1e-300)
+    h1 = _ring_roll(h, 1)
+    dev = (np.abs(a - h1) + np.abs(b - h)).max(axis=1) / scale
+    # exact tensor-product vertices
+    tensor = np.zeros(N, dtype=bool)
+    if n == 4:
+        bdm = t.boundary_vertex_mask
+        val = t.valence
+        P, Q = tip[R], fi[nnR]
+        c = r.st[R] / 2.0
+        oa, ob = r.st[nR] / 2.0, r.so[nnR] / 2.0
+        tol = 1e-12 * np.maximum(scale, np.abs(c).max(axis=1))[:, None]
+        tensor = ((val[P] == 4) & (val[Q] == 4) & ~bdm[P] & ~bdm[Q]).all(axis=1)
+        tensor &= (np.abs(a - h1) <= tol).all(1) & (np.abs(b - h) <= tol).all(1)
+        tensor &= (np.abs(oa - _ring_roll(c, 1)) <= tol).all(1) & (np.abs(ob - c) <= tol).all(1)
+        if tensor.any():
+            _emit(trip, vs[tensor][:, None], cols[tensor], _tensor_limit(c[tensor], h[tensor]))
+    rest = np.flatnonzero(~tensor)
+    if not len(rest):
+        return
+    sub = tuple(x[rest] for x in co0)
+    hr, ar_, br = h[rest], a[rest], b[rest]
+    F = list(_stationary_functionals(hr))
+    dmax = dev[rest].max() if len(rest) else 0.0
+    K = 0 if dmax <= LIMIT_TOLERANCE else int(np.ceil(np.log(dmax / LIMIT_TOLERANCE) / np.log(4)))
+    K = min(K, 30)
+    h1r = _ring_roll(hr, 1)
+    for k in range(K, 0, -1):
+        f = 0.5 ** k
+        co = _local_coefficients(hr, h1r + (ar_ - h1r) * f, hr + (br - hr) * f)
+        F = [_left_apply(x, co) for x in F]
+    F = [_left_apply(x, sub) for x in F]
+    _emit(trip, vs[rest][:, None], cols[rest], F)
