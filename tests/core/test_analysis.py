@@ -193,7 +193,7 @@ def test_nurss_with_equal_intervals_is_the_uniform_scheme():
         assert A.eigenvalues(nurss, 5, intervals=[1, 2, 1, 3, 1], level=1)[0] == pytest.approx(1)
     # spoke intervals reach the cage of the scheme (checked on the cage the analysis builds)
     cage = A._disk_cage("primal", 5, 3, [1, 2, 1, 3, 1])
-    assert cage.knots[(0, A._point_id("primal", 5, 1, 1, 0))] == 2.0
+    assert cage.knots[(0, int(A._point_id("primal", 5, 1, 1, 0)))] == 2.0
 
 
 # ---- checks, eigenvectors, maps, reports ------------------------------------------------------
