@@ -430,20 +430,22 @@ def characteristic_map(scheme, valence, levels=4, **kw):
 
     Returns a dict: ``points`` (N, 2), ``faces`` (list of index lists) of the refined faces over
     the ring of patches around the centre, ``signed_areas`` of those faces and ``folds`` (faces
-    whose orientation differs from the majority: 0 for a regular-looking map).
+    whose orientation differs from the majority: 0 for a regular-looking map). For a scheme that
+    is not stationary (NURSS with uneven ``intervals``) the eigenvectors are those of ``level``
+    and the net is refined with the cage's intervals: an illustration, not the exact map.
     """
     sub, kind = _subdivider(scheme)
     n = int(valence)
     S = local_matrix(scheme, n, **kw)
     basis = subdominant_basis(S)
-    pts, faces, (k, a, b) = disk(kind, n, 2)
+    _, faces, (k, a, b) = disk(kind, n, 2)
     # rotate and scale the eigenspace basis so that sector k's first point lies near angle k
     ring = np.flatnonzero((np.maximum(a, b) == (0 if kind == "dual" else 1)) & (b == 0))
     target = np.stack([np.cos(2 * np.pi * k[ring] / n), np.sin(2 * np.pi * k[ring] / n)], 1)
     A, *_ = np.linalg.lstsq(basis[ring], target, rcond=None)
     xy = basis @ A
-    from .cage import Cage
-    cage = Cage(np.column_stack([xy, np.zeros(len(xy))]), faces)
+    cage = _disk_cage(kind, n, 2, kw.get("intervals")).with_points(
+        np.column_stack([xy, np.zeros(len(xy))]))
     out = sub.refine(cage, int(levels))
     t = out.topology
     inside = np.zeros(t.n_vertices, dtype=bool)
@@ -675,6 +677,11 @@ def cli_add_arguments(parser):
                         help="valences, as 3-12 or 3,5,8 (default 3-12)")
     parser.add_argument("--curves", type=_range, default=None, metavar="DEGREES",
                         help="also the uniform B-spline curves of these degrees (e.g. 1-6)")
+    parser.add_argument("--intervals", type=lambda s: [float(v) for v in s.split(",")],
+                        help="NURSS: n knot intervals on the spokes (primal) or the central "
+                             "face's edges (dual), for a single valence n")
+    parser.add_argument("--level", type=int, default=0,
+                        help="refinement level of the local matrix (non-stationary schemes)")
     parser.add_argument("--out", default="analysis", help="folder for the report files")
     parser.add_argument("--no-plots", action="store_true", help="tables only")
     parser.add_argument("--json", action="store_true", help="print JSON instead of tables")
@@ -688,9 +695,14 @@ def cli_run(args):
         raise CageError(f"schemes not available in this build: {', '.join(missing)}")
     if min(args.valences) < 3:
         raise CageError("valences must be >= 3")
+    kw = {"level": int(args.level)}
+    if args.intervals is not None:
+        if len(args.valences) != 1 or len(args.intervals) != args.valences[0]:
+            raise CageError("--intervals needs a single valence n and n values")
+        kw["intervals"] = args.intervals
     results = {}
     for scheme in schemes:
-        results[scheme] = report(scheme, args.out, args.valences, plots=not args.no_plots)
+        results[scheme] = report(scheme, args.out, args.valences, plots=not args.no_plots, **kw)
     if args.curves:
         results["curves"] = curve_report(args.out, args.curves, plots=not args.no_plots)
     if args.json:

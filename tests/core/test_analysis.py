@@ -249,3 +249,6 @@ def test_report_and_cli(tmp_path, capsys):
                      "--out", str(tmp_path / "c")])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and data["loop"]["rows"][0]["lambda1"] == pytest.approx(0.5)
+    code = cli.main(["analyse", "--scheme", "catmull-clark", "--valences", "3,5",
+                     "--intervals", "1,2,3", "--out", str(tmp_path / "d")])
+    assert code == 1 and "single valence" in capsys.readouterr().err
