@@ -1,0 +1,754 @@
+"""The limit surface as tensor-product B-spline patches (pure numpy; the CAD bridge's maths).
+
+Catmull-Clark on a regular quad region is the uniform bicubic B-spline whose control net is the cage
+itself; boundaries and infinitely sharp creases are the same spline with the phantom row
+``P_-1 = 2 P_0 - P_1`` (the crease rule ``3/4 V + 1/8 (P_a + P_b)`` and the midpoint edge rule are
+the smooth rules applied to that reflected row; it reproduces itself under refinement), and a
+corner-rule vertex with one face is the phantom in both directions (``P_-1,-1 = 4 P_00 - 2 P_10 -
+2 P_01 + P_11``).
+
+How a cage becomes patches (:func:`extract_patches`):
+
+1. *Base level*: refine until every face is a quad and no finite sharpness is left (semi-sharp
+   creases have decayed; their effect is in the points).
+2. *Packing*: greedy maximal rectangles of base faces, grown while every vertex strictly inside is
+   a regular interior vertex (valence 4, no sharp edge) and every vertex inside a side is regular
+   for the rectangle (interior valence 4 with a smooth side, or a crease / boundary vertex with two
+   faces on this side and the side along the crease). Corners may be anything. One rectangle is
+   one B-spline surface: the B-rep face count stays near the cage's face count.
+3. *Exact poles*: the rectangle's vertex grid plus one ring (across its sides, or phantom rows at
+   sharp sides) are the poles of a uniform bicubic B-spline, clamped to the rectangle by knot
+   insertion.
+4. *Irregular corners* (extraordinary vertices, darts, irregular crease/boundary corners): the
+   rectangle is taken ``depth`` levels deeper, where only the corner cell of size ``2^-depth``
+   touches the vertex, and its exact surface is reduced (exactly) to the graded knot vector
+   ``0, 2^-depth (double), 2^-depth+1, ..., 1/2, 1, 2, ...``: every cell but that corner cell is the
+   limit surface. The four poles of the corner cell (double knots keep C1 inside the patch) become:
+   the exact limit point; the two spoke poles, shared by the patches around the vertex and moved
+   into its tangent plane (the exact limit normal; a plane fitted through the crease tangent at
+   sharp sectors), so the patches meet with one tangent plane at the vertex and C0 along the
+   spokes; the twist as the exact spline leaves it. What remains is a small G1 defect along the
+   spokes inside the corner cell, shrinking with ``depth``: :func:`spoke_continuity` measures it.
+
+Doo-Sabin is a uniform biquadratic B-spline on regular regions (``P_-1 = P_0`` at its boundaries,
+which follow the Chaikin curve); :func:`extract_patches` handles cages whose refined net is regular
+there (see ``scheme``).
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import CageError
+from .schemes import make_subdivider
+from .schemes._sharp import effective_edge_sharpness, effective_holes, effective_vertex_sharpness
+
+DEGREE = 3
+
+
+# ---- 1-D B-spline algebra ------------------------------------------------------------------------
+def insert_knot(knots, matrix, x, p):
+    """Boehm insertion of ``x``: returns ``(new knots, new matrix)`` with ``new = B @ old`` rows."""
+    t = np.asarray(knots, dtype=float)
+    k = int(np.searchsorted(t, x, side="right")) - 1
+    n = matrix.shape[0]
+    out = np.empty((n + 1,) + matrix.shape[1:])
+    mult = int(np.count_nonzero(np.abs(t - x) <= 1e-12))
+    last = k - mult                               # poles k-p+1 .. k-mult are blended
+    out[:k - p + 1] = matrix[:k - p + 1]
+    for i in range(max(k - p + 1, 1), last + 1):
+        den = t[i + p] - t[i]
+        a = (x - t[i]) / den if den > 0 else 0.0
+        out[i] = (1.0 - a) * matrix[i - 1] + a * matrix[i]
+    out[last + 1:] = matrix[last:]
+    return np.insert(t, k + 1, x), out
+
+
+def clamp_matrix(knots, p, lo, hi):
+    """Clamp a spline with full knot vector ``knots`` to ``[lo, hi]``: ``(clamped knots, C)`` with
+    ``clamped poles = C @ poles`` (knot insertion to multiplicity p, outer poles dropped)."""
+    t = np.asarray(knots, dtype=float)
+    M = np.eye(len(t) - p - 1)
+    for x in (lo, hi):
+        while np.count_nonzero(np.isclose(t, x, rtol=0, atol=1e-12)) < p:
+            t, M = insert_knot(t, M, x, p)
+    r = int(np.flatnonzero(np.isclose(t, lo, rtol=0, atol=1e-12))[0])
+    s = int(np.flatnonzero(np.isclose(t, hi, rtol=0, atol=1e-12))[0])
+    new_t = np.concatenate([[lo], t[r:s + p], [hi]])
+    new_t[:p + 1] = lo
+    new_t[-(p + 1):] = hi
+    return new_t, M[r - 1:s]
+
+
+def insertion_matrix(coarse, fine, p):
+    """``T`` with ``fine poles = T @ coarse poles`` (``coarse`` a sub-multiset of ``fine``)."""
+    t = np.asarray(coarse, dtype=float)
+    M = np.eye(len(t) - p - 1)
+    for x in _multiset_difference(fine, coarse):
+        t, M = insert_knot(t, M, x, p)
+    if len(t) != len(fine) or not np.allclose(t, fine, rtol=0, atol=1e-12):
+        raise ValueError("coarse knots are not contained in the fine knots")
+    return M
+
+
+def _multiset_difference(big, small):
+    big = list(np.asarray(big, dtype=float))
+    for x in np.asarray(small, dtype=float):
+        for i, y in enumerate(big):
+            if abs(x - y) <= 1e-12:
+                del big[i]
+                break
+        else:
+            raise ValueError(f"knot {x} is not in the fine knot vector")
+    return big
+
+
+def unique_knots(t):
+    """Full knot vector -> (distinct knots, multiplicities)."""
+    t = np.asarray(t, dtype=float)
+    keep = np.concatenate([[True], np.abs(np.diff(t)) > 1e-12])
+    idx = np.flatnonzero(keep)
+    mults = np.diff(np.concatenate([idx, [len(t)]]))
+    return t[idx], mults
+
+
+def basis_matrix(t, p, x, deriv=0):
+    """(len(x), n_poles) values of the B-spline basis (or its ``deriv``-th derivative) at ``x``
+    (an independent evaluator: scipy's ``BSpline.design_matrix``; derivatives by differencing the
+    poles)."""
+    from scipy.interpolate import BSpline
+    t = np.asarray(t, dtype=float)
+    n = len(t) - p - 1
+    x = np.clip(np.asarray(x, dtype=float).ravel(), t[p], t[n])
+    if deriv == 0:
+        return BSpline.design_matrix(x, t, p).toarray()
+    D = np.zeros((n - 1, n))
+    i = np.arange(n - 1)
+    w = p / (t[i + p + 1] - t[i + 1])
+    D[i, i] = -w
+    D[i, i + 1] = w
+    return basis_matrix(t[1:-1], p - 1, x, deriv - 1) @ D
+
+
+# ---- results -----------------------------------------------------------------------------------
+@dataclass
+class Patch:
+    """One B-spline surface over a rectangle of base faces.
+
+    ``poles`` (nu, nv, 3); ``uknots``/``vknots`` full (clamped) knot vectors; parameters in base-face
+    units, ``u`` in ``[0, size[0]]``, ``v`` in ``[0, size[1]]``. ``corner_cells`` are the parameter
+    boxes ``((u0, u1), (v0, v1))`` that approximate the surface (irregular corners); everything else
+    is the limit surface. ``faces``: base faces covered, (a, b) grid; ``corners``: base vertex ids at
+    (0,0), (a,0), (a,b), (0,b); ``irregular``: which of them are irregular.
+    """
+    poles: np.ndarray
+    uknots: np.ndarray
+    vknots: np.ndarray
+    degree: tuple
+    size: tuple
+    faces: np.ndarray
+    corners: tuple
+    irregular: tuple
+    corner_cells: list = field(default_factory=list)
+    level: int = 0
+    halfedges: np.ndarray = None       # (a, b) base half-edge grid (bottom edge of each cell)
+
+    def mults(self):
+        return unique_knots(self.uknots), unique_knots(self.vknots)
+
+    def evaluate(self, u, v, du=0, dv=0):
+        """Points (or partial derivatives) at parameter arrays ``u``, ``v`` (same shape)."""
+        u = np.asarray(u, dtype=float).ravel()
+        v = np.asarray(v, dtype=float).ravel()
+        Bu = basis_matrix(self.uknots, self.degree[0], u, du)
+        Bv = basis_matrix(self.vknots, self.degree[1], v, dv)
+        return np.einsum("ki,ijc,kj->kc", Bu, self.poles, Bv)
+
+    def evaluate_grid(self, us, vs, du=0, dv=0):
+        Bu = basis_matrix(self.uknots, self.degree[0], us, du)
+        Bv = basis_matrix(self.vknots, self.degree[1], vs, dv)
+        return np.einsum("ai,ijc,bj->abc", Bu, self.poles, Bv)
+
+    def in_corner_cell(self, u, v):
+        u = np.asarray(u, dtype=float)
+        v = np.asarray(v, dtype=float)
+        out = np.zeros(np.broadcast(u, v).shape, dtype=bool)
+        for (u0, u1), (v0, v1) in self.corner_cells:
+            out |= (u >= u0 - 1e-12) & (u <= u1 + 1e-12) & (v >= v0 - 1e-12) & (v <= v1 + 1e-12)
+        return out
+
+
+@dataclass
+class PatchSet:
+    patches: list
+    scheme: str
+    base_level: int
+    depth: int
+    base: object                       # the base-level Cage (with points)
+    irregular_vertices: np.ndarray     # base vertex ids treated as irregular corners
+    notes: list = field(default_factory=list)
+    spokes: dict = field(default_factory=dict)   # (vertex, base edge) -> shared spoke pole
+
+    @property
+    def n_patches(self):
+        return len(self.patches)
+
+    def summary(self):
+        return (f"{self.scheme}: base level {self.base_level}, {self.base.n_faces} base faces -> "
+                f"{len(self.patches)} B-spline patches ({sum(p.poles.shape[0] * p.poles.shape[1] for p in self.patches)} poles), "
+                f"{len(self.irregular_vertices)} irregular vertices (depth {self.depth})")
+
+
+# ---- base level -------------------------------------------------------------------------------
+def base_cage(cage, scheme, max_levels=8):
+    """``(level, Cage)``: ``cage`` refined until all faces are quads and no finite sharpness is left."""
+    sub = make_subdivider(scheme)
+    current, level = cage, 0
+    while True:
+        s = effective_edge_sharpness(current)
+        vs = effective_vertex_sharpness(current)
+        semi = (np.isfinite(s) & (s > 0)).any() or (np.isfinite(vs) & (vs > 0)).any()
+        if current.topology.is_quad and not semi:
+            return level, current
+        if level >= max_levels:
+            raise CageError(f"B-spline patches: semi-sharp creases still active after {level} "
+                            f"levels; use sharpness 0, >= 10 or below {max_levels}")
+        current = sub.refine(current, 1)
+        level += 1
+
+
+class _Classes:
+    """Per-vertex and per-corner regularity of a quad cage with only smooth / infinitely sharp edges."""
+
+    def __init__(self, cage):
+        t = cage.topology
+        self.t = t
+        nv = t.n_vertices
+        s = effective_edge_sharpness(cage)
+        self.sharp = np.isinf(s)
+        vs = effective_vertex_sharpness(cage)
+        n_sharp = np.bincount(t.edge_vertices[self.sharp].ravel(), minlength=nv)
+        bd = t.boundary_vertex_mask
+        self.corner_rule = (vs > 0) | (n_sharp >= 3)
+        self.crease_rule = ~self.corner_rule & (n_sharp == 2)
+        self.interior_regular = ~bd & (n_sharp == 0) & (t.valence == 4) & ~self.corner_rule
+        # sector size of every corner (faces between sharp spokes around its vertex)
+        self.sector = np.full(t.n_halfedges, -1, dtype=np.int64)
+        self.sector_id = np.full(t.n_halfedges, -1, dtype=np.int64)
+        r_off, r_he = t.vertex_rings()
+        he_edge = t.he_edge
+        prev = t.he_prev
+        smooth_v = (n_sharp == 0) & ~bd
+        counts = np.diff(r_off)
+        owner = np.repeat(np.arange(nv), counts)
+        self.sector[r_he] = np.where(smooth_v[owner], counts[owner], -1)
+        self.sector_id[r_he] = np.where(smooth_v[owner], 0, -1)
+        for v in np.flatnonzero(~smooth_v):
+            corners = r_he[r_off[v]:r_off[v + 1]]
+            m = len(corners)
+            # spoke k = outgoing edge of corner k; spoke k+1 = incoming edge of corner k (prev)
+            sh_out = self.sharp[he_edge[corners]]
+            sh_in = self.sharp[he_edge[prev[corners]]]
+            labels = np.zeros(m, dtype=np.int64)
+            lab = 0
+            for k in range(1, m):
+                if sh_in[k - 1] or sh_out[k]:
+                    lab += 1
+                labels[k] = lab
+            if not bd[v] and not (sh_in[m - 1] or sh_out[0]):
+                labels[labels == labels[-1]] = 0          # the last sector wraps to the first
+            sizes = np.bincount(labels)
+            self.sector[corners] = sizes[labels]
+            self.sector_id[corners] = labels
+        v_of = t.face_indices
+        self.corner_regular = (self.interior_regular[v_of]
+                               | (self.crease_rule[v_of] & (self.sector == 2))
+                               | (self.corner_rule[v_of] & (self.sector == 1)))
+
+
+# ---- packing ----------------------------------------------------------------------------------
+class _Grid:
+    """Walks of a quad topology (base level: general arrays)."""
+
+    def __init__(self, t):
+        self.nxt = t.he_next
+        self.prv = t.he_prev
+        self.twin = t.he_twin
+        self.org = t.face_indices
+        self.face = t.he_face
+        self.edge = t.he_edge
+
+    def vertices(self, H):
+        A, B = H.shape
+        G = np.empty((A + 1, B + 1), dtype=np.int64)
+        G[:A, :B] = self.org[H]
+        G[A, :B] = self.org[self.nxt[H[A - 1, :]]]
+        G[:A, B] = self.org[self.prv[H[:, B - 1]]]
+        G[A, B] = self.org[self.nxt[self.nxt[H[A - 1, B - 1]]]]
+        return G
+
+    def sides(self, H):
+        """Half-edges of the four sides, ccw: bottom (left->right), right (up), top (right->left),
+        left (down)."""
+        nxt, prv = self.nxt, self.prv
+        return (H[:, 0], nxt[H[-1, :]], nxt[nxt[H[::-1, -1]]], prv[H[0, ::-1]])
+
+    def corner_halfedges(self, H):
+        """Corner of the rectangle's corner cell at (0,0), (A,0), (A,B), (0,B), each pointing ccw
+        along the rectangle's boundary."""
+        nxt, prv = self.nxt, self.prv
+        return (H[0, 0], nxt[H[-1, 0]], nxt[nxt[H[-1, -1]]], prv[H[0, -1]])
+
+
+def _step(g, cls, H, direction):
+    """H extended by one column/row in ``direction`` (0 +u, 1 +v, 2 -u, 3 -v), or None."""
+    twin, nxt, prv = g.twin, g.nxt, g.prv
+    if direction == 0:
+        e = nxt[H[-1, :]]
+    elif direction == 1:
+        e = nxt[nxt[H[:, -1]]]
+    elif direction == 2:
+        e = prv[H[0, :]]
+    else:
+        e = H[:, 0]
+    tw = twin[e]
+    if (tw < 0).any() or cls.sharp[g.edge[e]].any():
+        return None
+    if direction == 0:
+        col = nxt[tw]
+        return np.concatenate([H, col[None, :]], axis=0)
+    if direction == 1:
+        row = tw
+        return np.concatenate([H, row[:, None]], axis=1)
+    if direction == 2:
+        col = prv[tw]
+        return np.concatenate([col[None, :], H], axis=0)
+    row = nxt[nxt[tw]]
+    return np.concatenate([row[:, None], H], axis=1)
+
+
+def _valid(g, cls, H, taken):
+    faces = g.face[H]
+    if taken[faces].any() or len(np.unique(faces)) != faces.size:
+        return False
+    G = g.vertices(H)
+    if len(np.unique(G)) != G.size:
+        return False
+    if not cls.interior_regular[G[1:-1, 1:-1]].all():
+        return False
+    for side in g.sides(H):
+        if len(side) < 2:
+            continue
+        sh = cls.sharp[g.edge[side]]
+        a, b = sh[:-1], sh[1:]                 # the two side edges at each side-interior vertex
+        corner = side[1:]                      # corner (in the rectangle) at that vertex
+        v = g.org[corner]
+        ok = (~a & ~b & cls.interior_regular[v]) | (a & b & cls.crease_rule[v]
+                                                     & (cls.sector[corner] == 2))
+        if not ok.all():
+            return False
+    return True
+
+
+def pack(cage, cls=None, holes=None):
+    """Greedy maximal rectangles of faces: a list of (a, b) half-edge grids ``H``."""
+    t = cage.topology
+    cls = cls or _Classes(cage)
+    g = _Grid(t)
+    taken = np.zeros(t.n_faces, dtype=bool) if holes is None else holes.copy()
+    rects = []
+    for f in range(t.n_faces):
+        if taken[f]:
+            continue
+        H = np.array([[t.face_offsets[f]]], dtype=np.int64)
+        grown = True
+        while grown:
+            grown = False
+            for d in range(4):
+                H2 = _step(g, cls, H, d)
+                if H2 is not None and _valid(g, cls, H2, taken):
+                    H = H2
+                    grown = True
+        taken[g.face[H].ravel()] = True
+        rects.append(H)
+    return rects
+
+
+def refine_grid(H):
+    """The half-edge grid of the same rectangle one Catmull-Clark level down (child ids; in an
+    all-quad topology the half-edges of face f are 4f .. 4f+3)."""
+    A, B = H.shape
+    out = np.empty((2 * A, 2 * B), dtype=np.int64)
+    n = _quad_next(H)
+    out[0::2, 0::2] = 4 * H
+    out[1::2, 0::2] = 4 * n + 3
+    out[1::2, 1::2] = 4 * _quad_next(n) + 2
+    out[0::2, 1::2] = 4 * _quad_next(_quad_next(n)) + 1
+    return out
+
+
+# ---- poles of one rectangle ---------------------------------------------------------------------
+def window(g, sharp, P, H, corner_ok):
+    """(A+3, B+3, 3) poles: the rectangle's vertex grid and one ring around it. ``corner_ok[k]``:
+    whether corner k is regular (else its outer pole is a placeholder)."""
+    A, B = H.shape
+    G = g.vertices(H)
+    W = np.zeros((A + 3, B + 3, 3))
+    W[1:A + 2, 1:B + 2] = P[G]
+    twin, nxt, prv, org = g.twin, g.nxt, g.prv, g.org
+
+    def across(side_he):
+        tw = twin[side_he]
+        sh = sharp[g.edge[side_he]] | (tw < 0)
+        tw = np.maximum(tw, 0)
+        first = org[nxt[nxt[tw]]]          # across the origin of each side half-edge
+        last = org[prv[tw[-1]]]            # across the tip of the last
+        return np.concatenate([first, [last]]), np.concatenate([sh, [sh[-1]]])
+
+    bottom, right, top, left = g.sides(H)
+    # bottom: vertices G[0..A, 0] -> W[1..A+1, 0]
+    ids, sh = across(bottom)
+    W[1:A + 2, 0] = np.where(sh[:, None], 2 * W[1:A + 2, 1] - W[1:A + 2, 2], P[ids])
+    ids, sh = across(right)                # G[A, 0..B] -> W[A+2, 1..B+1]
+    W[A + 2, 1:B + 2] = np.where(sh[:, None], 2 * W[A + 1, 1:B + 2] - W[A, 1:B + 2], P[ids])
+    ids, sh = across(top)                  # G[A..0, B] -> W[A+1..1, B+2]
+    W[A + 1:0:-1, B + 2] = np.where(sh[:, None], 2 * W[A + 1:0:-1, B + 1] - W[A + 1:0:-1, B],
+                                    P[ids])
+    ids, sh = across(left)                 # G[0, B..0] -> W[0, B+1..1]
+    W[0, B + 1:0:-1] = np.where(sh[:, None], 2 * W[1, B + 1:0:-1] - W[2, B + 1:0:-1], P[ids])
+    # corners of the window: (target, reflection across the leaving side, across the arriving side)
+    spots = (((0, 0), (0, 1), (0, 2), (1, 0), (2, 0)),
+             ((A + 2, 0), (A + 1, 0), (A, 0), (A + 2, 1), (A + 2, 2)),
+             ((A + 2, B + 2), (A + 2, B + 1), (A + 2, B), (A + 1, B + 2), (A, B + 2)),
+             ((0, B + 2), (1, B + 2), (2, B + 2), (0, B + 1), (0, B)))
+    sides = (bottom, right, top, left)
+    for k, ch in enumerate(g.corner_halfedges(H)):
+        target, a1, a2, b1, b2 = spots[k]
+        out_side, in_side = sides[k][0], sides[k - 1][-1]
+        if sharp[g.edge[out_side]] or twin[out_side] < 0:
+            W[target] = 2 * W[a1] - W[a2]
+        elif sharp[g.edge[in_side]] or twin[in_side] < 0:
+            W[target] = 2 * W[b1] - W[b2]
+        elif corner_ok[k]:
+            r = twin[prv[twin[prv[ch]]]]
+            W[target] = P[org[nxt[nxt[r]]]]
+        else:
+            W[target] = P[org[ch]]                 # placeholder: only the corner cell sees it
+    return W
+
+
+def _graded(n_cells, scale, depth, lo, hi):
+    """Clamped knot vector over ``[0, n_cells * scale]`` (level units): the base knots, and at a
+    graded end ``2^-s`` base cells for s = 1..depth, the innermost one double."""
+    N = n_cells * scale
+    need = {float(scale * k): 1 for k in range(1, n_cells)}
+    for end, on in ((0, lo), (1, hi)):
+        if not on:
+            continue
+        for s in range(1, depth + 1):
+            x = float(2 ** (depth - s))
+            x = x if end == 0 else N - x
+            need[x] = max(need.get(x, 0), 2 if s == depth else 1)
+    inner = [x for x in sorted(need) for _ in range(need[x])]
+    return np.array([0.0] * 4 + inner + [float(N)] * 4)
+
+
+def _reduction(n_level_cells, scale, depth, lo, hi):
+    """``(graded knots, M)``: graded clamped poles = ``M @`` (uniform level poles incl. ring)."""
+    N = n_level_cells
+    t_uniform = np.arange(-3, N + 4, dtype=float)
+    t_c, C = clamp_matrix(t_uniform, DEGREE, 0.0, float(N))
+    if not (lo or hi) or depth == 0:
+        return t_c, C
+    t_g = _graded(N // scale, scale, depth, lo, hi)
+    # the finest vector holding both: uniform interior plus the second copies of the double knots
+    vals, mults = unique_knots(t_g)
+    extra = [x for x, m in zip(vals, mults) if 0 < x < N and m == 2]
+    t_f = np.sort(np.concatenate([t_c, extra]))
+    ins = insertion_matrix(t_c, t_f, DEGREE)
+    T = insertion_matrix(t_g, t_f, DEGREE)
+    R = np.linalg.pinv(T)
+    return t_g, R @ ins @ C
+
+
+def _limit(sub, cage):
+    L, T1, T2 = sub.limit_masks(cage)
+    p = cage.points
+    pos = L @ p
+    n = np.cross(T1 @ p, T2 @ p)
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    return pos, n
+
+
+#: pole offsets of corner k: (corner, spoke along the leaving side, spoke along the arriving side,
+#: twist)
+_CORNER_POLES = (((0, 0), (1, 0), (0, 1), (1, 1)),
+                 ((-1, 0), (-1, 1), (-2, 0), (-2, 1)),
+                 ((-1, -1), (-2, -1), (-1, -2), (-2, -2)),
+                 ((0, -1), (0, -2), (1, -1), (1, -2)))
+
+
+def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
+    """B-spline patches of the limit surface of ``cage`` (see the module docstring).
+
+    depth : levels below the base level at which irregular corners are cut off (their corner
+        cell is ``2^-depth`` of a base face; the G1 defect shrinks with it).
+    pack_faces : merge rectangles of faces into one patch each (else one patch per base face).
+    """
+    scheme_key = str(scheme).strip().lower().replace("_", "-")
+    if scheme_key not in ("catmull-clark", "nurss-cubic"):
+        raise CageError(f"B-spline patches: scheme {scheme!r} is not supported (catmull-clark)")
+    if scheme_key == "nurss-cubic":
+        k = cage.edge_knot()
+        if not np.allclose(k, k[0]):
+            raise CageError("B-spline patches: non-uniform cubic NURSS knot spacings are not "
+                            "supported yet")
+        scheme_key = "catmull-clark"
+    depth = int(depth)
+    if depth < 1:
+        raise CageError("B-spline patches: depth must be >= 1")
+    sub = make_subdivider(scheme_key)
+    k0, base = base_cage(cage, scheme_key)
+    cls = _Classes(base)
+    t = base.topology
+    g = _Grid(t)
+    holes = effective_holes(base)
+    if pack_faces:
+        rects = pack(base, cls, holes)
+    else:
+        rects = [np.array([[t.face_offsets[f]]]) for f in range(t.n_faces) if not holes[f]]
+    irregular_rect = [not all(cls.corner_regular[h] for h in g.corner_halfedges(H)) for H in rects]
+    deep = None
+    if any(irregular_rect):
+        deep = sub.refine(base, depth)
+        gd = _Grid(deep.topology)
+        sharp_d = np.isinf(effective_edge_sharpness(deep))
+    sharp_b = cls.sharp
+    limit_pos, limit_nrm = _limit(sub, base)
+    patches, records = [], []
+    scale = 2 ** depth
+    for H, irr in zip(rects, irregular_rect):
+        a, b = H.shape
+        ch = g.corner_halfedges(H)
+        ok = [bool(cls.corner_regular[h]) for h in ch]
+        corners = tuple(int(g.org[h]) for h in ch)
+        if irr:
+            Hd = H
+            for _ in range(depth):
+                Hd = refine_grid(Hd)
+            W = window(gd, sharp_d, deep.points, Hd, ok)
+            lo_u = not (ok[0] and ok[3])
+            hi_u = not (ok[1] and ok[2])
+            lo_v = not (ok[0] and ok[1])
+            hi_v = not (ok[3] and ok[2])
+            tu, Mu = _reduction(a * scale, scale, depth, lo_u, hi_u)
+            tv, Mv = _reduction(b * scale, scale, depth, lo_v, hi_v)
+            tu, tv = tu / scale, tv / scale
+        else:
+            W = window(g, sharp_b, base.points, H, ok)
+            tu, Mu = _reduction(a, 1, 0, False, False)
+            tv, Mv = _reduction(b, 1, 0, False, False)
+        Q = np.einsum("ia,abc,jb->ijc", Mu, W, Mv)
+        h = 1.0 / scale
+        cells = []
+        boxes = (((0, h), (0, h)), ((a - h, a), (0, h)), ((a - h, a), (b - h, b)),
+                 ((0, h), (b - h, b)))
+        for k in range(4):
+            if not ok[k]:
+                cells.append(boxes[k])
+        patch = Patch(poles=Q, uknots=tu, vknots=tv, degree=(DEGREE, DEGREE), size=(a, b),
+                      faces=g.face[H], corners=corners, irregular=tuple(not x for x in ok),
+                      corner_cells=cells, level=k0 + (depth if irr else 0), halfedges=H)
+        patches.append(patch)
+        if irr:
+            sides = g.sides(H)
+            for k in range(4):
+                if ok[k]:
+                    continue
+                out_e = int(g.edge[sides[k][0]])
+                in_e = int(g.edge[sides[k - 1][-1]])
+                records.append((len(patches) - 1, k, corners[k], int(cls.sector_id[ch[k]]),
+                                out_e, in_e))
+    spokes = _fix_corners(patches, records, limit_pos, limit_nrm, sharp_b, cls.corner_rule)
+    irregular = np.unique([r[2] for r in records]).astype(np.int64) if records else \
+        np.zeros(0, dtype=np.int64)
+    return PatchSet(patches=patches, scheme=str(scheme), base_level=k0, depth=depth, base=base,
+                    irregular_vertices=irregular, spokes=spokes)
+
+
+def _quad_next(h):
+    return (h & ~3) | ((h + 1) & 3)
+
+
+def _fix_corners(patches, records, limit_pos, limit_nrm, sharp, cone):
+    """Corner poles of the irregular corner cells: limit point, shared spoke poles in the tangent
+    plane, twist left as the exact spline gives it."""
+    spokes = {}                                  # (v, e) -> natural pole
+    sectors = {}                                 # (v, sector) -> set of edges
+    for p, k, v, sec, out_e, in_e in records:
+        Q = patches[p].poles
+        c, s_out, s_in, _ = _CORNER_POLES[k]
+        for e, off in ((out_e, s_out), (in_e, s_in)):
+            spokes.setdefault((v, e), Q[off].copy())
+            sectors.setdefault((v, sec), set()).add(e)
+    final = dict(spokes)
+    for (v, sec), edges in sectors.items():
+        L = limit_pos[v]
+        sharp_t = [spokes[(v, e)] - L for e in edges if sharp[e]]
+        smooth_e = [e for e in edges if not sharp[e]]
+        if not smooth_e or (cone[v] and not sharp_t):
+            continue                            # a cone point (sharp vertex) has no tangent plane
+        N = None
+        if not sharp_t:
+            N = limit_nrm[v]
+        else:
+            best, pair = 0.0, None
+            for i in range(len(sharp_t)):
+                for j in range(i + 1, len(sharp_t)):
+                    c = np.cross(sharp_t[i], sharp_t[j])
+                    m = np.linalg.norm(c) / max(np.linalg.norm(sharp_t[i]) *
+                                                np.linalg.norm(sharp_t[j]), 1e-300)
+                    if m > best:
+                        best, pair = m, c
+            if best > 0.05:
+                N = pair / np.linalg.norm(pair)
+            else:                                # crease through: N _|_ crease tangent, fitted
+                tc = sharp_t[0] / np.linalg.norm(sharp_t[0])
+                a = np.cross(tc, [1.0, 0, 0])
+                if np.linalg.norm(a) < 0.3:
+                    a = np.cross(tc, [0, 1.0, 0])
+                a /= np.linalg.norm(a)
+                b = np.cross(tc, a)
+                D = np.array([spokes[(v, e)] - L for e in smooth_e])
+                X = np.stack([D @ a, D @ b], axis=1)
+                w, vec = np.linalg.eigh(X.T @ X)
+                N = vec[0, 0] * a + vec[1, 0] * b
+        for e in smooth_e:
+            d = spokes[(v, e)] - L
+            final[(v, e)] = L + d - (d @ N) * N
+    for p, k, v, sec, out_e, in_e in records:
+        Q = patches[p].poles
+        c, s_out, s_in, _ = _CORNER_POLES[k]
+        Q[c] = limit_pos[v]
+        Q[s_out] = final[(v, out_e)]
+        Q[s_in] = final[(v, in_e)]
+    _fit_twists(patches, records, sharp, cone)
+    return final
+
+
+#: per corner: (leaving direction, arriving direction) in pole-index steps
+_CORNER_DIRS = (((1, 0), (0, 1)), ((0, 1), (-1, 0)), ((-1, 0), (0, -1)), ((0, -1), (1, 0)))
+
+
+def _offset(k, d, m):
+    c = _CORNER_POLES[k][0]
+    return (c[0] + d[0] * m, c[1] + d[1] * m)
+
+
+def _fit_twists(patches, records, sharp, cone, regular=1.0):
+    """Twists of the corner cells around each smooth irregular vertex by least squares on the
+    discrete G1 condition along the spokes (second Bezier coefficient of
+    ``D_A + D_B = 2 cos(2 pi / n) (1 - t) T``), pulled towards the exact spline's twists."""
+    by_vertex = {}
+    for rec in records:
+        by_vertex.setdefault(rec[2], []).append(rec)
+    for v, recs in by_vertex.items():
+        n = len(recs)
+        edges = [e for r in recs for e in (r[4], r[5])]
+        if n < 3 or sharp[edges].any() or cone[v]:
+            continue
+        c = math.cos(2 * math.pi / n)
+        index = {id(r): i for i, r in enumerate(recs)}
+        spoke_faces = {}
+        for r in recs:
+            spoke_faces.setdefault(r[4], []).append((r, 0))
+            spoke_faces.setdefault(r[5], []).append((r, 1))
+        rows, rhs = [], []
+        for e, users in spoke_faces.items():
+            if len(users) != 2:
+                break
+            row = np.zeros(n)
+            (r1, w1), (r2, w2) = users
+            row[index[id(r1)]] = row[index[id(r2)]] = 1.0
+            p, k = r1[0], r1[1]
+            d = _CORNER_DIRS[k][w1]
+            Q = patches[p].poles
+            s1, s2 = Q[_offset(k, d, 1)], Q[_offset(k, d, 2)]
+            rows.append(row)
+            rhs.append(2 * s1 + (4 * c / 3) * (s2 - s1))
+        else:
+            natural = np.array([patches[r[0]].poles[_CORNER_POLES[r[1]][3]] for r in recs])
+            A = np.vstack([np.array(rows), regular * np.eye(n)])
+            b = np.vstack([np.array(rhs), regular * natural])
+            x = np.linalg.lstsq(A, b, rcond=None)[0]
+            for r, xi in zip(recs, x):
+                patches[r[0]].poles[_CORNER_POLES[r[1]][3]] = xi
+
+
+# ---- measurements -------------------------------------------------------------------------------
+def _spoke_params(patch, k, along_out, t):
+    a, b = patch.size
+    t = np.asarray(t, dtype=float)
+    z = np.zeros_like(t)
+    if k == 0:
+        return (t, z) if along_out else (z, t)
+    if k == 1:
+        return (a + z, t) if along_out else (a - t, z)
+    if k == 2:
+        return (a - t, b + z) if along_out else (a + z, b - t)
+    return (z, b - t) if along_out else (t, b + z)
+
+
+def patch_normals(patch, u, v):
+    su = patch.evaluate(u, v, du=1)
+    sv = patch.evaluate(u, v, dv=1)
+    n = np.cross(su, sv)
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+
+
+def spoke_continuity(ps, samples=9, reach=2.0):
+    """Position gap and normal angle (degrees) between the two patches along every smooth spoke of
+    every irregular vertex, sampled on ``(0, reach * corner cell]``:
+    ``{vertex: (gap, angle, kind)}``, kind ``"smooth"``, ``"crease"`` (a sharp edge at the vertex) or
+    ``"cone"`` (a sharp vertex without sharp edges: no tangent plane there, large by nature)."""
+    h = 2.0 ** -ps.depth
+    t = np.linspace(h / samples, reach * h, samples)
+    by_spoke = {}
+    cls = _Classes(ps.base)
+    sharp = cls.sharp
+    n_sharp = np.bincount(ps.base.edges[sharp].ravel(), minlength=ps.base.n_vertices)
+    for i, patch in enumerate(ps.patches):
+        sides = None
+        for k in range(4):
+            if not patch.irregular[k]:
+                continue
+            if sides is None:
+                sides = _patch_sides(ps, i)
+            out_e, in_e = sides[k]
+            for e, along_out in ((out_e, True), (in_e, False)):
+                by_spoke.setdefault((patch.corners[k], e), []).append((i, k, along_out))
+    out = {}
+    for (v, e), users in by_spoke.items():
+        if sharp[e] or len(users) != 2:
+            continue
+        (p1, k1, o1), (p2, k2, o2) = users
+        u1, v1 = _spoke_params(ps.patches[p1], k1, o1, t)
+        u2, v2 = _spoke_params(ps.patches[p2], k2, o2, t)
+        x1 = ps.patches[p1].evaluate(u1, v1)
+        x2 = ps.patches[p2].evaluate(u2, v2)
+        n1 = patch_normals(ps.patches[p1], u1, v1)
+        n2 = patch_normals(ps.patches[p2], u2, v2)
+        gap = float(np.linalg.norm(x1 - x2, axis=1).max())
+        ang = float(np.degrees(np.arccos(np.clip((n1 * n2).sum(1), -1, 1))).max())
+        g0, a0, _ = out.get(v, (0.0, 0.0, None))
+        kind = "crease" if n_sharp[v] else ("cone" if cls.corner_rule[v] else "smooth")
+        out[v] = (max(g0, gap), max(a0, ang), kind)
+    return out
+
+
+def _patch_sides(ps, i):
+    """(leaving, arriving) base edge ids at each corner of patch i."""
+    g = _Grid(ps.base.topology)
+    sides = g.sides(ps.patches[i].halfedges)
+    return [(int(g.edge[sides[k][0]]), int(g.edge[sides[k - 1][-1]])) for k in range(4)]
