@@ -215,6 +215,17 @@ def test_arithmetic_topology_matches_a_sorted_build(make):
         expect = np.sort(np.concatenate([v * 64 + np.arange(n) for v, n in
                                          enumerate(child.valence.tolist())]))
         assert np.array_equal(slots, expect)
+        # ranks are counter-clockwise positions: in face (a, b, c) the spoke a-c follows a-b
+        pos = {}
+        for e, (u, w) in enumerate(ev.tolist()):
+            pos[(u, w)], pos[(w, u)] = int(rank[e, 0]), int(rank[e, 1])
+        bd = child.boundary_vertex_mask
+        tri = child.face_indices.reshape(-1, 3).tolist()
+        for f in tri:
+            for a, b, c in ((f[0], f[1], f[2]), (f[1], f[2], f[0]), (f[2], f[0], f[1])):
+                n = int(child.valence[a])
+                nxt = pos[(a, b)] + 1
+                assert pos[(a, c)] == (nxt if bd[a] else nxt % n)
         t = child
 
 

@@ -29,7 +29,7 @@ import scipy.sparse as sp
 
 from ..cage import Cage
 from ..errors import fail
-from ..stencils import Step, coo
+from ..stencils import Step
 from ..topology import INDEX, Topology
 from . import register
 from ._sharp import (CORNER, CREASE, SMOOTH, LevelSharpness, classify, effective_edge_sharpness,
@@ -56,10 +56,12 @@ def level_arrays(t):
     """Per-level arrays of a triangle topology that :func:`refine_loop` carries by arithmetic.
 
     ``{"edge_he": (n_e, 2) the half-edges of each edge (second -1 on a boundary), "primary":
-    whether half-edge h is its edge's ``edge_he[e, 0]``, "rank": (n_e, 2) the slot of edge e among
-    the edges of ``edge_vertices[e, end]``}``; ``he_edge``, ``edge_vertices``, ``valence`` and
-    the boundary masks are put in the topology's cache. A cage's arrays are found once (one sort);
-    a refined level's are made when first asked for (the last level usually never is).
+    whether half-edge h is its edge's ``edge_he[e, 0]``, "rank": (n_e, 2) the counter-clockwise
+    position of edge e among the spokes of ``edge_vertices[e, end]``}``; ``he_edge``,
+    ``edge_vertices``, ``valence`` and the boundary masks are put in the topology's cache.
+    Positions start, on a boundary, at the outgoing boundary edge (the incoming one is last), as in
+    ``Topology.vertex_rings``. A cage's arrays come from its rings once; a refined level's are
+    made when first asked for (the last level of a refinement without limit never is).
     """
     triangle_paths(t)
     c = t._cache
@@ -72,15 +74,14 @@ def level_arrays(t):
                 c.setdefault(key, value)
         else:
             eh = t.edge_he
-            ev = t.edge_vertices
+            pos = t.he_ring_position
+            inner = eh[:, 1] >= 0
+            rank = np.empty((t.n_edges, 2), dtype=INDEX)
+            rank[:, 0] = pos[eh[:, 0]]
+            rank[:, 1] = np.where(inner, pos[np.maximum(eh[:, 1], 0)],
+                                  t.vertex_face_count[t.edge_vertices[:, 1]])
             primary = eh[t.he_edge, 0] == np.arange(t.n_halfedges)
-            ends = ev.ravel()
-            order = np.argsort(ends, kind="stable")
-            first = np.zeros(t.n_vertices + 1, dtype=np.int64)
-            np.cumsum(np.bincount(ends, minlength=t.n_vertices), out=first[1:])
-            rank = np.empty(len(ends), dtype=INDEX)
-            rank[order] = np.arange(len(ends)) - first[ends[order]]
-            a = {"edge_he": eh, "primary": primary, "rank": rank.reshape(-1, 2)}
+            a = {"edge_he": eh, "primary": primary, "rank": rank}
         c["loop"] = a
     return a
 
@@ -140,13 +141,16 @@ def refine_loop(t):
         cev[1:2 * ne:2, 1] = ev[:, 1]
         cev[2 * ne:, 0] = nv + edge
         cev[2 * ne:, 1] = nv + edge[prv]
+        # counter-clockwise around E(e), from the spoke to edge_vertices[e, 1] (outgoing on a
+        # boundary): 2e + 1, inner(next a), inner(a), 2e, inner(next b), inner(b); an old vertex
+        # keeps its spokes' positions
         crank = np.empty((n_ce, 2), dtype=INDEX)
         crank[0:2 * ne:2, 0] = rank[:, 0]
-        crank[0:2 * ne:2, 1] = 0
-        crank[1:2 * ne:2, 0] = 1
+        crank[0:2 * ne:2, 1] = 3
+        crank[1:2 * ne:2, 0] = 0
         crank[1:2 * ne:2, 1] = rank[:, 1]
-        crank[2 * ne:, 0] = np.where(prim, 2, 4)       # slots at E(e): 2e, 2e+1, the inner edges
-        crank[2 * ne:, 1] = np.where(p_prv, 3, 5)      # of corners a, next a, b, next b
+        crank[2 * ne:, 0] = np.where(prim, 2, 5)       # inner(h) at E(edge h)
+        crank[2 * ne:, 1] = np.where(p_prv, 1, 4)      # inner(h) at E(edge prev h)
         known = {"he_edge": che, "edge_vertices": cev,
                  "bd_edges": np.concatenate([np.repeat(bd, 2), np.zeros(nh, dtype=bool)]),
                  "valence": np.concatenate([valence, np.where(bd, 4, 6)]),
@@ -195,7 +199,7 @@ _BETA = loop_beta(np.arange(64))
 
 
 def vertex_rows(t, coef_smooth, coef_crease, coef_corner, ends):
-    """Vertex points, one row per vertex ``[V, neighbours by edge rank]``: the smooth rule
+    """Vertex points, one row per vertex ``[V, spokes counter-clockwise]``: the smooth rule
     ``(1 - n beta) V + beta sum(neighbours)``, crease ``3/4 V + 1/8 (P_a + P_b)`` over the edge
     ends in ``ends`` (n_e, 2), corner ``V``, each with its per-vertex weight."""
     A = level_arrays(t)
@@ -289,7 +293,8 @@ class Loop(Subdivider):
 
     def limit_masks(self, cage):
         self.check(cage)
-        t = triangle_paths(cage.topology)
+        t = cage.topology
+        level_arrays(t)                       # the arithmetic arrays first: no twins needed
         s_edge = effective_edge_sharpness(cage)
         rule = classify(cage, s_edge, effective_vertex_sharpness(cage))
         return loop_limit_masks(t, rule, s_edge > 0)
@@ -319,103 +324,106 @@ def dart_limit_weights(n):
     return left / left.sum()
 
 
-def _spokes(t):
-    """Every spoke of every vertex: ``(vertex, ring position, neighbour, edge)``.
-
-    The corners' half-edges in counter-clockwise ring order, plus at each boundary vertex its
-    incoming boundary edge as the last spoke."""
-    r_pos = t.he_ring_position
-    bd = np.flatnonzero(t.he_twin < 0)
-    tip_bd = t.he_tip[bd]
-    v = np.concatenate([t.face_indices, tip_bd])
-    pos = np.concatenate([r_pos, t.vertex_face_count[tip_bd]])
-    nb = np.concatenate([t.he_tip, t.face_indices[bd]])
-    edge = np.concatenate([t.he_edge, t.he_edge[bd]])
-    return v, pos, nb, edge
-
-
 def loop_limit_masks(t, rule, sharp):
     """``(L, T1, T2)``: Loop limit positions and tangents of a triangle mesh (module docstring).
 
     ``rule`` per vertex (SMOOTH, CREASE, CORNER as from ``_sharp.classify``), ``sharp`` per edge.
+    The three matrices share one CSR layout, a row ``[V, spokes counter-clockwise]`` per vertex
+    (the rows of :func:`vertex_rows`), built without sorting.
     """
+    A = level_arrays(t)
     nv = t.n_vertices
-    n = t.valence
-    sv, pos, nb, edge = _spokes(t)
-    sp_sharp = sharp[edge]
+    n = t.valence.astype(np.int64)
+    ev = t.edge_vertices
+    start = np.zeros(nv + 1, dtype=np.int64)
+    np.cumsum(n + 1, out=start[1:])
+    s0 = start[:-1]
+    sv = ev.ravel()                                   # owner of each spoke (edge end)
+    pos = A["rank"].ravel()
+    slot = start[sv] + 1 + pos
+    idx = np.empty(int(start[-1]), dtype=np.int64)
+    idx[s0] = np.arange(nv)
+    idx[slot] = ev[:, ::-1].ravel()
+    L, T1, T2 = (np.zeros(len(idx)) for _ in range(3))
+    sp_sharp = np.repeat(sharp, 2)
     n_sharp = np.bincount(sv[sp_sharp], minlength=nv)
-    verts = np.arange(nv, dtype=INDEX)
-    L = [[], [], []]
-    T1 = [[], [], []]
-    T2 = [[], [], []]
+    rule = np.where((rule == SMOOTH) & (n_sharp == 1), -1, rule).astype(np.int8)   # -1: dart
+    rule_sp = rule[sv]
+    every = not rule.any()                            # all smooth, no darts: no masks needed
 
-    def add(m, r, c, w):
-        m[0].append(r)
-        m[1].append(c)
-        m[2].append(np.broadcast_to(np.asarray(w, dtype=float), np.shape(r)))
-
-    # ---- smooth (and darts): positions and cos/sin tangents
-    smooth = rule == SMOOTH
-    dart = smooth & (n_sharp == 1)
-    regular = smooth & ~dart
-    beta = loop_beta(n)
+    # ---- smooth (and darts): positions and cos/sin tangents, from tables by (valence, position)
+    beta = _BETA[n] if n.max(initial=0) < len(_BETA) else loop_beta(n)
     chi = 1.0 / (n + 3.0 / (8.0 * np.where(beta > 0, beta, 1.0)))
-    s_sp = regular[sv]
-    add(L, verts[regular], verts[regular], 1.0 - n[regular] * chi[regular])
-    add(L, sv[s_sp], nb[s_sp], chi[sv[s_sp]])
+    regular = rule == SMOOTH
+    L[s0[regular]] = (1.0 - n * chi)[regular]
+    on = slice(None) if every else np.flatnonzero(rule_sp == SMOOTH)
+    L[slot[on]] = chi[sv[on]]
+    dart = rule == -1
     if dart.any():
-        sharp_pos = np.zeros(nv, dtype=INDEX)
-        sharp_pos[sv[sp_sharp & dart[sv]]] = pos[sp_sharp & dart[sv]]
-        d_sp = dart[sv]
-        rel = (pos - sharp_pos[sv]) % np.maximum(n[sv], 1)
+        d_sp = np.flatnonzero(rule_sp == -1)
+        d_sh = d_sp[sp_sharp[d_sp]]
+        sharp_pos = np.zeros(nv, dtype=np.int64)
+        sharp_pos[sv[d_sh]] = pos[d_sh]
+        k_sp = n[sv[d_sp]]
+        rel = (pos[d_sp] - sharp_pos[sv[d_sp]]) % k_sp
         for k in np.unique(n[dart]):
             w = dart_limit_weights(int(k))
-            dv = dart & (n == k)
-            sel = d_sp & (n[sv] == k)
-            add(L, verts[dv], verts[dv], w[0])
-            add(L, sv[sel], nb[sel], w[1 + rel[sel]])
-    t_sp = smooth[sv]
-    ang = 2.0 * np.pi * pos[t_sp] / n[sv[t_sp]]
-    add(T1, sv[t_sp], nb[t_sp], np.cos(ang))
-    add(T2, sv[t_sp], nb[t_sp], np.sin(ang))
+            L[s0[dart & (n == k)]] = w[0]
+            sel = k_sp == k
+            L[slot[d_sp[sel]]] = w[1 + rel[sel]]
+    on = slice(None) if every else np.flatnonzero(rule_sp <= SMOOTH)
+    nmax = int(n.max(initial=0)) + 1
+    m = np.arange(nmax, dtype=float)[:, None]
+    ang = 2.0 * np.pi * np.arange(nmax)[None, :] / np.maximum(m, 1.0)
+    code = n[sv[on]] * nmax + pos[on]
+    T1[slot[on]] = np.cos(ang).ravel()[code]
+    T2[slot[on]] = np.sin(ang).ravel()[code]
 
     # ---- corners: V; tangents along the first two spokes
     corner = rule == CORNER
-    add(L, verts[corner], verts[corner], 1.0)
-    c_sp = corner[sv]
-    for T, p in ((T1, 0), (T2, 1)):
-        sel = c_sp & (pos == p)
-        add(T, sv[sel], nb[sel], 3.0)
-        add(T, verts[corner], verts[corner], -3.0)
+    if corner.any():
+        L[s0[corner]] = 1.0
+        T1[s0[corner]] = -3.0
+        T2[s0[corner]] = -3.0
+        c_sp = np.flatnonzero(rule_sp == CORNER)
+        T1[slot[c_sp[pos[c_sp] == 0]]] = 3.0
+        T2[slot[c_sp[pos[c_sp] == 1]]] = 3.0
 
     # ---- creases (and boundaries): the cubic B-spline along the two sharp spokes
     crease = rule == CREASE
-    cr_sp = crease[sv] & sp_sharp
-    add(L, verts[crease], verts[crease], 4.0 / 6.0)
-    add(L, sv[cr_sp], nb[cr_sp], 1.0 / 6.0)
-    idx = np.flatnonzero(cr_sp)
-    idx = idx[np.lexsort((pos[idx], sv[idx]))].reshape(-1, 2)   # (leading, trailing) per vertex
-    cv = sv[idx[:, 0]]
-    ce0 = np.zeros(nv, dtype=INDEX)
-    ce1 = np.zeros(nv, dtype=INDEX)
-    ce0[cv] = pos[idx[:, 0]]
-    ce1[cv] = pos[idx[:, 1]]
-    add(T1, cv, nb[idx[:, 0]], 1.5)
-    add(T1, cv, nb[idx[:, 1]], -1.5)
-    k = (ce1 - ce0 - 1)[cv]                       # smooth spokes between the two sharp ones
-    theta = np.pi / (k + 1.0)
-    root3 = np.sqrt(3.0)
-    w_v = np.select([k == 0, k == 1, k == 2], [-6.0, -3.0, -root3], 0.0)
-    w_end = np.select([k == 0, k == 1, k == 2], [3.0, 0.0, -root3 / 2], -3.0 * np.sin(theta))
-    add(T2, cv, cv, w_v)
-    add(T2, cv, nb[idx[:, 0]], w_end)
-    add(T2, cv, nb[idx[:, 1]], w_end)
-    inside = crease[sv] & (pos > ce0[sv]) & (pos < ce1[sv])
-    iv = sv[inside]
-    ki = (ce1 - ce0 - 1)[iv].astype(float)
-    th = np.pi / (ki + 1.0)
-    i = (pos[inside] - ce0[iv]).astype(float)
-    w_in = np.select([ki == 1, ki == 2], [3.0, root3],
-                     6.0 * (1.0 - np.cos(th)) * np.sin(i * th))
-    add(T2, iv, nb[inside], w_in)
-    return tuple(coo(m[0], m[1], m[2], (nv, nv)) for m in (L, T1, T2))
+    if crease.any():
+        L[s0[crease]] = 4.0 / 6.0
+        c_sp = np.flatnonzero(rule_sp == CREASE)
+        cr = c_sp[sp_sharp[c_sp]]
+        L[slot[cr]] = 1.0 / 6.0
+        cr = cr[np.lexsort((pos[cr], sv[cr]))].reshape(-1, 2)  # (leading, trailing) per vertex
+        cv = sv[cr[:, 0]]
+        ce0 = np.zeros(nv, dtype=np.int64)
+        ce1 = np.zeros(nv, dtype=np.int64)
+        ce0[cv], ce1[cv] = pos[cr[:, 0]], pos[cr[:, 1]]
+        T1[slot[cr[:, 0]]] = 1.5
+        T1[slot[cr[:, 1]]] = -1.5
+        k = (ce1 - ce0 - 1)[cv]                    # smooth spokes between the two sharp ones
+        theta = np.pi / (k + 1.0)
+        root3 = np.sqrt(3.0)
+        w_end = np.select([k == 0, k == 1, k == 2], [3.0, 0.0, -root3 / 2], -3.0 * np.sin(theta))
+        T2[s0[cv]] = np.select([k == 0, k == 1, k == 2], [-6.0, -3.0, -root3], 0.0)
+        T2[slot[cr[:, 0]]] = w_end
+        T2[slot[cr[:, 1]]] = w_end
+        iv = sv[c_sp]
+        inside = c_sp[(pos[c_sp] > ce0[iv]) & (pos[c_sp] < ce1[iv])]
+        iv = sv[inside]
+        ki = (ce1 - ce0 - 1)[iv].astype(float)
+        th = np.pi / (ki + 1.0)
+        i = (pos[inside] - ce0[iv]).astype(float)
+        T2[slot[inside]] = np.select([ki == 1, ki == 2], [3.0, root3],
+                                     6.0 * (1.0 - np.cos(th)) * np.sin(i * th))
+    small = len(idx) < 2 ** 31 - 1 and nv < 2 ** 31 - 1
+    dt = np.int32 if small else np.int64
+    indptr, indices = start.astype(dt), idx.astype(dt)
+    out = []
+    for data in (L, T1, T2):
+        mat = sp.csr_matrix((data, indices.copy(), indptr.copy()), shape=(nv, nv))
+        mat.eliminate_zeros()
+        out.append(mat)
+    return tuple(out)
