@@ -4,8 +4,9 @@
 
 Catmull-Clark refines the benchmark cage; Loop refines the same cage fan-triangulated (no added
 points), which gives exactly the same number of output points at every level. The two are timed
-alternately in this process, best of ``repeat``: ``refine`` (plan + apply, what a recompute costs)
-and ``apply`` (re-applying the stencils after a point edit).
+alternately in this process, best of ``repeat``: ``refine`` (plan + apply, what a recompute costs),
+``limit`` (the same with the points pushed to the limit and normals, the FreeCAD feature's
+default) and ``apply`` (re-applying the stencils after a point edit).
 """
 
 import argparse
@@ -41,27 +42,33 @@ def run(cage_path=None, levels=5, repeat=5):
     cc, loop = make_subdivider("catmull-clark"), make_subdivider("loop")
     assert cc.estimate(quads, levels) == loop.estimate(tris, levels)
     times = {"cc": [], "loop": []}
+    limit = {"cc": [], "loop": []}
     counts = {}
     for _ in range(repeat):                           # alternate, so both see the same machine
         for key, sub, cage in (("cc", cc, quads), ("loop", loop, tris)):
             t, out = _best(lambda sub=sub, cage=cage: sub.refine(cage, levels), 1)
             times[key].append(t)
             counts[key] = out.n_vertices
+            del out
+            t, out = _best(lambda sub=sub, cage=cage: sub.refine(cage, levels, limit=True), 1)
+            limit[key].append(t)
+            del out
     plans = {"cc": cc.plan(quads, levels), "loop": loop.plan(tris, levels)}
     moved = quads.points + 0.01 * np.random.default_rng(0).standard_normal(quads.points.shape)
     apply = {k: _best(lambda p=p: p.apply(moved), max(repeat, 5))[0] for k, p in plans.items()}
     refine = {k: min(v) for k, v in times.items()}
+    limit = {k: min(v) for k, v in limit.items()}
     ratio = refine["loop"] / refine["cc"]
+    ratio_limit = limit["loop"] / limit["cc"]
     print(f"cage {os.path.relpath(cage_path, ROOT)}: {quads.n_faces} faces, Loop on its "
           f"{tris.n_faces} triangles; level {levels}, best of {repeat}")
-    print(f"  catmull-clark {counts['cc']:9,d} points  refine {refine['cc']:.3f} s  "
-          f"apply {apply['cc']:.4f} s")
-    print(f"  loop          {counts['loop']:9,d} points  refine {refine['loop']:.3f} s  "
-          f"apply {apply['loop']:.4f} s")
-    print(f"  Loop / Catmull-Clark refine time: {ratio:.2f} (target <= {TARGET}); "
-          f"apply: {apply['loop'] / apply['cc']:.2f}")
-    return {"points": counts, "refine_s": refine, "apply_s": apply, "ratio": ratio,
-            "target": TARGET}
+    for key, label in (("cc", "catmull-clark"), ("loop", "loop")):
+        print(f"  {label:13s} {counts[key]:9,d} points  refine {refine[key]:.3f} s  "
+              f"with limit {limit[key]:.3f} s  apply {apply[key]:.4f} s")
+    print(f"  Loop / Catmull-Clark refine time: {ratio:.2f} (target <= {TARGET}); with limit: "
+          f"{ratio_limit:.2f}; apply: {apply['loop'] / apply['cc']:.2f}")
+    return {"points": counts, "refine_s": refine, "limit_s": limit, "apply_s": apply,
+            "ratio": ratio, "ratio_limit": ratio_limit, "target": TARGET}
 
 
 def main(argv=None):
@@ -71,7 +78,7 @@ def main(argv=None):
     p.add_argument("--repeat", type=int, default=5)
     a = p.parse_args(argv)
     r = run(a.cage, a.levels, a.repeat)
-    return 0 if r["ratio"] <= TARGET else 1
+    return 0 if max(r["ratio"], r["ratio_limit"]) <= TARGET else 1
 
 
 if __name__ == "__main__":
