@@ -19,6 +19,11 @@ modes, holes and the blending of rules follow OpenSubdiv (see :mod:`._sharp`).
   otherwise Biermann et al.); corner ``3 (P_0 - V)``, ``3 (P_1 - V)``. Normal ``T1 x T2``, outwards
   for counter-clockwise faces.
 
+Checked against OpenSubdiv's library (``tests/core/test_opensubdiv_reference.py``): refined points,
+holes, limit points and normals agree to rounding, except where this module is exact and OpenSubdiv
+approximates (dart limits: it applies the smooth mask) and at interior creases and corners, where
+a normal is one-sided and each library takes the span that its own ordering of faces gives.
+
 Holes (``t hole`` faces, boundary mode ``none``): faces stay in the output topology and are flagged
 in ``Cage.face_holes``; :func:`visible_faces` gives the faces to emit, and ``cage.triangles()`` of a
 Loop output lists the faces in order, so ``cage.triangles()[visible_faces(cage)]`` drops them.
