@@ -156,3 +156,6 @@ def _require(obj):
 def _recompute(obj, recompute):
     if recompute:
         obj.Document.recompute()
+
+
+from .shape_api import continuity_report, export_shape, make_subdiv_shape  # noqa: E402,F401

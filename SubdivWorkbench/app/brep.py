@@ -119,7 +119,10 @@ def continuity_report(shape, samples=7):
             continue
         a, b = e.FirstParameter, e.LastParameter
         gap, ang = 0.0, 0.0
-        for t in np.linspace(a, b, samples + 2)[1:-1]:
+        # dense near the ends, where extraordinary corners put their small approximated cells
+        ends = np.array([1 / 128, 1 / 64, 1 / 32, 1 / 16, 1 / 8])
+        mid = np.linspace(0, 1, samples + 2)[1:-1]
+        for t in a + (b - a) * np.unique(np.concatenate([ends, mid, 1 - ends])):
             p = e.valueAt(float(t))
             pts, nrm = [], []
             for fi in (f1, f2):
@@ -163,3 +166,28 @@ def export(shape, path):
     else:
         shape.exportBrep(str(path))
     return str(path)
+
+
+def precise_volume(shape, order=5):
+    """Volume of a closed B-spline shape by Gauss quadrature on every knot span of every face,
+    evaluated by OCCT (``getD0``/``getDN``): ``1/3 sum X . (X_u x X_v)``. ``shape.Volume`` uses one
+    Gauss rule per face, which loses ~1e-4 on faces with many knot spans."""
+    g, w = np.polynomial.legendre.leggauss(order)
+    total = 0.0
+    for face in shape.Faces:
+        s = face.Surface
+        sign = -1.0 if face.Orientation == "Reversed" else 1.0
+        ku, kv = s.getUKnots(), s.getVKnots()
+        acc = 0.0
+        for a0, a1 in zip(ku[:-1], ku[1:]):
+            us = (a0 + a1) / 2 + (a1 - a0) / 2 * g
+            for b0, b1 in zip(kv[:-1], kv[1:]):
+                vs = (b0 + b1) / 2 + (b1 - b0) / 2 * g
+                jac = (a1 - a0) * (b1 - b0) / 4
+                for u, wu in zip(us, w):
+                    for v, wv in zip(vs, w):
+                        x = s.getD0(u, v)
+                        n = s.getDN(u, v, 1, 0).cross(s.getDN(u, v, 0, 1))
+                        acc += wu * wv * jac * x.dot(n)
+        total += sign * acc / 3.0
+    return total

@@ -1,0 +1,42 @@
+"""Demo step of the CAD bridge: every example cage -> B-rep -> STEP file (needs FreeCAD).
+
+``run(outdir)`` converts examples/*.obj (Catmull-Clark; triangle-only cages are skipped), writes
+``<name>.step`` and returns one row of figures per cage.
+"""
+
+import glob
+import os
+import time
+
+from ..core import io
+from . import brep
+
+EXAMPLES = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(
+    __file__)))), "examples")
+SKIP = ("tri_blob",)          # a Loop cage: Loop patches are not B-splines here
+
+
+def run(outdir, names=None, depth=3):
+    import Part
+    os.makedirs(outdir, exist_ok=True)
+    rows = []
+    for path in sorted(glob.glob(os.path.join(EXAMPLES, "*.obj"))):
+        name = os.path.splitext(os.path.basename(path))[0]
+        if name in SKIP or (names and name not in names):
+            continue
+        cage = io.read(path)
+        t0 = time.perf_counter()
+        shape, info = brep.build_shape(cage, depth=depth)
+        took = time.perf_counter() - t0
+        out = os.path.join(outdir, f"{name}.step")
+        brep.export(shape, out)
+        back = Part.read(out)
+        rows.append(dict(name=name, cage_faces=cage.n_faces, brep_faces=len(shape.Faces),
+                         type=shape.ShapeType, valid=shape.isValid(), seconds=round(took, 3),
+                         max_normal_deviation_deg=round(info["max_angle"], 4),
+                         volume=getattr(shape, "Volume", 0.0),
+                         step_faces=len(back.Faces), step=out))
+        print(f"  {name:12s} {cage.n_faces:4d} cage faces -> {len(shape.Faces):4d} B-spline faces, "
+              f"{shape.ShapeType}, {took:.2f} s, normal deviation {info['max_angle']:.3f} deg "
+              f"-> {out}")
+    return rows

@@ -1,0 +1,202 @@
+"""``SubdivShape``: the proxy of a ``Part::FeaturePython`` whose Shape is the B-rep of a limit
+surface (B-spline faces, sewn; a solid for closed cages; see :mod:`.brep`).
+
+The class and module names are stored in documents: keep ``SubdivWorkbench.app.shape.SubdivShape``.
+
+Properties (group):
+  Surface (Source)           optional link to a SubdivSurface: its cage, per-edge values, scheme and
+                             placement are used, and the shape follows it on recompute
+  CagePoints, CageFaceSizes, CageFaceIndices (Cage)
+                             a cage given directly (used when there is no Surface)
+  Scheme, BoundaryMode, Depth, MakeSolid (B-rep)
+  KnotSpacings, Sharpness (Edges)   ``{"i-j": "value"}`` for the direct cage
+  Status (Status)            read-only: counts, time, continuity at irregular vertices, last error
+
+A failed recompute keeps the previous Shape, writes the reason to ``Status`` and the report view,
+and raises, so FreeCAD marks the object invalid.
+"""
+
+import time
+import warnings
+
+import numpy as np
+
+import FreeCAD
+
+from ..core import BOUNDARY_MODES, CageError
+from . import brep, convert, edgedata
+
+TYPE = "SubdivShape"
+STATE_VERSION = 1
+SCHEMES = ("catmull-clark", "nurss-cubic")
+MAX_DEPTH = 6
+
+_T = lambda context, text: text        # noqa: E731 - QT_TRANSLATE_NOOP without the import cost
+PROPERTIES = (
+    ("App::PropertyLink", "Surface", "Source",
+     _T("App::Property", "SubdivSurface whose limit surface becomes this shape")),
+    ("App::PropertyVectorList", "CagePoints", "Cage", _T("App::Property", "Cage points")),
+    ("App::PropertyIntegerList", "CageFaceSizes", "Cage",
+     _T("App::Property", "Number of points of each cage face")),
+    ("App::PropertyIntegerList", "CageFaceIndices", "Cage",
+     _T("App::Property", "Point indices of the cage faces, face after face")),
+    ("App::PropertyEnumeration", "Scheme", "B-rep", _T("App::Property", "Subdivision scheme")),
+    ("App::PropertyEnumeration", "BoundaryMode", "B-rep",
+     _T("App::Property", "How open boundaries are treated")),
+    ("App::PropertyIntegerConstraint", "Depth", "B-rep",
+     _T("App::Property", "Levels below the cage at which extraordinary corners are cut off "
+                         "(higher: smaller approximated corner cells)")),
+    ("App::PropertyBool", "MakeSolid", "B-rep",
+     _T("App::Property", "Make a solid when the surface is closed")),
+    ("App::PropertyMap", "KnotSpacings", "Edges",
+     _T("App::Property", "Knot spacing by cage edge 'i-j' (direct cage)")),
+    ("App::PropertyMap", "Sharpness", "Edges",
+     _T("App::Property", "Crease sharpness by cage edge 'i-j' (direct cage; inf = sharp)")),
+    ("App::PropertyString", "Status", "Status",
+     _T("App::Property", "Counts, time, continuity and the last error of the recompute")),
+)
+
+
+def setup_properties(obj):
+    have = set(obj.PropertiesList)
+    for kind, name, group, tip in PROPERTIES:
+        if name not in have:
+            obj.addProperty(kind, name, group, tip)
+            if name == "Depth":
+                obj.Depth = (3, 1, MAX_DEPTH, 1)
+            elif name == "MakeSolid":
+                obj.MakeSolid = True
+    for name, values in (("Scheme", list(SCHEMES)), ("BoundaryMode", list(BOUNDARY_MODES))):
+        current = getattr(obj, name)
+        if list(obj.getEnumerationsOfProperty(name) or []) != values:
+            setattr(obj, name, values)
+        setattr(obj, name, current if current in values else values[0])
+    obj.setEditorMode("Status", 1)
+
+
+class SubdivShape:
+    """Proxy of a B-rep limit-surface feature (``Part::FeaturePython``)."""
+
+    def __init__(self, obj):
+        self.Type = TYPE
+        self._state_error = None
+        self.info = None
+        obj.Proxy = self
+        setup_properties(obj)
+
+    # ---- state: JSON-safe, validated ----------------------------------------------------------
+    def dumps(self):
+        return {"type": TYPE, "version": STATE_VERSION}
+
+    def loads(self, state):
+        self.Type = TYPE
+        self.info = None
+        self._state_error = None
+        try:
+            check_state(state)
+        except ValueError as exc:
+            self._state_error = str(exc)
+            raise
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
+
+    def onDocumentRestored(self, obj):
+        error = getattr(self, "_state_error", None)
+        self.info = None
+        setup_properties(obj)
+        if error:
+            obj.Status = f"Error: {error}"
+            FreeCAD.Console.PrintError(f"{obj.Label}: {error}\n")
+
+    # ---- recompute ---------------------------------------------------------------------------
+    def execute(self, obj):
+        start = time.perf_counter()
+        try:
+            if getattr(self, "_state_error", None):
+                raise CageError(f"not recomputed: {self._state_error}; recreate the object")
+            cage, scheme = self.cage(obj)
+            shape, info = brep.build_shape(cage, scheme=scheme, depth=int(obj.Depth),
+                                           solid=bool(obj.MakeSolid))
+        except Exception as exc:
+            reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
+            text = f"Error: {reason}"
+            if obj.Status != text:
+                obj.Status = text
+            FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
+            raise
+        shape.Placement = obj.Placement
+        obj.Shape = shape
+        self.info = info
+        text = (f"{info['type']}, {info['faces']} B-spline faces from {info['cage_faces']} cage "
+                f"faces, {info['irregular_vertices']} extraordinary corners (depth {obj.Depth}): "
+                f"spoke gap {info['max_gap']:.1e} x size, normal deviation "
+                f"{info['max_angle']:.3f} deg"
+                f"{', %d cone points' % info['cone_points'] if info['cone_points'] else ''}; "
+                f"valid; {time.perf_counter() - start:.2f} s")
+        if obj.Status != text:
+            obj.Status = text
+
+    def cage(self, obj):
+        """``(Cage in document coordinates, scheme)`` from the linked surface or the stored cage."""
+        src = obj.Surface
+        if src is not None:
+            proxy = getattr(src, "Proxy", None)
+            if getattr(proxy, "Type", None) != "SubdivSurface":
+                raise CageError(f"{src.Label} is not a SubdivSurface")
+            cage = proxy.cage(src)
+            pts = convert_points(cage.points, src.Placement)
+            scheme = str(src.Scheme)
+            if scheme not in SCHEMES:
+                raise CageError(f"B-rep of the {scheme} scheme is not supported; use one of "
+                                f"{', '.join(SCHEMES)}")
+            return cage.with_points(pts), scheme
+        points = np.array([tuple(p) for p in obj.CagePoints], dtype=float).reshape(-1, 3)
+        sizes = [int(s) for s in obj.CageFaceSizes]
+        flat = [int(v) for v in obj.CageFaceIndices]
+        if not sizes:
+            raise CageError("no cage: link a SubdivSurface, or set CagePoints and the cage faces")
+        if sum(sizes) != len(flat) or min(sizes) < 3:
+            raise CageError("CageFaceSizes and CageFaceIndices do not describe polygons")
+        if any(not 0 <= i < len(points) for i in flat):
+            raise CageError(f"CageFaceIndices out of range 0..{len(points) - 1}")
+        offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
+        np.cumsum(sizes, out=offsets[1:])
+        faces = (offsets, np.array(flat, dtype=np.int64))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            bare = convert.make_cage(points, faces, boundary=obj.BoundaryMode)
+            sharp, _ = edgedata.resolve(obj.Sharpness, bare, "Sharpness")
+            knots, _ = edgedata.resolve(obj.KnotSpacings, bare, "KnotSpacings")
+            cage = convert.make_cage(points, faces, boundary=obj.BoundaryMode, sharpness=sharp,
+                                     knots=knots) if (sharp or knots) else bare
+        return cage, str(obj.Scheme)
+
+
+def convert_points(points, placement):
+    """Local points of a feature expressed in document coordinates."""
+    m = placement.toMatrix()
+    r = np.array([[m.A11, m.A12, m.A13], [m.A21, m.A22, m.A23], [m.A31, m.A32, m.A33]])
+    return np.asarray(points, dtype=float) @ r.T + np.array([m.A14, m.A24, m.A34])
+
+
+def check_state(state):
+    """Validate a restored proxy state: ``{"type": "SubdivShape", "version": int}`` or None."""
+    if state is None:
+        return
+    if not isinstance(state, dict):
+        raise ValueError(f"SubdivShape: stored state must be a mapping, got {type(state).__name__}")
+    unknown = set(state) - {"type", "version"}
+    if unknown:
+        raise ValueError(f"SubdivShape: unknown keys in stored state: {sorted(unknown)}")
+    if state.get("type", TYPE) != TYPE:
+        raise ValueError(f"SubdivShape: stored state is for {state.get('type')!r}")
+    version = state.get("version", STATE_VERSION)
+    if not isinstance(version, int) or isinstance(version, bool) or \
+            not 1 <= version <= STATE_VERSION:
+        raise ValueError(f"SubdivShape: unsupported state version {version!r}")
+
+
+def is_subdiv_shape(obj):
+    return getattr(getattr(obj, "Proxy", None), "Type", None) == TYPE

@@ -1,0 +1,98 @@
+"""Macro API of the CAD bridge: B-rep features of limit surfaces, continuity, STEP/IGES/BREP.
+
+>>> import SubdivWorkbench as sw
+>>> surf = sw.make_subdiv_surface(points=pts, faces=faces)
+>>> shp = sw.make_subdiv_shape(surface=surf)          # shp.Shape: a valid Part.Solid
+>>> sw.continuity_report(shp)["max_angle"]
+>>> sw.export_shape(shp, "/tmp/part.step")
+"""
+
+import numpy as np
+
+import FreeCAD
+
+from ..core import CageError
+from . import brep, edgedata
+from .shape import SubdivShape, is_subdiv_shape
+
+
+def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-clark", knots=None,
+                      sharpness=None, doc=None, *, depth=3, solid=True, boundary="edge-only",
+                      name="SubdivShape", recompute=True):
+    """A new SubdivShape (``Part::FeaturePython``) whose Shape is the B-rep of the limit surface.
+
+    surface : a SubdivSurface to follow, or None to use ``points`` / ``faces`` (with optional
+        ``knots`` and ``sharpness`` as ``{(i, j): value}``).
+    Returns the object; with ``recompute`` the document is recomputed (check ``obj.isValid()`` and
+    ``obj.Status``).
+    """
+    if surface is None and (points is None or faces is None):
+        raise CageError("make_subdiv_shape needs a surface, or points and faces")
+    doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
+    obj = doc.addObject("Part::FeaturePython", name)
+    SubdivShape(obj)
+    obj.Depth = int(depth)
+    obj.MakeSolid = bool(solid)
+    obj.BoundaryMode = boundary
+    if surface is not None:
+        obj.Surface = surface
+    else:
+        obj.Scheme = scheme
+        pts = np.asarray(points, dtype=float)
+        if pts.ndim != 2 or pts.shape[1] != 3 or not np.isfinite(pts).all():
+            raise CageError(f"cage points must be a finite (n, 3) array, got shape {pts.shape}")
+        faces = [tuple(int(v) for v in f) for f in faces]
+        obj.CagePoints = [FreeCAD.Vector(*p) for p in pts.tolist()]
+        obj.CageFaceSizes = [len(f) for f in faces]
+        obj.CageFaceIndices = [v for f in faces for v in f]
+        for prop, values, directed in (("Sharpness", sharpness, False),
+                                       ("KnotSpacings", knots, True)):
+            mapping = {}
+            for (i, j), value in dict(values or {}).items():
+                mapping = edgedata.set_values(mapping, [(i, j)], value, directed)
+            setattr(obj, prop, mapping)
+    if FreeCAD.GuiUp and surface is not None and getattr(surface, "ViewObject", None):
+        surface.ViewObject.Visibility = False
+    if recompute:
+        doc.recompute()
+    return obj
+
+
+def _shape(obj):
+    return obj.Shape if hasattr(obj, "Shape") and not hasattr(obj, "ShapeType") else obj
+
+
+def continuity_report(shape, samples=7):
+    """Position gap and normal deviation (degrees) on every shared edge of a SubdivShape (or any
+    Part shape): see :func:`.brep.continuity_report`. Edges with a deviation above 1 degree on a
+    SubdivShape are creases or cone points (listed in ``"features"``)."""
+    rep = brep.continuity_report(_shape(shape), samples)
+    rep["features"] = [r for r in rep["edges"] if r[2] > 1.0]
+    smooth = [r for r in rep["edges"] if r[2] <= 1.0]
+    rep["smooth_max_angle"] = max([r[2] for r in smooth], default=0.0)
+    return rep
+
+
+EXPORT_FORMATS = tuple(sorted(set(brep.EXPORT_FORMATS)))
+
+
+def export_shape(obj, path):
+    """Write the Shape of ``obj`` (a SubdivShape or any Part feature / shape) to ``path`` as STEP,
+    IGES or BREP (by extension)."""
+    return brep.export(_shape(obj), path)
+
+
+def export_step(obj, path):
+    return export_shape(obj, path)
+
+
+def export_iges(obj, path):
+    return export_shape(obj, path)
+
+
+def export_brep(obj, path):
+    return export_shape(obj, path)
+
+
+__all__ = ["make_subdiv_shape", "continuity_report", "export_shape", "export_step",
+           "export_iges", "export_brep", "is_subdiv_shape"]

@@ -1,0 +1,194 @@
+"""The CAD bridge in FreeCAD: B-spline faces (evaluated by OCCT) against the core's limit points,
+valid solids, volumes against a fine limit mesh, booleans, STEP/IGES/BREP round trips, creases as
+edges, the SubdivShape feature and its failure handling."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+import FreeCAD
+import Part
+
+import SubdivWorkbench as sw
+from SubdivWorkbench.app import brep
+from SubdivWorkbench.app.shape import check_state
+from SubdivWorkbench.core import io, make_subdivider
+
+EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
+CC = make_subdivider("catmull-clark")
+
+
+def example(name):
+    return io.read(os.path.join(EXAMPLES, f"{name}.obj"))
+
+
+_SHAPES = {}
+
+
+def shape_of(name):
+    if name not in _SHAPES:
+        _SHAPES[name] = brep.build_shape(example(name))
+    return _SHAPES[name]
+
+
+def limit_volume(cage):
+    """Volume of the limit surface from fine limit meshes (levels 4 and 5, Richardson: the
+    inscribed mesh's volume error falls as h^2)."""
+    v = []
+    for k in (4, 5):
+        r = CC.refine(cage, k, limit=True)
+        v.append(brep.mesh_volume(r.points, r.triangles()))
+    return (4 * v[1] - v[0]) / 3, v[1]
+
+
+@pytest.mark.parametrize("name", ["cube", "cross", "torus", "crease_cube"])
+def test_closed_cage_gives_valid_solid_with_the_limit_volume(name):
+    cage = example(name)
+    shape, info = shape_of(name)
+    assert shape.ShapeType == "Solid" and shape.isValid() and shape.isClosed()
+    assert len(shape.Faces) <= max(cage.n_faces, info["patches"])
+    ref, level5 = limit_volume(cage)
+    vol = brep.precise_volume(shape)             # OCCT-evaluated, Gauss per knot span
+    assert abs(vol - ref) / abs(ref) < 1e-4, (vol, ref)
+    assert abs(shape.Volume - ref) / abs(ref) < 5e-4          # OCCT's own one-rule-per-face
+    assert abs(vol - level5) / abs(ref) < 3e-3
+
+
+def test_bracket_solid():
+    cage = example("bracket")
+    shape, info = shape_of("bracket")
+    assert shape.ShapeType == "Solid" and shape.isValid()
+    ref, _ = limit_volume(cage)
+    assert abs(shape.Volume - ref) / abs(ref) < 1e-4
+    assert info["max_angle"] <= 0.5
+
+
+@pytest.mark.parametrize("name", ["cube", "grid_open", "crease_cube"])
+def test_faces_evaluated_by_occt_are_the_limit_surface(name):
+    cage = example(name)
+    shape, _ = shape_of(name)
+    ps_level = 2 if name == "crease_cube" else 0
+    ref = CC.refine(cage, ps_level + 3, limit=True).points
+    tree = cKDTree(ref)
+    size = cage.bounding_size()
+    worst = 0.0
+    for f in shape.Faces:
+        s = f.Surface
+        u0, u1, v0, v1 = s.bounds()
+        nu, nv = int(round((u1 - u0) * 8)), int(round((v1 - v0) * 8))
+        for i in range(nu + 1):
+            for j in range(nv + 1):
+                u, v = u0 + i / 8, v0 + j / 8
+                p = s.value(u, v)
+                worst = max(worst, tree.query([p.x, p.y, p.z])[0])
+    assert worst < 1e-9 * size
+
+
+def test_open_cage_gives_a_shell_with_its_boundary():
+    shape, info = shape_of("grid_open")
+    assert shape.ShapeType == "Shell" and shape.isValid() and not shape.isClosed()
+    rep = sw.continuity_report(shape)
+    assert rep["free_edges"] == 4
+
+
+def test_boolean_cut_with_a_box():
+    shape, _ = shape_of("cube")
+    box = Part.makeBox(1, 1, 1)                         # a corner of the cube's limit solid
+    cut = shape.cut(box)
+    assert cut.isValid() and len(cut.Solids) == 1
+    assert 0 < cut.Volume < shape.Volume - 1e-3
+
+
+def test_step_iges_brep_round_trip(tmp_path):
+    shape, _ = shape_of("cross")
+    step = brep.export(shape, tmp_path / "cross.step")
+    back = Part.read(step)
+    assert len(back.Faces) == len(shape.Faces)
+    assert abs(back.Volume - shape.Volume) / shape.Volume < 1e-6
+    iges = brep.export(shape, tmp_path / "cross.igs")
+    assert len(Part.read(iges).Faces) == len(shape.Faces)
+    b = brep.export(shape, tmp_path / "cross.brep")
+    assert abs(Part.read(b).Volume - shape.Volume) < 1e-9
+    with pytest.raises(ValueError):
+        brep.export(shape, tmp_path / "cross.xyz")
+
+
+def test_continuity_report_on_shared_edges():
+    cage = example("cross")
+    shape, info = shape_of("cross")
+    rep = sw.continuity_report(shape)
+    assert rep["shared_edges"] == len(shape.Edges) and rep["free_edges"] == 0
+    assert rep["max_gap"] < 1e-9 * cage.bounding_size()
+    assert rep["max_angle"] <= 0.5
+    assert info["max_angle"] <= 0.5
+
+
+def test_crease_curve_is_an_edge_with_c0_across():
+    cage = example("crease_cube")
+    shape, _ = shape_of("crease_cube")
+    rep = sw.continuity_report(shape)
+    assert rep["max_gap"] < 1e-9 * cage.bounding_size()
+    assert any(a > 45 for _, _, a in rep["features"])      # a crease is a real corner
+    # the limit points on the sharp rim lie on B-rep edges
+    deep = CC.refine(cage, 3, limit=True)
+    s = deep.edge_sharpness
+    rim = np.unique(deep.edges[np.isinf(np.where(s >= 10, np.inf, s))].ravel())
+    assert len(rim) > 8
+    edges = Part.makeCompound(shape.Edges)
+    for i in rim[::7]:
+        d = edges.distToShape(Part.Vertex(FreeCAD.Vector(*deep.points[i])))[0]
+        assert d < 1e-7
+
+
+def test_subdiv_shape_feature_follows_its_surface(tmp_path):
+    doc = FreeCAD.newDocument("brep_feature")
+    cage = example("cube")
+    surf = sw.make_subdiv_surface(points=cage.points, faces=cage.faces, doc=doc)
+    obj = sw.make_subdiv_shape(surface=surf, doc=doc)
+    assert obj.isValid() and obj.Shape.ShapeType == "Solid" and obj.Shape.isValid()
+    assert "6 B-spline faces" in obj.Status
+    v0 = obj.Shape.Volume
+    sw.set_cage_points(surf, cage.points * 2.0)
+    assert abs(obj.Shape.Volume - 8 * v0) / (8 * v0) < 1e-9
+    json.dumps(obj.Proxy.dumps())
+    check_state(obj.Proxy.dumps())
+    with pytest.raises(ValueError):
+        check_state({"type": "SubdivShape", "code": "eval()"})
+    # a failed recompute keeps the previous shape and says why
+    direct = sw.make_subdiv_shape(points=cage.points, faces=cage.faces, doc=doc,
+                                  sharpness={(0, 1): float("inf")})
+    assert direct.isValid() and direct.Shape.isValid()
+    before = direct.Shape.Volume
+    direct.CageFaceIndices = [0, 1, 2] + list(direct.CageFaceIndices)[3:]
+    doc.recompute()
+    assert not direct.isValid()
+    assert direct.Status.startswith("Error")
+    assert abs(direct.Shape.Volume - before) < 1e-12
+    path = str(tmp_path / "brep.FCStd")
+    doc.saveAs(path)
+    name = obj.Name
+    FreeCAD.closeDocument(doc.Name)
+    doc2 = FreeCAD.openDocument(path)
+    again = doc2.getObject(name)
+    assert again.Proxy.Type == "SubdivShape"
+    again.touch()
+    doc2.recompute()
+    assert again.isValid() and again.Shape.isValid()
+    FreeCAD.closeDocument(doc2.Name)
+
+
+def test_export_helpers_and_demo(tmp_path):
+    from SubdivWorkbench.app import brep_demo
+    rows = brep_demo.run(str(tmp_path), names=["cube", "grid_open"])
+    assert {r["name"] for r in rows} == {"cube", "grid_open"}
+    for r in rows:
+        assert r["valid"] and r["step_faces"] == r["brep_faces"] and os.path.exists(r["step"])
+    doc = FreeCAD.newDocument("brep_export")
+    cage = example("torus")
+    obj = sw.make_subdiv_shape(points=cage.points, faces=cage.faces, doc=doc)
+    out = sw.export_shape(obj, str(tmp_path / "torus.stp"))
+    assert abs(Part.read(out).Volume - obj.Shape.Volume) / obj.Shape.Volume < 1e-6
+    FreeCAD.closeDocument(doc.Name)
