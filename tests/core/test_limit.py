@@ -99,8 +99,13 @@ def test_normals_agree_with_finite_differences(scheme, which):
     worst = []
     for level in (3, 4, 5):
         out = subdivide(c, scheme, level, limit=True)
-        bd = out.topology.boundary_vertex_mask
-        a = angle_deg(out.normals, fd_normals(out))
+        t = out.topology
+        # boundary vertices with one face are left to test_one_face_corner_normals: there the
+        # surface approaches its tangent plane only like k 4^-k (a Jordan block), too slowly
+        # for finite differences
+        bd = t.boundary_vertex_mask & (t.vertex_face_count > 1)
+        keep = ~(t.boundary_vertex_mask & (t.vertex_face_count == 1))
+        a = np.where(keep, angle_deg(out.normals, fd_normals(out)), 0.0)
         worst.append((a[~bd].max(), a[bd].max() if bd.any() else 0.0))
     # finite differences are O(h): the worst angle falls about by half per level
     interior = [w[0] for w in worst]
@@ -135,3 +140,30 @@ def test_dart_normals_and_positions():
     assert np.allclose(np.linalg.norm(out.normals, axis=1), 1.0)
     a = angle_deg(out.normals, fd_normals(out))
     assert a[dart] < 3.0
+
+
+def test_one_face_corner_normals():
+    """At a boundary vertex with one face the tangent plane is spanned by the boundary tangent
+    and the direction the refined points approach from once the limit (eigenvalue 1) and the
+    boundary tangent (1/2) are taken out: found here by deep refinement of the star (power
+    iteration of its local matrix with those two modes projected out, renormalised each step)."""
+    pts, faces = open_grid(4, 4, seed=6)
+    c = Cage(pts, faces)
+    lim = make_subdivider("catmull-clark").refine(c, 0, limit=True)
+    for v in np.flatnonzero(c.topology.vertex_face_count == 1):
+        M, order, _ = star_matrix(c, v)
+        wr, right = np.linalg.eig(M)
+        wl, left = np.linalg.eig(M.T)
+        proj = np.eye(len(M))
+        for lam in (1.0, 0.5):
+            r = np.real(right[:, np.argmin(np.abs(wr - lam))])
+            l_ = np.real(left[:, np.argmin(np.abs(wl - lam))])
+            proj -= np.outer(r, l_) / (l_ @ r)
+        p = c.points[order]
+        d = p.copy()
+        for _ in range(3000):
+            d = M @ (proj @ d)
+            d /= np.abs(d).max()
+        n = np.cross(p[1] - p[2], d[0])               # boundary tangent x approach direction
+        n /= np.linalg.norm(n)
+        assert abs(abs(n @ lim.normals[v]) - 1.0) < 1e-6, v

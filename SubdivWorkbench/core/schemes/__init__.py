@@ -16,7 +16,7 @@ def register(cls):
 
 
 def available_schemes():
-    """Names of the registered schemes, in registration order."""
+    """Names of the registered schemes (in the order of ``_MODULES``)."""
     _load()
     return list(_REGISTRY)
 
@@ -31,16 +31,23 @@ def make_subdivider(name, **options):
     return cls(**options)
 
 
+_LOADED = []
+
+
 def _load():
-    if _REGISTRY:
+    """Import every scheme module once (a module imported directly first registers only itself,
+    so the registry being non-empty does not mean all are loaded)."""
+    if _LOADED:
         return
+    _LOADED.append(True)
     import importlib
     for module in _MODULES:
-        try:
-            importlib.import_module(f"{__name__}.{module}")
-        except ModuleNotFoundError as exc:      # a scheme module not written yet
-            if exc.name != f"{__name__}.{module}":
-                raise
+        importlib.import_module(f"{__name__}.{module}")
+    # registration order follows _MODULES, whichever module was imported first
+    order = {f"{__name__}.{m}": k for k, m in enumerate(_MODULES)}
+    items = sorted(_REGISTRY.items(), key=lambda kv: order.get(kv[1].__module__, len(order)))
+    _REGISTRY.clear()
+    _REGISTRY.update(items)
 
 
 _MODULES = ("catmull_clark", "doo_sabin", "nurss_quadratic", "nurss_cubic", "loop")

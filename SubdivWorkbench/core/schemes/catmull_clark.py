@@ -221,10 +221,9 @@ def feature_masks(t, rr, rule, sharp, dart, diag):
     selected spokes and corners of :class:`RingRows` (None where there are none).
 
     Dart: the exact limit (:func:`dart_limit_weights`), smooth tangents. Crease / boundary:
-    ``2/3 V + 1/6 (P_a + P_b)``; along ``P_a - P_b``; across, on each side of the crease, the
-    boundary B-spline's ``sum 4 sin(q theta) e_q + (sin(q theta) + sin((q+1) theta)) f_q
-    - W (P_a + 4 V + P_b) / 6`` (``theta = pi / span``: exact at regular vertices), the two sides
-    subtracted so that their normals add. Corner: ``V``; tangents by a cos/sin fit of the spokes
+    ``2/3 V + 1/6 (P_a + P_b)``; along ``P_a - P_b``; across, on each side of the crease, Biermann
+    et al.'s boundary tangent (as OpenSubdiv's limit masks; the uniform B-spline's at regular
+    vertices), the two sides subtracted so that their normals add. Corner: ``V``; tangents by a cos/sin fit of the spokes
     (interior) or the two boundary spokes and the mean of the inside (boundary).
     """
     special = (rule != SMOOTH) | dart
@@ -266,18 +265,27 @@ def feature_masks(t, rr, rule, sharp, dart, diag):
             rel = np.mod(pos - first[owner], period[owner])
             return (rel if side == 1 else rel - j[owner]).astype(float)
 
+        # Biermann et al.'s cross-boundary tangent for a side of k faces, theta = pi / k
+        # (the uniform B-spline's at k = 2; one face: 3 (P_a + P_b) - 6 V)
+        k = span
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cos_t, sin_t = np.cos(theta), np.sin(theta)
+            denom = np.where(k > 1, 1.0 / (k * (3.0 + cos_t)), 0.0)
+            R = np.where(k > 1, (cos_t + 1.0) / sin_t, 0.0)
+        w_vertex = np.where(k > 1, 4.0 * R * (cos_t - 1.0) * denom, -6.0)
+        w_end = np.where(k > 1, -R * (1.0 + 2.0 * cos_t) * denom, 3.0)
         q = local(p, o)
         on_s = ok[o] & (q > 0) & (q < span[o])
-        w_s = np.where(on_s, 4.0 * np.sin(q * theta[o]), 0.0)
+        w_s = np.where(on_s, 4.0 * np.sin(q * theta[o]) * denom[o], 0.0)
         qc = local(cp, co)
-        on_c = ok[co] & (qc >= 0) & (qc < span[co])
-        w_c = np.where(on_c, np.sin(qc * theta[co]) + np.sin((qc + 1) * theta[co]), 0.0)
-        W = np.bincount(o, weights=w_s, minlength=nv) + np.bincount(co, weights=w_c, minlength=nv)
+        on_c = ok[co] & (qc >= 0) & (qc < span[co]) & (span[co] > 1)
+        w_c = np.where(on_c, (np.sin(qc * theta[co]) + np.sin((qc + 1) * theta[co])) * denom[co],
+                       0.0)
         T2[1] += sign * w_s
         T2[2] += sign * w_c
         e = ends & ok[o]
-        T2[1][e] -= sign * W[o[e]] / 6.0
-        T2[0][ok] -= sign * W[ok] * 4.0 / 6.0
+        T2[1][e] += sign * w_end[o[e]]
+        T2[0][ok] += sign * w_vertex[ok]
     corner = rule == CORNER
     L[0][corner] += 1.0
     ci = corner[o] & ~bd[o]
