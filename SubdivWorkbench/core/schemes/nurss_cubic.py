@@ -128,6 +128,33 @@ def _reflect(i, n):
     return np.clip(i, 0, np.maximum(n - 1, 0))
 
 
+def _eps_vertex_weights(owner, h_prev, h_next, h_prev2, h_next2, h, n_owner):
+    """Vertex-rule weights ``m_j, f_j`` (eq. 3.22) of vertices where all of them vanish although
+    some spokes are not zero (e.g. a crease: two opposite zero spokes), as the limit of the rule
+    when every zero interval is the same small ``eps``: the terms of lowest order in eps, with
+    their leading coefficients. This is the tensor-product rule where the net is one (a triple
+    knot across a crease gives the 1-D vertex rule along it), where the thesis' ``V' = V`` would
+    leave the vertex behind forever. Vertices whose spokes are all zero get no weights
+    (``V' = V``, thesis 4.1.2). Arrays per spoke, ``owner`` its vertex; returns
+    ``(m, f, live)``."""
+    def pair(x, y):
+        both = (x == 0) & (y == 0)
+        return both.astype(np.int8), np.where(both, 2.0, x + y)
+
+    o1, c1 = pair(h_prev, h_next)
+    o2, c2 = pair(h_prev2, h_next2)
+    om, cm = o1 + o2, 0.5 * c1 * c2
+    of = (h_prev == 0).astype(np.int8) + (h_next2 == 0)
+    cf = np.where(h_prev == 0, 1.0, h_prev) * np.where(h_next2 == 0, 1.0, h_next2)
+    low = np.full(n_owner, 9, dtype=np.int8)
+    np.minimum.at(low, owner, np.minimum(om, of))
+    live = np.bincount(owner, weights=(h > 0).astype(float), minlength=n_owner) > 0
+    keep = live[owner]
+    m = np.where(keep & (om == low[owner]), cm, 0.0)
+    f = np.where(keep & (of == low[owner]), cf, 0.0)
+    return m, f, live
+
+
 def _corners(cage):
     """Boundary vertices pinned by ``edge-and-corner`` (one incident face)."""
     t = cage.topology
@@ -160,8 +187,8 @@ class _Rules:
         if len(bh):
             rot, rcw = np.maximum(rot, 0), np.maximum(rcw, 0)     # fixed below at the boundary
         r2 = rot[rot]
-        h_next, h_prev, h_next2 = dh[rot], dh[rcw], dh[r2]
-        so = self.so = h_next2 + dh[rcw[rcw]]                      # sigma at the origin
+        h_next, h_prev, h_next2, h_prev2 = dh[rot], dh[rcw], dh[r2], dh[rcw[rcw]]
+        so = self.so = h_next2 + h_prev2                           # sigma at the origin
         last = np.zeros(nv)
         if len(bh):
             self._boundary_sigma(rr, d, bd, so, last)
@@ -210,6 +237,12 @@ class _Rules:
         mw = 0.5 * (h_prev + h_next) * so
         fw = h_prev * h_next2                         # its face, between spokes j and j+1
         total = np.bincount(fi, weights=mw + fw, minlength=nv)
+        flat = np.flatnonzero((total <= 0) & ~bd)
+        if len(flat):                                 # zero intervals: the eps-limit (below)
+            sel = np.flatnonzero(np.isin(fi, flat))
+            mw[sel], fw[sel], live = _eps_vertex_weights(
+                fi[sel], h_prev[sel], h_next[sel], h_prev2[sel], h_next2[sel], dh[sel], nv)
+            total = np.bincount(fi, weights=mw + fw, minlength=nv)
         nval = rr.n.astype(float)
         coef = _div(3.0, nval * total)
         if len(bh):
@@ -389,7 +422,10 @@ def _boundary_limits(t, r, corner, trip):
     cols3 = np.stack([a, bv, b], 1)
     L = np.where(pin[:, None], [0.0, 1.0, 0.0], np.stack([l0, l1, l2], 1))
     T1 = np.where(pin[:, None], [0.0, -1.0, 1.0], np.stack([t0, t1, t2], 1))
-    # across: sum 4 sin(q th) P_q + (sin(q th) + sin((q+1) th)) Q_q - W (P_a + 4 V + P_b) / 6
+    # across. Two faces (regular): the tensor product, the boundary row being interpolated
+    # across (mirrored phantom row and intervals): Lu(inner row) - Lu(boundary row), with Lu the
+    # curve's limit weights. Otherwise the uniform boundary tangent (Catmull-Clark's):
+    # sum 4 sin(q th) P_q + (sin(q th) + sin((q+1) th)) Q_q - W (P_a + 4 V + P_b) / 6.
     r_off, r_he = t.vertex_rings()
     m = np.diff(r_off)[bv]
     owner = np.repeat(np.arange(len(bv)), m)
@@ -399,10 +435,11 @@ def _boundary_limits(t, r, corner, trip):
     ws = np.where(q > 0, 4.0 * np.sin(q * th), 0.0)
     wc = np.sin(q * th) + np.sin((q + 1) * th)
     W = np.bincount(owner, weights=ws + wc, minlength=len(bv))
-    one = m == 1                                    # a single face: its far corner
-    wc = np.where(one[owner], 1.0, wc)
-    W = np.where(one, 1.0, W)
     T2_3 = -W[:, None] * np.array([1.0, 4.0, 1.0]) / 6.0
+    two, one = (m == 2)[owner], (m == 1)[owner]
+    ws = np.where(two, np.where(q == 1, l1[owner], 0.0), ws)
+    wc = np.where(two, np.where(q == 0, l2[owner], l0[owner]), np.where(one, 1.0, wc))
+    T2_3 = np.where((m <= 2)[:, None], -L, T2_3)
     # corners: along the two boundary edges
     T2_3 = np.where(pin[:, None], [1.0, -1.0, 0.0], T2_3)
     _emit(trip, bv[:, None], cols3, (L, T1, T2_3))
@@ -442,6 +479,15 @@ def _local_coefficients(h, a, b):
     mw = 0.5 * (R(h, -1) + h1) * sV
     fv = R(h, -1) * R(h, 2)
     total = (mw + fv).sum(axis=1)
+    flat = np.flatnonzero(total <= 0)
+    if len(flat):
+        owner = np.repeat(np.arange(len(flat)), n)
+        hs = h[flat]
+        m2, f2, _ = _eps_vertex_weights(owner, R(hs, -1).ravel(), R(hs, 1).ravel(),
+                                        R(hs, -2).ravel(), R(hs, 2).ravel(), hs.ravel(),
+                                        len(flat))
+        mw[flat], fv[flat] = m2.reshape(-1, n), f2.reshape(-1, n)
+        total = (mw + fv).sum(axis=1)
     coef = _div(3.0, n * total)[:, None]
     cM = coef * mw
     vc = np.where(total > 0, (n - 3.0) / n + (cM * muV).sum(axis=1), 1.0)
@@ -561,19 +607,26 @@ def _interior_limits(t, r, vs, n, r_off, r_he, trip):
         tensor &= (np.abs(oa - _ring_roll(c, 1)) <= tol).all(1) & (np.abs(ob - c) <= tol).all(1)
         if tensor.any():
             _emit(trip, vs[tensor][:, None], cols[tensor], _tensor_limit(c[tensor], h[tensor]))
-    rest = np.flatnonzero(~tensor)
-    if not len(rest):
-        return
-    sub = tuple(x[rest] for x in co0)
-    hr, ar_, br = h[rest], a[rest], b[rest]
-    F = list(_stationary_functionals(hr))
-    dmax = dev[rest].max() if len(rest) else 0.0
-    K = 0 if dmax <= LIMIT_TOLERANCE else int(np.ceil(np.log(dmax / LIMIT_TOLERANCE) / np.log(4)))
-    K = min(K, 30)
-    h1r = _ring_roll(hr, 1)
+    rest = ~tensor
+    # the remaining non-stationarity decays like 4^-K, or only like 2^-K next to zero intervals
+    zero = ((h == 0) | (a == 0) | (b == 0)).any(axis=1)
+    for group, base in ((rest & ~zero, 4.0), (rest & zero, 2.0)):
+        sel = np.flatnonzero(group)
+        if not len(sel):
+            continue
+        dmax = dev[sel].max()
+        K = 0 if dmax <= LIMIT_TOLERANCE else int(np.ceil(np.log(dmax / LIMIT_TOLERANCE)
+                                                          / np.log(base)))
+        _emit(trip, vs[sel][:, None], cols[sel],
+              _refined_functionals(h[sel], a[sel], b[sel], tuple(x[sel] for x in co0), min(K, 40)))
+
+
+def _refined_functionals(h, a, b, co0, K):
+    """``l S_K ... S_1 S_0`` for the limit and tangent functionals ``l`` of the stationary ring."""
+    F = list(_stationary_functionals(h))
+    h1 = _ring_roll(h, 1)
     for k in range(K, 0, -1):
         f = 0.5 ** k
-        co = _local_coefficients(hr, h1r + (ar_ - h1r) * f, hr + (br - hr) * f)
+        co = _local_coefficients(h, h1 + (a - h1) * f, h + (b - h) * f)
         F = [_left_apply(x, co) for x in F]
-    F = [_left_apply(x, sub) for x in F]
-    _emit(trip, vs[rest][:, None], cols[rest], F)
+    return [_left_apply(x, co0) for x in F]
