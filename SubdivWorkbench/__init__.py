@@ -13,7 +13,8 @@ __version__ = "0.1.0"
 #: macro API name -> module (relative to this package) that defines it
 _API = {name: "app.api" for name in (
     "make_subdiv_surface", "make_cage_primitive", "set_cage", "set_cage_points",
-    "set_knot_spacing", "set_sharpness", "cage_edges", "to_mesh_feature", "export_mesh")}
+    "set_knot_spacing", "set_sharpness", "set_corner_sharpness", "set_holes", "cage_edges",
+    "to_mesh_feature", "export_mesh")}
 _API["make_subdiv_curve"] = "app.curve"
 _API.update({name: "app.shape_api" for name in (
     "make_subdiv_shape", "continuity_report", "export_shape")})

@@ -111,6 +111,31 @@ def set_sharpness(obj, edges, value, recompute=True):
     return obj
 
 
+def set_corner_sharpness(obj, vertices, value, recompute=True):
+    """Corner sharpness ``value`` (>= 0, ``float("inf")`` sharp; None = smooth) at cage
+    ``vertices`` (vertex numbers of the stored cage, or ``"i"`` keys)."""
+    _require(obj)
+    _check_value(value)
+    obj.CornerSharpness = edgedata.set_vertex_values(obj.CornerSharpness, vertices, value)
+    _recompute(obj, recompute)
+    return obj
+
+
+def set_holes(obj, faces, hole=True, recompute=True):
+    """Mark cage ``faces`` (face numbers) as holes (``hole=False``: shown again). Holes stay in
+    the topology (their neighbours are unchanged) but are left out of the Mesh."""
+    _require(obj)
+    ids = set()
+    for f in ([faces] if isinstance(faces, int) else faces):
+        if isinstance(f, bool) or not isinstance(f, (int, np.integer)) or f < 0:
+            raise CageError(f"face {f!r} is not a face number (int >= 0)")
+        ids.add(int(f))
+    current = {int(f) for f in obj.HoleFaces}
+    obj.HoleFaces = sorted(current | ids if hole else current - ids)
+    _recompute(obj, recompute)
+    return obj
+
+
 def cage_edges(obj):
     """(m, 2) int array: the edges of ``obj``'s current cage (stored vertex numbers)."""
     _require(obj)

@@ -112,6 +112,29 @@ def fan_neighbours(topology):
     return np.where(nb < 0, _OPEN, nb).astype(np.uint32)
 
 
+def drop_faces(topology, triangles, neighbours, keep):
+    """``(triangles, neighbours)`` of the fan triangles of the faces where ``keep`` is True.
+
+    ``triangles`` / ``neighbours`` are :meth:`Topology.triangles` and :func:`fan_neighbours` of
+    ``topology`` (``n_faces - 2`` triangles per face, face after face). Dropped facets are removed,
+    the others renumbered; a neighbour that was dropped becomes 0xFFFFFFFF (no neighbour). Points
+    are not touched (their count stays the core's).
+    """
+    keep = np.asarray(keep, dtype=bool)
+    sizes = np.diff(np.asarray(topology.face_offsets, dtype=np.int64))
+    if keep.shape != sizes.shape:
+        raise CageError(f"face mask has {keep.size} entries for {sizes.size} faces")
+    if keep.all():
+        return triangles, neighbours
+    kept = np.repeat(keep, sizes - 2)
+    renumber = np.full(len(kept) + 1, -1, dtype=np.int64)        # last entry: "no neighbour"
+    renumber[np.flatnonzero(kept)] = np.arange(int(kept.sum()), dtype=np.int64)
+    nb = np.asarray(neighbours, dtype=np.int64)[kept]
+    nb = renumber[np.where(nb == int(_OPEN), len(kept), nb)]
+    return (np.ascontiguousarray(np.asarray(triangles)[kept]),
+            np.where(nb < 0, _OPEN, nb).astype(np.uint32))
+
+
 # ---- Mesh hand-over -------------------------------------------------------------------------------
 def mesh_from_arrays(points, triangles, route=None, neighbours=None):
     """A ``Mesh.Mesh`` with exactly these points and triangles (validated first).

@@ -108,3 +108,53 @@ def resolve(mapping, cage, what):
         else:
             values[p] = v
     return values, stale
+
+
+# ---- per-vertex values (corner sharpness): {"i": "value"} ----------------------------------------
+def parse_vertex_key(text):
+    """``"i"`` -> ``i``; raises :class:`CageError` on anything else."""
+    if not str(text).strip().isdigit():
+        raise CageError(f"vertex key {text!r} is not a vertex number")
+    return int(str(text).strip())
+
+
+def vertex_ids(vertices):
+    """``vertices`` (ints or ``"i"`` keys) as a list of ints."""
+    out = []
+    for v in ([vertices] if isinstance(vertices, (int, np.integer, str)) else vertices):
+        if isinstance(v, str):
+            out.append(parse_vertex_key(v))
+            continue
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+            raise CageError(f"vertex {v!r} is not a vertex number (int >= 0)")
+        out.append(int(v))
+    return out
+
+
+def set_vertex_values(mapping, vertices, value):
+    """A copy of ``mapping`` with ``value`` (None: removed) at ``vertices``."""
+    out = dict(mapping)
+    if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))
+                              or math.isnan(value) or value < 0):
+        raise CageError(f"vertex value must be a number >= 0, got {value!r}")
+    for i in vertex_ids(vertices):
+        if value is None:
+            out.pop(str(i), None)
+        else:
+            out[str(i)] = format_value(value)
+    return out
+
+
+def resolve_vertices(mapping, cage, what):
+    """``({i: value} at vertices of ``cage``, [stale keys])`` from a property map keyed by the
+    stored cage's vertex numbers (``cage.point_map`` is applied by the :class:`Cage` itself).
+    Keys of vertices that are no longer in the cage (out of range, unused) are stale."""
+    items = [(k, parse_vertex_key(k), parse_value(v, what, k)) for k, v in dict(mapping).items()]
+    pm = cage.point_map if cage.point_map is not None else np.arange(cage.n_vertices)
+    values, stale = {}, []
+    for k, i, v in items:
+        if i < len(pm) and pm[i] >= 0:
+            values[i] = v
+        else:
+            stale.append(k)
+    return values, stale

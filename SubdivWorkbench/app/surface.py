@@ -7,10 +7,12 @@ Properties (group):
                              another SubdivSurface; while set, the stored cage mirrors it
   CagePoints, CageFaceSizes, CageFaceIndices (Cage)
                              the stored cage (local coordinates), used when there is no Source
+  HoleFaces (Cage)           cage face numbers that are holes (kept in the topology, not shown)
   WeldTolerance (Cage)       points of a Source closer than this become one (0: automatic)
   Scheme, Levels, Limit, BoundaryMode, CreaseMethod, DefaultKnotSpacing (Subdivision)
   KnotSpacings, Sharpness (Edges)
                              ``{"i-j": "value"}`` by cage edge (see :mod:`.edgedata`)
+  CornerSharpness (Vertices) ``{"i": "value"}`` by cage vertex (kept while the vertex exists)
   Status (Status)            read-only: counts, time, notes, last error
 
 A recompute builds the core :class:`Cage`, reuses the cached :class:`Plan` when the topology and
@@ -28,6 +30,7 @@ import numpy as np
 import FreeCAD
 
 from ..core import BOUNDARY_MODES, CREASE_METHODS, CageError, available_schemes, make_subdivider
+from ..core.schemes._sharp import visible_faces
 from . import compat, convert, edgedata
 
 TYPE = "SubdivSurface"
@@ -48,6 +51,8 @@ PROPERTIES = (
      _T("App::Property", "Number of points of each cage face")),
     ("App::PropertyIntegerList", "CageFaceIndices", "Cage",
      _T("App::Property", "Point indices of the cage faces, face after face")),
+    ("App::PropertyIntegerList", "HoleFaces", "Cage",
+     _T("App::Property", "Cage faces (by number) kept in the topology but left out of the Mesh")),
     ("App::PropertyFloat", "WeldTolerance", "Cage",
      _T("App::Property", "Source points closer than this are merged (0: automatic)")),
     ("App::PropertyEnumeration", "Scheme", "Subdivision",
@@ -66,6 +71,8 @@ PROPERTIES = (
      _T("App::Property", "Knot spacing by cage edge 'i-j' (interval at i; 0 = crease)")),
     ("App::PropertyMap", "Sharpness", "Edges",
      _T("App::Property", "Crease sharpness by cage edge 'i-j' (inf = sharp crease)")),
+    ("App::PropertyMap", "CornerSharpness", "Vertices",
+     _T("App::Property", "Corner sharpness by cage vertex 'i' (inf = sharp corner)")),
     ("App::PropertyString", "Status", "Status",
      _T("App::Property", "Counts, time and the last error of the recompute")),
 )
@@ -121,6 +128,7 @@ class SubdivSurface:
         self._plan = None
         self._triangles = None
         self._neighbours = None
+        self._hidden_faces = 0
         self._positions = None
         #: how many times a Plan was built (tests check that point edits reuse it)
         self.plan_builds = 0
@@ -182,6 +190,7 @@ class SubdivSurface:
         text = (f"{obj.Scheme}, {obj.Levels} levels{', limit' if obj.Limit else ''}: "
                 f"cage {cage.n_vertices} points / {cage.n_faces} faces -> {len(pos)} points, "
                 f"{len(self._triangles)} triangles in {took:.3f} s"
+                f"{f' ({self._hidden_faces} hole faces left out)' if self._hidden_faces else ''}"
                 f"{' (stencils reused)' if reused else ''}")
         _set_if_changed(obj, "Status", "; ".join([text] + notes))
 
@@ -203,18 +212,31 @@ class SubdivSurface:
             bare = convert.make_cage(points, faces, **base)
         sharp, stale_s = edgedata.resolve(obj.Sharpness, bare, "Sharpness")
         knots, stale_k = edgedata.resolve(obj.KnotSpacings, bare, "KnotSpacings")
-        for name, stale in (("Sharpness", stale_s), ("KnotSpacings", stale_k)):
+        corners, stale_c = edgedata.resolve_vertices(obj.CornerSharpness, bare, "CornerSharpness")
+        for name, stale in (("Sharpness", stale_s), ("KnotSpacings", stale_k),
+                            ("CornerSharpness", stale_c)):
             if stale:
                 kept = {k: v for k, v in dict(getattr(obj, name)).items() if k not in stale}
                 setattr(obj, name, kept)
-                note = (f"{len(stale)} {name} values on edges no longer in the cage were removed "
+                where = "vertices" if name == "CornerSharpness" else "edges"
+                note = (f"{len(stale)} {name} values on {where} no longer in the cage were removed "
                         f"({', '.join(sorted(stale)[:6])}{' ...' if len(stale) > 6 else ''})")
                 notes.append(note)
                 FreeCAD.Console.PrintWarning(f"{obj.Label}: {note}\n")
+        holes = sorted({int(f) for f in obj.HoleFaces})
+        if any(not 0 <= f < bare.n_faces for f in holes):
+            gone = [f for f in holes if not 0 <= f < bare.n_faces]
+            holes = [f for f in holes if 0 <= f < bare.n_faces]
+            obj.HoleFaces = holes
+            note = (f"{len(gone)} HoleFaces no longer in the cage were removed "
+                    f"({', '.join(map(str, gone[:6]))}{' ...' if len(gone) > 6 else ''})")
+            notes.append(note)
+            FreeCAD.Console.PrintWarning(f"{obj.Label}: {note}\n")
         if bare.point_map is not None and (bare.point_map < 0).any():
             notes.append(f"{int((bare.point_map < 0).sum())} unused cage points ignored")
-        cage = convert.make_cage(points, faces, sharpness=sharp, knots=knots, **base) \
-            if (sharp or knots) else bare
+        cage = convert.make_cage(points, faces, sharpness=sharp, knots=knots,
+                                 corner_sharpness=corners, holes=holes, **base) \
+            if (sharp or knots or corners or holes) else bare
         return cage, notes
 
     def _store_cage(self, obj, points, faces):
@@ -250,8 +272,12 @@ class SubdivSurface:
                 progress = lambda k, total: bar.next()     # noqa: E731
             try:
                 plan = sub.plan(cage, levels, limit=bool(obj.Limit), progress=progress)
-                self._triangles = plan.result.triangles()
-                self._neighbours = convert.fan_neighbours(plan.result.topology)
+                result = plan.result
+                visible = visible_faces(result)           # holes and boundary mode "none"
+                self._triangles, self._neighbours = convert.drop_faces(
+                    result.topology, result.triangles(), convert.fan_neighbours(result.topology),
+                    visible)
+                self._hidden_faces = int(len(visible) - visible.sum())
             finally:
                 if bar is not None:
                     bar.stop()
@@ -330,6 +356,7 @@ def topology_key(obj, cage):
     h.update(np.ascontiguousarray(cage.edge_sharpness).tobytes())
     h.update(np.ascontiguousarray(cage.edge_knots).tobytes())
     h.update(np.ascontiguousarray(cage.vertex_sharpness).tobytes())
+    h.update(np.ascontiguousarray(cage.face_holes, dtype=bool).tobytes())
     h.update(json.dumps([obj.Scheme, int(obj.Levels), bool(obj.Limit), cage.boundary,
                          cage.crease_method, cage.default_knot, cage.n_vertices]).encode())
     return h.hexdigest()
