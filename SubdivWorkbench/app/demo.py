@@ -16,6 +16,8 @@ import sys
 import tempfile
 import time
 
+import numpy as np
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FREECAD_LIB = os.environ.get("FREECAD_LIB", "/usr/lib/freecad-python3/lib")
 MAX_POINTS = 150_000
@@ -98,6 +100,11 @@ def build_documents(outdir, levels=3, cages=None):
                                  for (i, j), s in sharp.items()}
                 obj.KnotSpacings = {edgedata.key(i, j): edgedata.format_value(d)
                                     for (i, j), d in knots.items()}
+                # OBJ tags: t corner, t hole, t creasemethod
+                obj.CornerSharpness = {str(i): edgedata.format_value(s)
+                                       for i, s in cage.corner_sharpness.items()}
+                obj.HoleFaces = [int(f) for f in np.flatnonzero(cage.face_holes)]
+                obj.CreaseMethod = cage.crease_method
                 doc.recompute()
                 row.update(levels=lv, valid=bool(obj.isValid()), status=obj.Status,
                            points=obj.Mesh.CountPoints, triangles=obj.Mesh.CountFacets)

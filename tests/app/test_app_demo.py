@@ -35,6 +35,20 @@ class TestDemo(unittest.TestCase):
             finally:
                 FreeCAD.closeDocument(doc.Name)
 
+    def test_obj_corner_tags_reach_the_document(self):
+        out = tempfile.mkdtemp(prefix="subdiv-demo-")
+        rows = demo.run(out, levels=1, cages=[os.path.join(ROOT, "examples", "crease_cube.obj")],
+                        pictures=False)
+        row = next(r for r in rows if r["variant"] == "catmull-clark")
+        self.assertTrue(row["valid"], row)
+        doc = FreeCAD.openDocument(row["fcstd"])
+        try:
+            obj = doc.Objects[0]
+            self.assertEqual(dict(obj.CornerSharpness), {"0": "10.0"})      # t corner ... 0 10.0
+            self.assertEqual(len(obj.Sharpness), 5)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
 
 class TestMacroExample(unittest.TestCase):
     def test_macro_runs(self):
