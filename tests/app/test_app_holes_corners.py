@@ -12,7 +12,7 @@ from subdiv_app_helpers import DocCase, catmull_clark_counts, mesh_points
 
 import SubdivWorkbench as sw
 from SubdivWorkbench.app import convert, primitives
-from SubdivWorkbench.core import Cage, make_subdivider
+from SubdivWorkbench.core import Cage, CageError, make_subdivider
 
 
 def facets(mesh):
@@ -171,7 +171,7 @@ class TestCornerSharpness(DocCase):
         self.doc.recompute()
         self.assertFalse(surf.isValid())
         self.assertIn("not a number", surf.Status)
-        with self.assertRaises(Exception):
+        with self.assertRaises(CageError):
             sw.set_corner_sharpness(surf, [1], -2.0)
 
     def test_corner_sharpness_and_holes_survive_save_and_reopen(self):
