@@ -2,7 +2,9 @@
 
 For every example cage and every scheme that accepts it: refine 3 levels onto the limit surface,
 write ``out/<cage>-<scheme>.obj`` and one shaded picture per cage (``out/<cage>.png``), then run
-the FreeCAD step if the workbench has one, and print a summary table.
+the FreeCAD step if the workbench has one, the B-rep step (STEP files under ``out/brep/``), the
+NURSS figures (``out/nurss/``), and print a summary table. Loop runs on quad cages too, on their
+fan triangulation, so every cage gets every scheme.
 
     /usr/bin/python3 examples/demo.py [--levels 3] [--outdir out] [--cages rook,cube]
                                       [--schemes catmull-clark] [--readme] [--skip STEP]
@@ -13,6 +15,8 @@ append to it (or call :func:`add_step`) to add work. ``--readme`` also writes th
 """
 
 import argparse
+import importlib
+import importlib.util
 import os
 import sys
 import time
@@ -40,6 +44,7 @@ class Row:
     seconds: float = 0.0
     path: str = None
     skipped: str = None
+    note: str = None          # e.g. "fan-triangulated": the scheme ran on a derived cage
 
 
 @dataclass
@@ -53,6 +58,8 @@ class Context:
     results: dict = field(default_factory=dict)     # (cage, scheme) -> refined Cage
     inputs: dict = field(default_factory=dict)      # cage name -> Cage
     failures: list = field(default_factory=list)    # (step, message): make the demo exit 1
+    brep: list = field(default_factory=list)        # rows of the B-rep step
+    figures: list = field(default_factory=list)     # records of the NURSS figures step
 
 
 def log(text):
@@ -60,17 +67,35 @@ def log(text):
 
 
 # ---- step 1: subdivide --------------------------------------------------------------------
+def triangulated(cage):
+    """``cage`` fan-triangulated (:meth:`Cage.triangles`, no added points) with its tags: edge and
+    corner sharpness (the fan keeps every edge), holes (on each hole's triangles), boundary mode
+    and crease method."""
+    holes = np.flatnonzero(np.repeat(np.asarray(cage.face_holes, dtype=bool),
+                                     cage.face_sizes - 2))
+    return Cage(cage.points, cage.triangles(), sharpness=cage.sharpness,
+                corner_sharpness=cage.corner_sharpness, boundary=cage.boundary,
+                crease_method=cage.crease_method, holes=holes.tolist())
+
+
 def subdivide_all(ctx):
-    """Every cage with every scheme to ``ctx.levels`` levels, limit points, written as OBJ."""
+    """Every cage with every scheme to ``ctx.levels`` levels, limit points, written as OBJ (Loop on
+    the fan triangulation of cages that have other polygons)."""
     for name in ctx.cages:
         cage = Cage.from_file(os.path.join(HERE, name + ".obj"))
         ctx.inputs[name] = cage
+        tris = None
         for scheme in ctx.schemes:
-            row = Row(name, scheme, (cage.n_vertices, cage.n_faces))
+            used, note = cage, None
+            if scheme == "loop" and not (cage.face_sizes == 3).all():
+                if tris is None:
+                    tris = triangulated(cage)
+                used, note = tris, "fan-triangulated"
+            row = Row(name, scheme, (used.n_vertices, used.n_faces), note=note)
             ctx.rows.append(row)
             start = time.perf_counter()
             try:
-                result = make_subdivider(scheme).refine(cage, ctx.levels, limit=True)
+                result = make_subdivider(scheme).refine(used, ctx.levels, limit=True)
             except CageError as exc:
                 row.skipped = str(exc)
                 log(f"  {name:12s} {scheme:16s} skipped: {exc}")
@@ -81,7 +106,8 @@ def subdivide_all(ctx):
             row.out_counts = (result.n_vertices, result.n_faces)
             ctx.results[(name, scheme)] = result
             log(f"  {name:12s} {scheme:16s} {cage.n_vertices:5d} -> {result.n_vertices:7d} "
-                f"points in {row.seconds:.2f} s -> {os.path.relpath(row.path)}")
+                f"points in {row.seconds:.2f} s -> {os.path.relpath(row.path)}"
+                f"{f' ({note})' if note else ''}")
 
 
 # ---- step 2: pictures ---------------------------------------------------------------------
@@ -223,7 +249,70 @@ def freecad_step(ctx):
     app_demo.run(ctx.outdir)
 
 
-# ---- step 4: summary ----------------------------------------------------------------------
+# ---- step 4: B-rep (STEP files) ---------------------------------------------------------------
+def brep_step(ctx):
+    """B-rep of each cage's Catmull-Clark limit (B-spline patches) written as STEP: needs FreeCAD
+    (``SubdivWorkbench.app.brep_demo.run``); skipped with a note when it is not there."""
+    try:
+        app_demo = importlib.import_module("SubdivWorkbench.app.demo")
+        app_demo._start_freecad()            # FreeCAD on sys.path, a user folder with the workbench
+        import Part  # noqa: F401
+        brep_demo = importlib.import_module("SubdivWorkbench.app.brep_demo")
+    except ImportError as exc:
+        log(f"  skipped: the B-rep step needs FreeCAD ({exc})")
+        return
+    target = os.path.join(ctx.outdir, "brep")
+    ctx.brep = brep_demo.run(target, names=list(ctx.cages))
+    if not ctx.brep:
+        log("  no cage for the B-rep step (triangle-only cages are skipped)")
+        return
+    head = (f"{'cage':12s} {'cage F':>6s} {'B-rep F':>7s} {'type':6s} {'valid':5s} "
+            f"{'normal dev':>10s} {'volume':>10s} {'STEP F':>6s} {'time':>7s}  file")
+    log(head)
+    log("-" * len(head))
+    for r in ctx.brep:
+        log(f"{r['name']:12s} {r['cage_faces']:6d} {r['brep_faces']:7d} {r['type']:6s} "
+            f"{str(r['valid']):5s} {r['max_normal_deviation_deg']:9.3f}d "
+            f"{format(r['volume'], '10.4g') if r['type'] == 'Solid' else '-':>10s} "
+            f"{r['step_faces']:6d} {r['seconds']:6.2f}s  {os.path.relpath(r['step'])}")
+    bad = [r["name"] for r in ctx.brep if r["step_faces"] != r["brep_faces"]]
+    if bad:
+        raise RuntimeError(f"STEP files read back with other face counts: {bad}")
+
+
+# ---- step 5: NURSS figures --------------------------------------------------------------------
+NURSS_FIGURES = os.path.join(HERE, "nurss_figures.py")
+
+
+def nurss_figures_step(ctx):
+    """The NURSS figures of ``examples/nurss_figures.py`` (``run(outdir)``) into ``out/nurss``;
+    skipped with a note when that module, its ``run`` or the NURSS schemes are absent."""
+    if not os.path.exists(NURSS_FIGURES):
+        log(f"  skipped: {os.path.relpath(NURSS_FIGURES)} is absent")
+        return
+    missing = sorted({"nurss-cubic", "nurss-quadratic"} - set(available_schemes()))
+    if missing:
+        log(f"  skipped: schemes {missing} are not available")
+        return
+    spec = importlib.util.spec_from_file_location("nurss_figures", NURSS_FIGURES)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    run_figures = getattr(module, "run", None)
+    if run_figures is None:
+        log(f"  skipped: {os.path.relpath(NURSS_FIGURES)} has no run(outdir)")
+        return
+    ctx.figures = run_figures(os.path.join(ctx.outdir, "nurss")) or []
+    for rec in ctx.figures:
+        used = ", ".join(p["scheme"] + (f" ({p['knot_update']})" if p.get("knot_update") else "")
+                         for p in rec.get("panels", []))
+        log(f"  {rec.get('case', ''):18s} -> {os.path.relpath(rec['file'])}  [{used}]"
+            f"{'' if rec.get('finite', True) else '  NOT FINITE'}")
+    bad = [rec.get("case") for rec in ctx.figures if not rec.get("finite", True)]
+    if bad:
+        raise RuntimeError(f"NURSS figures with non-finite points: {bad}")
+
+
+# ---- step 6: summary ----------------------------------------------------------------------
 def summary(ctx):
     """The table of what was made."""
     head = f"{'cage':12s} {'scheme':16s} {'cage V/F':>10s} {'limit V/F':>15s} {'time':>7s}  result"
@@ -237,12 +326,18 @@ def summary(ctx):
         else:
             out = f"{r.out_counts[0]}/{r.out_counts[1]}"
             log(f"{r.cage:12s} {r.scheme:16s} {cage:>10s} {out:>15s} {r.seconds:6.2f}s  "
-                f"{os.path.relpath(r.path)}")
+                f"{os.path.relpath(r.path)}{f' ({r.note})' if r.note else ''}")
     done = sum(1 for r in ctx.rows if not r.skipped)
     log(f"{done} surfaces, {len(ctx.rows) - done} skipped, in {os.path.relpath(ctx.outdir)}/")
+    if ctx.brep:
+        log(f"{len(ctx.brep)} B-reps as STEP ({sum(bool(r['valid']) for r in ctx.brep)} valid) "
+            f"in {os.path.relpath(os.path.join(ctx.outdir, 'brep'))}/")
+    if ctx.figures:
+        log(f"{len(ctx.figures)} NURSS figures in "
+            f"{os.path.relpath(os.path.join(ctx.outdir, 'nurss'))}/")
 
 
-STEPS = [subdivide_all, pictures, freecad_step, summary]
+STEPS = [subdivide_all, pictures, freecad_step, brep_step, nurss_figures_step, summary]
 
 
 def add_step(function, before=None):

@@ -94,14 +94,40 @@ def test_committed_examples_match_the_generator():
 def test_demo_makes_surfaces_and_pictures(tmp_path):
     done = subprocess.run([sys.executable, os.path.join(EXAMPLES, "demo.py"), "--cages",
                            "cube,grid_open", "--levels", "2", "--outdir", str(tmp_path),
-                           "--skip", "freecad_step"],                # tested in tests/app
+                           "--skip", "freecad_step", "--skip", "brep_step",  # tested in tests/app
+                           "--skip", "nurss_figures_step"],
                           capture_output=True, text=True, timeout=300, cwd=str(tmp_path))
     assert done.returncode == 0, done.stdout + done.stderr
     made = sorted(os.listdir(tmp_path))
     assert "cube.png" in made and "grid_open.png" in made
     assert "cube-catmull-clark.obj" in made
+    assert "cube-loop.obj" in made and "fan-triangulated" in done.stdout     # Loop on quads too
+    assert "brep" not in made and "nurss" not in made                        # skipped steps
     out = Cage.from_file(str(tmp_path / "cube-catmull-clark.obj"))
     assert out.n_vertices == 98 and out.normals is not None
     with open(tmp_path / "cube.png", "rb") as fh:
         assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
     assert "surfaces" in done.stdout
+
+
+def _demo_module():
+    spec = importlib.util.spec_from_file_location("subdiv_demo", os.path.join(EXAMPLES, "demo.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_demo_loop_runs_on_the_fan_triangulation_with_the_tags():
+    demo = _demo_module()
+    cage = load("crease_cube")
+    tri = demo.triangulated(cage)
+    assert set(tri.face_sizes.tolist()) == {3} and tri.n_faces == 2 * cage.n_faces
+    assert tri.sharpness == cage.sharpness and tri.corner_sharpness == cage.corner_sharpness
+
+
+def test_demo_nurss_figures_step_without_the_module_is_skipped(tmp_path, monkeypatch, capsys):
+    demo = _demo_module()
+    monkeypatch.setattr(demo, "NURSS_FIGURES", str(tmp_path / "absent.py"))
+    ctx = demo.Context(outdir=str(tmp_path))
+    assert demo.run(ctx, [demo.nurss_figures_step]) == 0
+    assert "skipped" in capsys.readouterr().out and ctx.figures == []
