@@ -128,6 +128,24 @@ def _reflect(i, n):
     return np.clip(i, 0, np.maximum(n - 1, 0))
 
 
+def _eps_face_weights(A, B, owner=None):
+    """Face-point weights ``A_i B_i`` (eq. 3.18) of faces where all of them vanish, as the limit
+    when every zero interval is the same small ``eps`` (``A_i = 0`` is a sum of six zero
+    intervals, ``6 eps``): the lowest-order terms. With zero intervals across the face only in one
+    direction this is the 1-D rule in the other (the tensor product), where the centroid would
+    not be; with all of them zero it is the centroid (thesis 4.1.2). ``A, B``: (f, 4) per face,
+    or flat per corner with ``owner`` its face."""
+    zA, zB = A <= 0, B <= 0
+    order = zA.astype(np.int8) + zB
+    coef = np.where(zA, 6.0, A) * np.where(zB, 6.0, B)
+    if owner is None:
+        low = order.min(axis=-1, keepdims=True)
+        return np.where(order == low, coef, 0.0)
+    low = np.full(int(owner.max()) + 1, 9, dtype=np.int8)
+    np.minimum.at(low, owner, order)
+    return np.where(order == low[owner], coef, 0.0)
+
+
 def _eps_vertex_weights(owner, h_prev, h_next, h_prev2, h_next2, h, n_owner):
     """Vertex-rule weights ``m_j, f_j`` (eq. 3.22) of vertices where all of them vanish although
     some spokes are not zero (e.g. a crease: two opposite zero spokes), as the limit of the rule
@@ -198,12 +216,24 @@ class _Rules:
         go, gt = dh + so, dh + st
         if quad:
             go4, gt4 = go.reshape(-1, 4), gt.reshape(-1, 4)
-            w = ((gt4 + go4[:, [2, 3, 0, 1]]) * (go4[:, [3, 0, 1, 2]] + gt4[:, [1, 2, 3, 0]]))
-            self.face_w = _div(w, w.sum(axis=1, keepdims=True), 0.25).ravel()
+            A, B = gt4 + go4[:, [2, 3, 0, 1]], go4[:, [3, 0, 1, 2]] + gt4[:, [1, 2, 3, 0]]
+            w = A * B
+            W = w.sum(axis=1)
+            flat = np.flatnonzero(W <= 0)
+            if len(flat):
+                w[flat] = _eps_face_weights(A[flat], B[flat])
+                W = w.sum(axis=1)
+            self.face_w = _div(w, W[:, None], 0.25).ravel()
         else:
-            w = (gt + go[prv[prv]]) * (go[prv] + gt[nxt])
-            W = np.add.reduceat(w, t.face_offsets[:-1])[t.he_face]
-            self.face_w = _div(w, W, 1.0 / t.face_sizes[t.he_face])
+            A, B = gt + go[prv[prv]], go[prv] + gt[nxt]
+            w = A * B
+            W = np.add.reduceat(w, t.face_offsets[:-1])
+            flat = np.flatnonzero(W <= 0)
+            if len(flat):
+                sel = np.flatnonzero(np.isin(t.he_face, flat))
+                w[sel] = _eps_face_weights(A[sel], B[sel], t.he_face[sel])
+                W = np.add.reduceat(w, t.face_offsets[:-1])
+            self.face_w = _div(w, W[t.he_face], 1.0 / t.face_sizes[t.he_face])
         # ---- edge points (3.19-3.21)
         a, b = t.edge_he[:, 0], t.edge_he[:, 1]
         inner = b >= 0
@@ -468,8 +498,12 @@ def _local_coefficients(h, a, b):
     st = (2.0 * h, 2.0 * a, 2.0 * R(a, 1), R(sV, 1))
     go = [dd[i] + so[i] for i in range(4)]
     gt = [dd[i] + st[i] for i in range(4)]
-    w = np.stack([(gt[i] + go[(i - 2) % 4]) * (go[(i - 1) % 4] + gt[(i + 1) % 4])
-                  for i in range(4)], axis=-1)
+    A = np.stack([gt[i] + go[(i - 2) % 4] for i in range(4)], axis=-1)
+    B = np.stack([go[(i - 1) % 4] + gt[(i + 1) % 4] for i in range(4)], axis=-1)
+    w = A * B
+    flat = w.sum(axis=-1) <= 0
+    if flat.any():
+        w[flat] = _eps_face_weights(A[flat], B[flat])
     fw = _div(w, w.sum(axis=-1, keepdims=True), 0.25)
     den = 4.0 * h + sV
     muV, muP = _div(3.0 * h, den, 0.5), _div(h + sV, den, 0.5)
