@@ -30,9 +30,10 @@ How a cage becomes patches (:func:`extract_patches`):
    spokes; the twist as the exact spline leaves it. What remains is a small G1 defect along the
    spokes inside the corner cell, shrinking with ``depth``: :func:`spoke_continuity` measures it.
 
-Doo-Sabin is a uniform biquadratic B-spline on regular regions (``P_-1 = P_0`` at its boundaries,
-which follow the Chaikin curve); :func:`extract_patches` handles cages whose refined net is regular
-there (see ``scheme``).
+Doo-Sabin (and uniform quadratic NURSS) is a uniform biquadratic B-spline on regular regions
+(``P_-1 = P_0`` at its boundaries, which follow the Chaikin curve): :func:`extract_patches_quadratic`
+packs rectangles of vertices of the first Doo-Sabin level (the dual structure), see the comment
+above :class:`_DualSlots`.
 """
 
 import math
@@ -153,6 +154,7 @@ class Patch:
     corner_cells: list = field(default_factory=list)
     level: int = 0
     halfedges: np.ndarray = None       # (a, b) base half-edge grid (bottom edge of each cell)
+    boundary_sides: tuple = ()         # sides (0 bottom, 1 right, 2 top, 3 left) on the boundary
 
     def mults(self):
         return unique_knots(self.uknots), unique_knots(self.vknots)
@@ -497,8 +499,17 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
     pack_faces : merge rectangles of faces into one patch each (else one patch per base face).
     """
     scheme_key = str(scheme).strip().lower().replace("_", "-")
+    if scheme_key in ("doo-sabin", "nurss-quadratic"):
+        if scheme_key == "nurss-quadratic" and cage.has_knots:
+            k = np.asarray(cage.edge_knots, dtype=float)
+            if not np.allclose(k, k.flat[0]):
+                raise CageError("B-spline patches: non-uniform quadratic NURSS knot spacings are "
+                                "not supported yet (uniform spacings are Doo-Sabin)")
+        return extract_patches_quadratic(cage, scheme_key, depth, pack_faces)
     if scheme_key not in ("catmull-clark", "nurss-cubic"):
-        raise CageError(f"B-spline patches: scheme {scheme!r} is not supported (catmull-clark)")
+        raise CageError(f"B-spline patches: scheme {scheme!r} is not supported (catmull-clark, "
+                        f"nurss-cubic with uniform knots, doo-sabin, nurss-quadratic with uniform "
+                        f"knots)")
     if scheme_key == "nurss-cubic":
         k = cage.edge_knot()
         if not np.allclose(k, k[0]):
@@ -712,6 +723,8 @@ def spoke_continuity(ps, samples=9, reach=2.0):
     every irregular vertex, sampled on ``(0, reach * corner cell]``:
     ``{vertex: (gap, angle, kind)}``, kind ``"smooth"``, ``"crease"`` (a sharp edge at the vertex) or
     ``"cone"`` (a sharp vertex without sharp edges: no tangent plane there, large by nature)."""
+    if ps.patches and ps.patches[0].degree[0] != DEGREE:
+        return {}                        # biquadratic sets: measured on the B-rep (brep.py)
     h = 2.0 ** -ps.depth
     t = np.linspace(h / samples, reach * h, samples)
     by_spoke = {}
@@ -752,3 +765,418 @@ def _patch_sides(ps, i):
     g = _Grid(ps.base.topology)
     sides = g.sides(ps.patches[i].halfedges)
     return [(int(g.edge[sides[k][0]]), int(g.edge[sides[k - 1][-1]])) for k in range(4)]
+
+
+# ---- Doo-Sabin / quadratic NURSS: biquadratic patches on the dual structure -----------------------
+#
+# After one Doo-Sabin level every interior vertex has valence 4 and every boundary vertex valence 3
+# (two faces). A vertex is one cell of the biquadratic B-spline (its pole sits at the cell centre,
+# knots pass through the face centroids and edge midpoints), so the packed rectangles are grids of
+# vertices whose window is the grid plus one ring of vertices; a face of n != 4 sides at a window
+# corner is an extraordinary point (its centroid is the limit point there, SPEC §3). A boundary row
+# gets the phantom row ``P_-1 = P_0`` (the boundary then is the quadratic B-spline of the boundary
+# polygon, halfway between the two rows: the Chaikin boundary rule reproduces that net).
+
+QDEG = 2
+_PHANTOM, _IRREG = -2, -3
+
+
+class _DualSlots:
+    """Per vertex four spoke slots counter-clockwise (neighbour ids, -1 where a boundary vertex has
+    none) and the face of each quadrant between slot k and k+1 (-1 beyond the boundary)."""
+
+    def __init__(self, t):
+        self.t = t
+        nv = t.n_vertices
+        r_off, r_he = t.vertex_rings()
+        counts = np.diff(r_off)
+        bd = t.boundary_vertex_mask
+        tip, org, prv = t.he_tip, t.face_indices, t.he_prev
+        self.slots = np.full((nv, 4), -1, dtype=np.int64)
+        self.qface = np.full((nv, 4), -1, dtype=np.int64)
+        self.qhe = np.full((nv, 4), -1, dtype=np.int64)          # corner half-edge of the quadrant
+        bad = (~bd & (counts != 4)) | (bd & (counts != 2))
+        if bad.any():
+            raise CageError("B-spline patches: a Doo-Sabin level with a vertex of valence != 4 "
+                            f"(vertex {int(np.flatnonzero(bad)[0])})")
+        inner = np.flatnonzero(~bd)
+        ring = r_he[r_off[inner][:, None] + np.arange(4)[None, :]]
+        self.slots[inner] = tip[ring]
+        self.qface[inner] = t.he_face[ring]
+        self.qhe[inner] = ring
+        b = np.flatnonzero(bd)
+        c0, c1 = r_he[r_off[b]], r_he[r_off[b] + 1]
+        self.slots[b, 0], self.slots[b, 1], self.slots[b, 2] = tip[c0], tip[c1], org[prv[c1]]
+        self.qface[b, 0], self.qface[b, 1] = t.he_face[c0], t.he_face[c1]
+        self.qhe[b, 0], self.qhe[b, 1] = c0, c1
+        self.size = np.where(self.qface >= 0, t.face_sizes[np.maximum(self.qface, 0)], 0)
+
+    def back(self, n, v):
+        """Slot of ``n`` that points at ``v``."""
+        k = np.flatnonzero(self.slots[n] == v)
+        return int(k[0]) if len(k) else -1
+
+
+def _dual_grid(ds, v00, s00, a, b):
+    """(a, b) vertex ids and +u slots of the grid from ``v00`` (+u along slot ``s00``), or None."""
+    V = np.full((a, b), -1, dtype=np.int64)
+    S = np.full((a, b), -1, dtype=np.int64)
+    V[0, 0], S[0, 0] = v00, s00
+    for j in range(1, b):
+        p, sp_ = V[0, j - 1], S[0, j - 1]
+        n = ds.slots[p, (sp_ + 1) % 4]
+        if n < 0:
+            return None
+        V[0, j], S[0, j] = n, (ds.back(n, p) + 1) % 4       # back slot is -v: +u = -v + 1
+    for i in range(1, a):
+        p, sp_ = V[i - 1], S[i - 1]
+        n = ds.slots[p, sp_]
+        if (n < 0).any():
+            return None
+        hit = ds.slots[n] == p[:, None]
+        V[i], S[i] = n, (np.argmax(hit, axis=1) + 2) % 4
+    if len(np.unique(V)) != V.size:
+        return None
+    return V, S
+
+
+def _dual_valid(ds, V, S, taken):
+    if taken[V].any():
+        return False
+    a, b = V.shape
+    W = _dual_window_ids(ds, V, S)
+    real = W[W >= 0]
+    if len(np.unique(real)) != real.size:
+        return False
+    # outward status per side (bottom, right, top, left): -v, +u, +v, -u
+    sides = ((V[:, 0], S[:, 0], 3), (V[-1, :], S[-1, :], 0), (V[:, -1], S[:, -1], 1),
+             (V[0, :], S[0, :], 2))
+    missing = []
+    for vs, ss, d in sides:
+        m = ds.slots[vs, (ss + d) % 4] < 0
+        if m.any() and not m.all():
+            return False
+        missing.append(bool(m[0]))
+    # every quadrant of every grid vertex: q0 (+u+v), q1 (-u+v), q2 (-u-v), q3 (+u-v)
+    ii, jj = np.meshgrid(np.arange(a), np.arange(b), indexing="ij")
+    for q in range(4):
+        out_u = (ii == a - 1) if q in (0, 3) else (ii == 0)
+        out_v = (jj == b - 1) if q in (0, 1) else (jj == 0)
+        side_u = 1 if q in (0, 3) else 3                     # right or left
+        side_v = 2 if q in (0, 1) else 0                     # top or bottom
+        size = ds.size[V, (S + q) % 4]
+        beyond = (out_u & missing[side_u]) | (out_v & missing[side_v])
+        diag = out_u & out_v
+        ok = (size == 4) | diag | (beyond & (size == 0))
+        # a beyond-boundary quadrant must be outward, and missing sides must really be beyond
+        if not ok.all() or ((size == 0) & ~beyond & ~diag).any():
+            return False
+        # the inward spokes must exist
+    for d in range(4):
+        inward = {0: ii < a - 1, 1: jj < b - 1, 2: ii > 0, 3: jj > 0}[d]
+        if (ds.slots[V, (S + d) % 4][inward] < 0).any():
+            return False
+    return True
+
+
+def pack_dual(cage, ds=None, holes=None):
+    """Greedy maximal rectangles of vertices of a Doo-Sabin level: ``(v00, s00, a, b)`` each."""
+    t = cage.topology
+    ds = ds or _DualSlots(t)
+    taken = np.zeros(t.n_vertices, dtype=bool)
+    if holes is not None and holes.any():
+        raise CageError("B-spline patches: holes are not supported for Doo-Sabin")
+    order = np.argsort(-(ds.size == 4).sum(1), kind="stable")      # regular vertices first
+    rects = []
+    for v in order:
+        if taken[v]:
+            continue
+        best = None
+        for s in range(4):
+            if ds.slots[v, s] < 0 and ds.slots[v, (s + 1) % 4] < 0:
+                continue
+            g = _dual_grid(ds, v, s, 1, 1)
+            if g is not None and _dual_valid(ds, *g, taken):
+                best = (v, s, 1, 1)
+                break
+        if best is None:
+            for s in range(4):
+                g = _dual_grid(ds, v, s, 1, 1)
+                if g is not None:
+                    best = (v, s, 1, 1)
+                    break
+        v00, s00, a, b = best
+        grown = True
+        while grown:
+            grown = False
+            for d in range(4):
+                if d == 0:
+                    cand = (v00, s00, a + 1, b)
+                elif d == 1:
+                    cand = (v00, s00, a, b + 1)
+                elif d == 2:
+                    n = ds.slots[v00, (s00 + 2) % 4]
+                    if n < 0:
+                        continue
+                    cand = (n, ds.back(n, v00), a + 1, b)
+                else:
+                    n = ds.slots[v00, (s00 + 3) % 4]
+                    if n < 0:
+                        continue
+                    cand = (n, (ds.back(n, v00) + 3) % 4, a, b + 1)
+                g = _dual_grid(ds, *cand)
+                if g is not None and _dual_valid(ds, *g, taken):
+                    v00, s00, a, b = cand
+                    grown = True
+        V, S = _dual_grid(ds, v00, s00, a, b)
+        taken[V] = True
+        rects.append((V, S))
+    return rects
+
+
+def _dual_window_ids(ds, V, S):
+    """(a+2, b+2) ids: the grid, its ring (``_PHANTOM`` beyond a boundary), corners ``_IRREG``
+    where the diagonal quadrant is not a quad."""
+    a, b = V.shape
+    W = np.full((a + 2, b + 2), _PHANTOM, dtype=np.int64)
+    W[1:-1, 1:-1] = V
+    W[1:-1, 0] = ds.slots[V[:, 0], (S[:, 0] + 3) % 4]
+    W[1:-1, -1] = ds.slots[V[:, -1], (S[:, -1] + 1) % 4]
+    W[0, 1:-1] = ds.slots[V[0, :], (S[0, :] + 2) % 4]
+    W[-1, 1:-1] = ds.slots[V[-1, :], S[-1, :]]
+    W[W == -1] = _PHANTOM
+    t = ds.t
+    for (ci, cj), (vi, vj), q in (((0, 0), (0, 0), 2), ((-1, 0), (-1, 0), 3),
+                                  ((-1, -1), (-1, -1), 0), ((0, -1), (0, -1), 1)):
+        v, s = V[vi, vj], S[vi, vj]
+        f = ds.qface[v, (s + q) % 4]
+        if f < 0 or W[ci, 1 if cj == 0 else -2] == _PHANTOM or \
+                W[1 if ci == 0 else -2, cj] == _PHANTOM:
+            W[ci, cj] = _PHANTOM
+        elif ds.size[v, (s + q) % 4] == 4:
+            h = ds.qhe[v, (s + q) % 4]
+            W[ci, cj] = t.face_indices[t.he_next[t.he_next[h]]]
+        else:
+            W[ci, cj] = _IRREG
+    return W
+
+
+class _HeLookup:
+    def __init__(self, t):
+        self.nv = t.n_vertices
+        key = t.face_indices.astype(np.int64) * self.nv + t.he_tip
+        self.order = np.argsort(key)
+        self.keys = key[self.order]
+        self.twin = t.he_twin
+        self.nxt = t.he_next
+        b = np.flatnonzero(t.he_twin < 0)
+        self.b_index = np.full(t.n_halfedges, -1, dtype=np.int64)
+        self.b_index[b] = np.arange(len(b))
+        self.nh = t.n_halfedges
+
+    def find(self, i, j):
+        i = np.asarray(i, dtype=np.int64)
+        j = np.asarray(j, dtype=np.int64)
+        good = (i >= 0) & (j >= 0)
+        key = np.where(good, i * self.nv + j, -1)
+        pos = np.clip(np.searchsorted(self.keys, key), 0, len(self.keys) - 1)
+        hit = good & (self.keys[pos] == key)
+        return np.where(hit, self.order[pos], -1)
+
+
+def _child_ids(look, W):
+    """The window one Doo-Sabin level down (``refine_dual`` numbering: the corner ``h`` becomes
+    vertex ``h``, the boundary half-edge ``b`` gives ``nh + 2 b_index`` (B0) and ``+1`` (B1))."""
+    A, B = W.shape
+    m, n = A - 2, B - 2
+    out = np.full((2 * m + 2, 2 * n + 2), _PHANTOM, dtype=np.int64)
+    P = np.pad(W, 1, constant_values=_PHANTOM)         # P[i+1, j+1] = W[i, j]
+    ii, jj = np.meshgrid(np.arange(A), np.arange(B), indexing="ij")
+    for su, sv in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
+        # first neighbour (ccw) and second of the quadrant
+        if (su, sv) == (1, 1):
+            na, nb = P[ii + 2, jj + 1], P[ii + 1, jj + 2]
+        elif (su, sv) == (-1, 1):
+            na, nb = P[ii + 1, jj + 2], P[ii, jj + 1]
+        elif (su, sv) == (-1, -1):
+            na, nb = P[ii, jj + 1], P[ii + 1, jj]
+        else:
+            na, nb = P[ii + 1, jj], P[ii + 2, jj + 1]
+        v = W
+        real = v >= 0
+        h1 = look.find(v, na)
+        h2 = look.find(nb, v)
+        c = np.where(h1 >= 0, h1, np.where(h2 >= 0, look.nxt[np.maximum(h2, 0)], -1))
+        # beyond the boundary: B1 of na -> v, or B0 of v -> nb
+        hb1 = look.find(na, v)
+        hb0 = look.find(v, nb)
+        b1 = np.where((hb1 >= 0) & (look.twin[np.maximum(hb1, 0)] < 0),
+                      look.nh + 2 * look.b_index[np.maximum(hb1, 0)] + 1, -1)
+        b0 = np.where((hb0 >= 0) & (look.twin[np.maximum(hb0, 0)] < 0),
+                      look.nh + 2 * look.b_index[np.maximum(hb0, 0)], -1)
+        c = np.where(c >= 0, c, np.where((na < 0) | (h1 < 0), np.where(b1 >= 0, b1, b0), -1))
+        c = np.where(c >= 0, c, np.where(v == _PHANTOM, _PHANTOM, _IRREG))
+        c = np.where(real, c, np.where(v == _PHANTOM, _PHANTOM, _IRREG))
+        ci = 2 * ii - 1 + (su > 0)
+        cj = 2 * jj - 1 + (sv > 0)
+        keep = (ci >= 0) & (ci < 2 * m + 2) & (cj >= 0) & (cj < 2 * n + 2)
+        out[ci[keep], cj[keep]] = c[keep]
+    return out
+
+
+def _dual_poles(P, W):
+    """Positions of a window: phantom rows copy the adjacent row, irregular corners a placeholder
+    (the adjacent grid pole; only the corner pole of the clamped patch sees it)."""
+    A, B = W.shape
+    X = np.zeros((A, B, 3))
+    good = W >= 0
+    X[good] = P[W[good]]
+    for j in (0, B - 1):                       # phantom rows (excluding corners)
+        jn = 1 if j == 0 else B - 2
+        ph = W[1:-1, j] == _PHANTOM
+        X[1:-1, j][ph] = X[1:-1, jn][ph]
+    for i in (0, A - 1):
+        i_n = 1 if i == 0 else A - 2
+        ph = W[i, 1:-1] == _PHANTOM
+        X[i, 1:-1][ph] = X[i_n, 1:-1][ph]
+    for i, j in ((0, 0), (A - 1, 0), (A - 1, B - 1), (0, B - 1)):
+        i_n = 1 if i == 0 else A - 2
+        j_n = 1 if j == 0 else B - 2
+        if W[i, j] == _PHANTOM:
+            # across a boundary row: copy along it (that row's phantom); else across the column
+            X[i, j] = X[i, j_n] if W[i_n, j] == _PHANTOM else X[i_n, j]
+        elif W[i, j] == _IRREG:
+            X[i, j] = X[i_n, j_n]
+    return X
+
+
+def _graded_q(n_cells, depth, lo, hi, p):
+    """Clamped degree-``p`` knots over ``[0, n_cells]`` (base units): integer knots, and at a
+    graded end ``2^-s`` for s = 1..depth (simple knots: C1 for p = 2)."""
+    need = set(float(k) for k in range(1, n_cells))
+    for end, on in ((0, lo), (1, hi)):
+        if on:
+            for s in range(1, depth + 1):
+                x = 2.0 ** -s
+                need.add(x if end == 0 else n_cells - x)
+    return np.array([0.0] * (p + 1) + sorted(need) + [float(n_cells)] * (p + 1))
+
+
+def _reduction_q(n_cells, level, depth, lo, hi, p=QDEG):
+    """``(knots, M)``: clamped (graded) degree-2 poles = ``M @`` the uniform window poles of the
+    level ``level`` below the base (``n_cells 2^level + 2`` poles, pole i at ``(i - 1/2) h``)."""
+    h = 2.0 ** -level
+    N = n_cells * 2 ** level
+    t_u = (np.arange(N + 5) - 2.0) * h
+    t_c, C = clamp_matrix(t_u, p, 0.0, float(n_cells))
+    if not (lo or hi) or level == 0:
+        return t_c, C
+    t_g = _graded_q(n_cells, depth, lo, hi, p)
+    T = insertion_matrix(t_g, t_c, p)
+    return t_g, np.linalg.pinv(T) @ C
+
+
+def _ngon_frame(P, t, face):
+    """Centroid (the Doo-Sabin limit point of a face) and unit normal of its tangent plane."""
+    ids = t.face_indices[t.face_offsets[face]:t.face_offsets[face + 1]]
+    Q = P[ids]
+    n = len(ids)
+    ang = 2 * np.pi * np.arange(n) / n
+    N = np.cross(np.cos(ang) @ Q, np.sin(ang) @ Q)
+    return Q.mean(0), N / max(np.linalg.norm(N), 1e-300)
+
+
+def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True):
+    """Biquadratic B-spline patches of a Doo-Sabin / uniform quadratic NURSS limit surface (see
+    the comment above :class:`_DualSlots`). Irregular corners (faces of n != 4 sides) are taken
+    ``depth`` levels deeper, reduced exactly to a graded knot vector, and their corner pole is the
+    face centroid (the limit point), the two spoke poles moved into the limit tangent plane."""
+    sub = make_subdivider(scheme)
+    depth = int(depth)
+    if depth < 1:
+        raise CageError("B-spline patches: depth must be >= 1")
+    if effective_holes(cage).any():
+        raise CageError("B-spline patches: holes are not supported for Doo-Sabin")
+    base = sub.refine(cage, 1)
+    t = base.topology
+    ds = _DualSlots(t)
+    if pack_faces:
+        rects = pack_dual(base, ds)
+    else:
+        rects = []
+        for v in range(t.n_vertices):
+            for s in range(4):
+                g = _dual_grid(ds, v, s, 1, 1)
+                if g is not None:
+                    rects.append(g)
+                    break
+    windows = [_dual_window_ids(ds, V, S) for V, S in rects]
+    irregular = [bool((W[[0, -1, -1, 0], [0, 0, -1, -1]] == _IRREG).any()) for W in windows]
+    levels = [base]
+    limit_deep = None
+    if any(irregular):
+        for _ in range(depth):
+            levels.append(sub.refine(levels[-1], 1))
+    looks = [_HeLookup(c.topology) for c in levels] if any(irregular) else []
+    if any(irregular):
+        limit_deep = sub.limit_masks(levels[-1])[0] @ levels[-1].points
+    patches = []
+    corner_idx = ((0, 0), (-1, 0), (-1, -1), (0, -1))
+    h = 2.0 ** -depth
+    irr_vertices = []
+    for (V, S), W, irr in zip(rects, windows, irregular):
+        a, b = V.shape
+        ok = [W[i, j] != _IRREG for i, j in corner_idx]
+        level = depth if irr else 0
+        Wd = W
+        for k in range(level):
+            Wd = _child_ids(looks[k], Wd)
+        deep = levels[level]
+        X = _dual_poles(deep.points, Wd)
+        lo_u, hi_u = not (ok[0] and ok[3]), not (ok[1] and ok[2])
+        lo_v, hi_v = not (ok[0] and ok[1]), not (ok[3] and ok[2])
+        tu, Mu = _reduction_q(a, level, depth, lo_u, hi_u)
+        tv, Mv = _reduction_q(b, level, depth, lo_v, hi_v)
+        Q = np.einsum("ia,abc,jb->ijc", Mu, X, Mv)
+        cells = []
+        boxes = (((0, 2 * h), (0, 2 * h)), ((a - 2 * h, a), (0, 2 * h)),
+                 ((a - 2 * h, a), (b - 2 * h, b)), ((0, 2 * h), (b - 2 * h, b)))
+        corners = []
+        dt = deep.topology
+        look = looks[level] if irr else None
+        A, B = Wd.shape
+        # grid corner and its outward first neighbour of the quadrant (see _child_ids)
+        firsts = (((1, 1), (0, 1)), ((A - 2, 1), (A - 2, 0)), ((A - 2, B - 2), (A - 1, B - 2)),
+                  ((1, B - 2), (1, B - 1)))
+        for k in range(4):
+            (ci, cj), (ni, nj) = firsts[k]
+            corners.append(int(V[(0, -1, -1, 0)[k], (0, 0, -1, -1)[k]]))
+            if ok[k]:
+                continue
+            he = int(look.find(Wd[ci, cj], Wd[ni, nj]))
+            if he < 0:
+                raise CageError("B-spline patches: lost the extraordinary face of a corner")
+            f = int(dt.he_face[he])
+            L, N = _ngon_frame(deep.points, dt, f)
+            c, s_out, s_in, _ = _CORNER_POLES[k]
+            fh = np.arange(dt.face_offsets[f], dt.face_offsets[f + 1])
+            on_bd = dt.boundary_vertex_mask[dt.face_indices[fh]]
+            if on_bd.any():                   # a face on the boundary: no invariant centroid
+                Q[c] = limit_deep[dt.face_indices[fh][on_bd]].mean(0)
+                cells.append(boxes[k])
+                irr_vertices.append(f)
+                continue
+            Q[c] = L
+            cells.append(boxes[k])
+            for off in (s_out, s_in):
+                d = Q[off] - L
+                Q[off] = L + d - (d @ N) * N
+            irr_vertices.append(int(dt.he_face[he]))
+        patches.append(Patch(poles=Q, uknots=tu, vknots=tv, degree=(QDEG, QDEG), size=(a, b),
+                             faces=V, corners=tuple(corners), irregular=tuple(not x for x in ok),
+                             corner_cells=cells, level=1 + level, halfedges=None,
+                             boundary_sides=tuple(k for k, x in enumerate(
+                                 (W[1, 0], W[-1, 1], W[1, -1], W[0, 1])) if x == _PHANTOM)))
+    return PatchSet(patches=patches, scheme=str(scheme), base_level=1, depth=depth, base=base,
+                    irregular_vertices=np.unique(irr_vertices).astype(np.int64)
+                    if irr_vertices else np.zeros(0, dtype=np.int64))

@@ -184,3 +184,106 @@ def test_knot_algebra_against_scipy():
     assert np.allclose(BSpline(t, c, 3)(x), BSpline(tc, C @ c, 3)(x), atol=1e-12)
     tg = bp._graded(5, 8, 3, True, True) / 8
     assert np.isclose(tg[4], 1 / 8) and np.isclose(tg[5], 1 / 8)
+
+
+# ---- Doo-Sabin / quadratic NURSS: biquadratic patches ------------------------------------------
+def ds_errors(cage, ps, scheme="doo-sabin", s=3):
+    """Max distance (relative) from patch points to the core's limit vertices ``s`` levels below
+    the patches' base level, outside / inside the corner cells. A level-k vertex's pole is at the
+    centre of its cell (``(i + 1/2) 2^-s``); on a boundary side the vertex's limit point is on the
+    boundary curve, so that row is sampled on the side itself."""
+    ref = make_subdivider(scheme).refine(cage, ps.base_level + s, limit=True).points
+    tree = cKDTree(ref)
+    exact, corner = [0.0], [0.0]
+    for p in ps.patches:
+        a, b = p.size
+        us = (np.arange(a * 2 ** s) + 0.5) / 2 ** s
+        vs = (np.arange(b * 2 ** s) + 0.5) / 2 ** s
+        if 3 in p.boundary_sides:
+            us[0] = 0.0
+        if 1 in p.boundary_sides:
+            us[-1] = a
+        if 0 in p.boundary_sides:
+            vs[0] = 0.0
+        if 2 in p.boundary_sides:
+            vs[-1] = b
+        X = p.evaluate_grid(us, vs)
+        U, V = np.meshgrid(us, vs, indexing="ij")
+        d = tree.query(X.reshape(-1, 3))[0].reshape(U.shape)
+        inside = p.in_corner_cell(U, V)
+        if (~inside).any():
+            exact.append(d[~inside].max())
+        if inside.any():
+            corner.append(d[inside].max())
+    size = cage.bounding_size()
+    return max(exact) / size, max(corner) / size
+
+
+@pytest.mark.parametrize("name", ["cube", "torus", "cross", "grid_open", "tri_blob"])
+def test_doo_sabin_patches_are_the_limit_surface(name):
+    cage = example(name)
+    ps = bp.extract_patches(cage, scheme="doo-sabin")
+    assert all(p.degree == (2, 2) for p in ps.patches)
+    exact, corner = ds_errors(cage, ps)
+    assert exact < 1e-9
+    assert corner < 2e-3             # the approximated corner cells stay close
+
+
+def test_doo_sabin_boundary_is_the_chaikin_curve_and_a_wrong_patch_is_caught():
+    cage = example("grid_open")
+    ps = bp.extract_patches(cage, scheme="doo-sabin")
+    assert any(p.boundary_sides for p in ps.patches)
+    assert ds_errors(cage, ps)[0] < 1e-9
+    # phantom P_-1 = 2 P_0 - P_1 (the cubic rule) instead of P_-1 = P_0 must fail
+    strip = next(p for p in ps.patches if p.boundary_sides == (0,))
+    strip.poles[:, 0] += 1e-3 * (strip.poles[:, 1] - strip.poles[:, 2])
+    assert ds_errors(cage, ps)[0] > 1e-6
+
+
+def test_uniform_quadratic_nurss_is_doo_sabin():
+    cage = example("cross")
+    a = bp.extract_patches(cage, scheme="doo-sabin")
+    b = bp.extract_patches(cage, scheme="nurss-quadratic")
+    assert a.n_patches == b.n_patches
+    for p, q in zip(a.patches, b.patches):
+        assert np.allclose(p.poles, q.poles, atol=1e-12)
+    assert ds_errors(cage, b, scheme="nurss-quadratic")[0] < 1e-9
+
+
+def test_doo_sabin_c1_across_patch_edges():
+    """Cross-boundary first derivatives of neighbouring patches agree (C1) on a regular
+    closed surface; second derivatives jump (a quadratic spline is only C1)."""
+    cage = example("torus")
+    ps = bp.extract_patches(cage, scheme="doo-sabin", pack_faces=False)
+    ref = make_subdivider("doo-sabin").refine(cage, ps.base_level + 4, limit=True).points
+    size = cage.bounding_size()
+    # on each patch side: the derivative across it, matched with the neighbour by position
+    ends = []
+    t = np.linspace(0.1, 0.9, 5)
+    for p in ps.patches:
+        for side, (u, v, du, dv, sgn) in enumerate(((t, 0 * t, 0, 1, -1), (1 + 0 * t, t, 1, 0, 1),
+                                                    (t, 1 + 0 * t, 0, 1, 1),
+                                                    (0 * t, t, 1, 0, -1))):
+            ends.append((p.evaluate(u, v), sgn * p.evaluate(u, v, du=du, dv=dv),
+                         p.evaluate(u, v, du=2 * du, dv=2 * dv)))
+    pts = np.concatenate([e[0] for e in ends])
+    der = np.concatenate([e[1] for e in ends])
+    sec = np.concatenate([e[2] for e in ends])
+    tree = cKDTree(pts)
+    pairs = tree.query_pairs(1e-9 * size, output_type="ndarray")
+    assert len(pairs) >= len(pts) // 2 - 1
+    i, j = pairs[:, 0], pairs[:, 1]
+    c1 = np.linalg.norm(der[i] + der[j], axis=1).max() / size     # outward derivatives cancel
+    jump2 = np.linalg.norm(sec[i] - sec[j], axis=1).max() / size
+    assert c1 < 1e-9
+    assert jump2 > 1e-3
+    assert len(ref)
+
+
+def test_non_uniform_quadratic_nurss_is_refused_clearly():
+    cage = example("cross")
+    k = np.ones((cage.n_edges, 2))
+    k[0, 0] = 2.0
+    cage.edge_knots = k
+    with pytest.raises(CageError, match="non-uniform quadratic"):
+        bp.extract_patches(cage, scheme="nurss-quadratic")
