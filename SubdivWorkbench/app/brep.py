@@ -83,6 +83,10 @@ def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=Tru
     sc = bp.spoke_continuity(ps)
     size = max(cage.bounding_size(), 1e-300)
     smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]
+    if ps.patches and ps.patches[0].degree[0] == 2:
+        # biquadratic (Doo-Sabin): every shared edge of the B-rep, sampled densely at its ends
+        rep = continuity_report(shape)
+        smooth = [(rep["max_gap"], rep["max_angle"])]
     info.update(cage_faces=cage.n_faces, patches_s=t1 - t0, total_s=time.perf_counter() - t0,
                 summary=ps.summary(), irregular_vertices=len(ps.irregular_vertices),
                 max_gap=max([g for g, _ in smooth], default=0.0) / size,

@@ -28,7 +28,7 @@ from . import brep, convert, edgedata
 
 TYPE = "SubdivShape"
 STATE_VERSION = 1
-SCHEMES = ("catmull-clark", "nurss-cubic")
+SCHEMES = ("catmull-clark", "nurss-cubic", "doo-sabin", "nurss-quadratic")
 MAX_DEPTH = 6
 
 _T = lambda context, text: text        # noqa: E731 - QT_TRANSLATE_NOOP without the import cost

@@ -192,3 +192,56 @@ def test_export_helpers_and_demo(tmp_path):
     out = sw.export_shape(obj, str(tmp_path / "torus.stp"))
     assert abs(Part.read(out).Volume - obj.Shape.Volume) / obj.Shape.Volume < 1e-6
     FreeCAD.closeDocument(doc.Name)
+
+
+# ---- Doo-Sabin -----------------------------------------------------------------------------------
+DS = make_subdivider("doo-sabin")
+_DS_SHAPES = {}
+
+
+def ds_shape_of(name):
+    if name not in _DS_SHAPES:
+        _DS_SHAPES[name] = brep.build_shape(example(name), scheme="doo-sabin")
+    return _DS_SHAPES[name]
+
+
+@pytest.mark.parametrize("name", ["cube", "torus"])
+def test_doo_sabin_closed_cage_gives_valid_solid_with_the_limit_volume(name):
+    cage = example(name)
+    shape, info = ds_shape_of(name)
+    assert shape.ShapeType == "Solid" and shape.isValid() and shape.isClosed()
+    v = []
+    for k in (5, 6):
+        r = DS.refine(cage, k, limit=True)
+        v.append(brep.mesh_volume(r.points, r.triangles()))
+    ref = (4 * v[1] - v[0]) / 3
+    vol = brep.precise_volume(shape)
+    assert abs(vol - ref) / abs(ref) < 1e-4, (vol, ref)
+
+
+def test_doo_sabin_occt_faces_are_the_limit_surface_and_step_round_trip(tmp_path):
+    cage = example("torus")                   # all regular: every face point is exact
+    shape, _ = ds_shape_of("torus")
+    ref = DS.refine(cage, 4, limit=True).points
+    tree = cKDTree(ref)
+    worst = 0.0
+    for f in shape.Faces:
+        s = f.Surface
+        u0, u1, v0, v1 = s.bounds()
+        nu, nv = int(round((u1 - u0) * 8)), int(round((v1 - v0) * 8))
+        for i in range(nu):
+            for j in range(nv):
+                p = s.value(u0 + (i + 0.5) / 8, v0 + (j + 0.5) / 8)
+                worst = max(worst, tree.query([p.x, p.y, p.z])[0])
+    assert worst < 1e-9 * cage.bounding_size()
+    back = Part.read(brep.export(shape, tmp_path / "ds.step"))
+    assert len(back.Faces) == len(shape.Faces)
+    assert abs(back.Volume - shape.Volume) / shape.Volume < 1e-6
+
+
+def test_doo_sabin_open_cage_shell_and_continuity():
+    shape, info = ds_shape_of("grid_open")
+    assert shape.ShapeType == "Shell" and shape.isValid() and not shape.isClosed()
+    shape, info = ds_shape_of("cube")
+    assert info["max_gap"] < 1e-9
+    assert info["max_angle"] < 2.0           # the corner-cell G1 defect (measured, reported)
