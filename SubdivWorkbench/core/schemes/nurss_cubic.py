@@ -624,7 +624,8 @@ def _interior_limits(t, r, vs, n, r_off, r_he, trip):
     # RingRows keeps the corners (and their spokes) in ring order: index = ring position
     co0 = (fw, muV, muP, a_own, a_twin, r.self_w[vs], r.spoke_w[pos], r.vface_w[pos])
     N = len(vs)
-    scale = np.maximum(h.max(axis=1), 1e-300)
+    scale = np.maximum(np.maximum(h.max(axis=1), np.maximum(a.max(axis=1), b.max(axis=1))),
+                       1e-300)
     h1 = _ring_roll(h, 1)
     dev = (np.abs(a - h1) + np.abs(b - h)).max(axis=1) / scale
     # exact tensor-product vertices
@@ -649,10 +650,10 @@ def _interior_limits(t, r, vs, n, r_off, r_he, trip):
         if not len(sel):
             continue
         dmax = dev[sel].max()
-        K = 0 if dmax <= LIMIT_TOLERANCE else int(np.ceil(np.log(dmax / LIMIT_TOLERANCE)
-                                                          / np.log(base)))
+        K = 0 if dmax <= LIMIT_TOLERANCE else int(min(40.0, np.ceil(
+            np.log(dmax / LIMIT_TOLERANCE) / np.log(base))))
         _emit(trip, vs[sel][:, None], cols[sel],
-              _refined_functionals(h[sel], a[sel], b[sel], tuple(x[sel] for x in co0), min(K, 40)))
+              _refined_functionals(h[sel], a[sel], b[sel], tuple(x[sel] for x in co0), K))
 
 
 def _refined_functionals(h, a, b, co0, K):
