@@ -51,12 +51,13 @@ Limit masks (:meth:`NurssCubic.limit_masks`):
 import warnings
 
 import numpy as np
+import scipy.sparse as sp
 
 from ..cage import Cage
 from ..stencils import Step, coo, rows_matrix
 from ..topology import refine_primal
 from . import register
-from ._rings import RingRows, csr_from_blocks
+from ._rings import csr_from_blocks
 from ._sharp import effective_holes
 from .base import Subdivider
 
@@ -128,6 +129,36 @@ def _reflect(i, n):
     return np.clip(i, 0, np.maximum(n - 1, 0))
 
 
+def _boundary_sigma(t, d, bh, so, last):
+    """sigma at boundary vertices: their spokes from the outgoing to the incoming boundary edge
+    (counter-clockwise), indices past either end mirrored. Written into ``so`` (at the outgoing
+    spokes) and ``last`` (at the incoming boundary spoke, per vertex)."""
+    rot, he_edge = t.he_rot, t.he_edge
+    nb = len(bh)
+    cols = [bh]
+    cur = bh
+    while True:                                  # walk counter-clockwise to the boundary
+        step = np.where(cur >= 0, rot[np.maximum(cur, 0)], -1)
+        if not (step >= 0).any():
+            break
+        cols.append(step)
+        cur = step
+    H = np.stack(cols, axis=1)                   # outgoing spokes, -1 padded
+    ar = np.arange(nb)
+    m_out = (H >= 0).sum(axis=1)
+    incoming = t.he_prev[H[ar, m_out - 1]]
+    n = m_out + 1
+    D = np.zeros((nb, H.shape[1] + 1))
+    D[:, :-1] = np.where(H >= 0, d[he_edge[np.maximum(H, 0)]], 0.0)
+    D[ar, m_out] = d[he_edge[incoming]]
+    k = np.arange(D.shape[1])[None, :]
+    nn = n[:, None]
+    sig = D[ar[:, None], _reflect(k + 2, nn)] + D[ar[:, None], _reflect(k - 2, nn)]
+    out = H >= 0
+    so[H[out]] = sig[:, :-1][out]
+    last[t.face_indices[bh]] = sig[ar, m_out]
+
+
 def _eps_face_weights(A, B, owner=None):
     """Face-point weights ``A_i B_i`` (eq. 3.18) of faces where all of them vanish, as the limit
     when every zero interval is the same small ``eps`` (``A_i = 0`` is a sum of six zero
@@ -185,45 +216,64 @@ class _Rules:
     """Every weight of one level (eqs. 3.17-3.22 and the boundary curves), as arrays.
 
     Per half-edge ``h``: ``dh`` its interval, ``so`` / ``st`` sigma at its origin / tip,
-    ``face_w`` its corner's normalised face-point weight. Per edge (primary half-edge ``a``):
+    ``face_w`` its corner's normalised face-point weight, ``vP`` / ``vF`` the weights of its tip
+    and of its face point in the vertex point of its origin. Per edge (primary half-edge ``a``):
     ``mu0, mu1`` the M weights of ``edge_vertices[e, 0], [e, 1]``, ``aL, aR`` the weights of the
-    faces of ``a`` and of its twin, or the boundary curve weights. Per vertex row in
-    :class:`RingRows` order: ``self_w``, ``spoke_w``, ``vface_w``.
+    faces of ``a`` and of its twin, or the boundary curve weights. Per vertex: ``self_w``; per
+    boundary vertex the weights ``b_out_w``, ``b_in_w`` of its two boundary neighbours.
     """
 
     def __init__(self, t, d, corner):
         self.t = t
         nv, nh = t.n_vertices, t.n_halfedges
-        rr = self.rr = RingRows(t)
         nxt, prv, twin, tip, fi = t.he_next, t.he_prev, t.he_twin, t.he_tip, t.face_indices
         quad = t.is_quad
         dh = self.dh = d[t.he_edge]
         bd = t.boundary_vertex_mask
-        # ---- spokes around the origin of every half-edge: rot (ccw) and rot_cw (cw)
-        rot, rcw = t.he_rot, t.he_rot_cw
         bh = self.boundary = np.flatnonzero(twin < 0)
+        # ---- the spokes around the origin of every half-edge. A twin has its half-edge's
+        # interval, so the next spoke counter-clockwise (twin(prev h)) has d(prev h), the next
+        # clockwise (next(twin h)) d(next) of the twin, and two steps on d(prev) of rot(h).
+        if quad:
+            d4 = dh.reshape(-1, 4)
+            d_prev = np.concatenate([d4[:, 3:], d4[:, :3]], axis=1).ravel()
+            d_next = np.concatenate([d4[:, 1:], d4[:, :1]], axis=1).ravel()
+        else:
+            d_prev, d_next = dh[prv], dh[nxt]
+        side = d_prev + d_next                        # the two sides of its face touching it
+        rot = t.he_rot
+        tw = twin
         if len(bh):
-            rot, rcw = np.maximum(rot, 0), np.maximum(rcw, 0)     # fixed below at the boundary
-        r2 = rot[rot]
-        h_next, h_prev, h_next2, h_prev2 = dh[rot], dh[rcw], dh[r2], dh[rcw[rcw]]
+            rot, tw = np.maximum(rot, 0), np.maximum(twin, 0)    # fixed below at the boundary
+        h_next, h_prev, h_next2 = d_prev, d_next[tw], d_prev[rot]
+        # two steps clockwise: the same spoke as two steps counter-clockwise at valence 4
+        other = np.flatnonzero(t.valence[fi] != 4)
+        h_prev2 = h_next2.copy()
+        if len(other):
+            rcw = np.maximum(t.he_rot_cw, 0)
+            h_prev2[other] = dh[rcw[rcw[other]]]
         so = self.so = h_next2 + h_prev2                           # sigma at the origin
         last = np.zeros(nv)
         if len(bh):
-            self._boundary_sigma(rr, d, bd, so, last)
+            _boundary_sigma(t, d, bh, so, last)
         st = self.st = (so[twin] if not len(bh) else
-                        np.where(twin >= 0, so[np.maximum(twin, 0)], last[tip]))
+                        np.where(twin >= 0, so[tw], last[tip]))
         # ---- face points (3.17, 3.18): w_i = A_i B_i
         go, gt = dh + so, dh + st
         if quad:
-            go4, gt4 = go.reshape(-1, 4), gt.reshape(-1, 4)
-            A, B = gt4 + go4[:, [2, 3, 0, 1]], go4[:, [3, 0, 1, 2]] + gt4[:, [1, 2, 3, 0]]
-            w = A * B
-            W = w.sum(axis=1)
+            # corner i: A_i = gt(side i) + go(side i-2), B_i = go(side i-1) + gt(side i+1)
+            g, e = go.reshape(-1, 4).T, gt.reshape(-1, 4).T
+            w = np.empty((4, t.n_faces))
+            for i in range(4):
+                np.multiply(e[i] + g[(i + 2) % 4], g[(i + 3) % 4] + e[(i + 1) % 4], out=w[i])
+            W = w[0] + w[1] + w[2] + w[3]
             flat = np.flatnonzero(W <= 0)
             if len(flat):
-                w[flat] = _eps_face_weights(A[flat], B[flat])
-                W = w.sum(axis=1)
-            self.face_w = _div(w, W[:, None], 0.25).ravel()
+                A = np.stack([e[i][flat] + g[(i + 2) % 4][flat] for i in range(4)], axis=1)
+                B = np.stack([g[(i + 3) % 4][flat] + e[(i + 1) % 4][flat] for i in range(4)], 1)
+                w[:, flat] = _eps_face_weights(A, B).T
+                W = w[0] + w[1] + w[2] + w[3]
+            self.face_w = _div(w, W, 0.25).T.ravel()
         else:
             A, B = gt + go[prv[prv]], go[prv] + gt[nxt]
             w = A * B
@@ -241,7 +291,6 @@ class _Rules:
         soa, sta = so[a], st[a]
         den = 2.0 * d + soa + sta
         mu0, mu1 = _div(d + sta, den, 0.5), _div(d + soa, den, 0.5)
-        side = dh[prv] + dh[nxt]                  # the two sides of its face touching each edge
         sL = side[a]
         sR = side[bb] if not len(bh) else np.where(inner, side[bb], 0.0)
         S = 2.0 * (sL + sR)
@@ -268,60 +317,65 @@ class _Rules:
         fw = h_prev * h_next2                         # its face, between spokes j and j+1
         total = np.bincount(fi, weights=mw + fw, minlength=nv)
         flat = np.flatnonzero((total <= 0) & ~bd)
-        if len(flat):                                 # zero intervals: the eps-limit (below)
+        if len(flat):                                 # zero intervals: the eps-limit
             sel = np.flatnonzero(np.isin(fi, flat))
             mw[sel], fw[sel], live = _eps_vertex_weights(
                 fi[sel], h_prev[sel], h_next[sel], h_prev2[sel], h_next2[sel], dh[sel], nv)
             total = np.bincount(fi, weights=mw + fw, minlength=nv)
-        nval = rr.n.astype(float)
+        nval = t.valence.astype(float)
         coef = _div(3.0, nval * total)
         if len(bh):
             coef[bd] = 0.0
-        cM = coef[fi] * mw
+        cf = coef[fi]
+        cM = cf * mw
         den = go + gt                                 # 2 d + sigma_origin + sigma_tip
         muV, muP = _div(gt, den, 0.5), _div(go, den, 0.5)
         self_w = np.where(total > 0, (nval - 3.0) / np.maximum(nval, 1.0), 1.0)
         self_w += np.bincount(fi, weights=cM * muV, minlength=nv)
-        nc = len(rr.corner)
-        spoke_w = np.zeros(len(rr.spoke_owner))
-        spoke_w[:nc] = (cM * muP)[rr.corner]
-        self.vface_w = (coef[fi] * fw)[rr.corner]
+        self.vP, self.vF = cM * muP, cf * fw
         # boundary vertices: V = wv V + wa E_{i-1} + wb E_i along the loop
-        bv = np.flatnonzero(bd)
+        bv = self.boundary_vertices = np.flatnonzero(bd)
+        self.b_out_w = self.b_in_w = np.zeros(0)
         if len(bv):
             s_, p_ = out_he[bv], in_he[bv]
             wv, wa, wb = curve_vertex_weights(dh[p_], dh[s_])
             pin = corner[bv]
             wv, wa, wb = np.where(pin, 1.0, wv), np.where(pin, 0.0, wa), np.where(pin, 0.0, wb)
             self_w[bv] = wv + wa * self.bw1[p_] + wb * self.bw0[s_]
-            # spokes: the outgoing boundary edge is ring position 0 (the vertex's first corner),
-            # the incoming one the extra spoke after the corners
-            spoke_w[t.vertex_rings()[0][bv]] = wb * self.bw1[s_]
-            spoke_w[nc:] = wa * self.bw0[p_]
-        self.self_w, self.spoke_w = self_w, spoke_w
-
-    @staticmethod
-    def _boundary_sigma(rr, d, bd, so, last):
-        """sigma at boundary vertices: spokes from the outgoing to the incoming boundary edge,
-        indices past either end mirrored (written into ``so`` and ``last``)."""
-        o, p = rr.spoke_owner, rr.spoke_pos
-        nc = len(rr.corner)
-        sel = np.flatnonzero(bd[o])
-        o, p = o[sel], p[sel]
-        n = rr.n[o]
-        sd = np.zeros(rr.nnz)
-        sd[rr.spoke_slot[sel]] = d[rr.spoke_edge[sel]]
-        base = rr.start[o] + 1
-        sig = sd[base + _reflect(p + 2, n)] + sd[base + _reflect(p - 2, n)]
-        corner_sel = sel < nc
-        so[rr.corner[sel[corner_sel]]] = sig[corner_sel]
-        last[o[~corner_sel]] = sig[~corner_sel]
+            self.b_out_w, self.b_in_w = wb * self.bw1[s_], wa * self.bw0[p_]
+        self.self_w = self_w
 
     # ---- matrix blocks -----------------------------------------------------------------------
     def vertex_block(self):
-        rr, nv = self.rr, self.t.n_vertices
-        idx, val = rr.fill(self.self_w, self.spoke_w, self.vface_w, nv)
-        return rr.start, idx, val
+        """The vertex rows (columns ``[P; F]``) as ``(indptr, indices, data)``: per vertex
+        ``[V, its spokes' tips, their faces, (boundary neighbours)]``, each half-edge placed by
+        its ring position, so no sort is needed."""
+        t = self.t
+        nv = t.n_vertices
+        fi = t.face_indices
+        m = t.vertex_face_count
+        bv = self.boundary_vertices
+        extra = np.zeros(nv, dtype=np.int64)
+        extra[bv] = 2
+        indptr = np.zeros(nv + 1, dtype=np.int64)
+        np.cumsum(1 + 2 * m + extra, out=indptr[1:])
+        nnz = int(indptr[-1])
+        idx = np.empty(nnz, dtype=np.int32 if nnz < 2 ** 31 and nv + t.n_faces < 2 ** 31
+                       else np.int64)
+        val = np.empty(nnz)
+        idx[indptr[:-1]] = np.arange(nv)
+        val[indptr[:-1]] = self.self_w
+        slot = indptr[:-1][fi] + 1 + t.he_ring_position
+        idx[slot] = t.he_tip
+        val[slot] = self.vP
+        slot += m[fi]
+        idx[slot] = nv + t.he_face
+        val[slot] = self.vF
+        if len(bv):
+            end = indptr[bv + 1]
+            idx[end - 2], val[end - 2] = t.he_tip[self.out_he[bv]], self.b_out_w
+            idx[end - 1], val[end - 1] = fi[self.in_he[bv]], self.b_in_w
+        return indptr, idx, val
 
     def edge_block(self):
         t = self.t
@@ -355,11 +409,13 @@ def child_knots(t, d, dh):
     """(n_e', 2) intervals of the refined edges (fig. 3.25, SPEC §5), both ends equal:
     ``2e, 2e+1 -> d/2``; ``2 n_e + h -> (d(prev h) + d(next h)) / 4``."""
     ne = t.n_edges
-    k = np.empty(2 * ne + t.n_halfedges)
-    k[0:2 * ne:2] = 0.5 * d
-    k[1:2 * ne:2] = 0.5 * d
-    k[2 * ne:] = 0.25 * (dh[t.he_prev] + dh[t.he_next])
-    return np.stack([k, k], axis=1)
+    out = np.empty((2 * ne + t.n_halfedges, 2))
+    half = out[:2 * ne].reshape(ne, 4)
+    half[:] = 0.5 * d[:, None]
+    inner = 0.25 * (dh[t.he_prev] + dh[t.he_next])
+    out[2 * ne:, 0] = inner
+    out[2 * ne:, 1] = inner
+    return out
 
 
 def _warn_sharpness(cage, name):
@@ -621,8 +677,7 @@ def _interior_limits(t, r, vs, n, r_off, r_he, trip):
     # level-0 ring coefficients, gathered from this level's rules
     fw = np.stack([r.face_w[R], r.face_w[nR], r.face_w[nnR], r.face_w[prv[R]]], axis=-1)
     muV, muP, a_own, a_twin = r.spoke_coefficients(R)
-    # RingRows keeps the corners (and their spokes) in ring order: index = ring position
-    co0 = (fw, muV, muP, a_own, a_twin, r.self_w[vs], r.spoke_w[pos], r.vface_w[pos])
+    co0 = (fw, muV, muP, a_own, a_twin, r.self_w[vs], r.vP[R], r.vF[R])
     N = len(vs)
     scale = np.maximum(np.maximum(h.max(axis=1), np.maximum(a.max(axis=1), b.max(axis=1))),
                        1e-300)
