@@ -30,6 +30,13 @@ How a cage becomes patches (:func:`extract_patches`):
    spokes; the twist as the exact spline leaves it. What remains is a small G1 defect along the
    spokes inside the corner cell, shrinking with ``depth``: :func:`spoke_continuity` measures it.
 
+Non-uniform cubic NURSS (one knot interval per edge) is the non-uniform bicubic B-spline on the
+cage net wherever the intervals form a tensor-product grid: rectangles are packed only while that
+holds (:class:`_TensorIntervals`, the comment above it), the knots are the cumulative intervals, a
+zero interval a repeated knot, and boundaries the same mirrored phantom rows. Faces where it does not
+hold, and extraordinary vertices without equal intervals around them, raise a ``CageError`` that
+names the faces.
+
 Doo-Sabin (and uniform quadratic NURSS) is a uniform biquadratic B-spline on regular regions
 (``P_-1 = P_0`` at its boundaries, which follow the Chaikin curve): :func:`extract_patches_quadratic`
 packs rectangles of vertices of the first Doo-Sabin level (the dual structure), see the comment
@@ -138,7 +145,9 @@ class Patch:
     """One B-spline surface over a rectangle of base faces.
 
     ``poles`` (nu, nv, 3); ``uknots``/``vknots`` full (clamped) knot vectors; parameters in base-face
-    units, ``u`` in ``[0, size[0]]``, ``v`` in ``[0, size[1]]``. ``corner_cells`` are the parameter
+    units (exact non-uniform cubic NURSS patches: knot-interval units, the knots being the cumulative
+    intervals from the patch's (0, 0) corner), ``u`` in ``[0, size[0]]``, ``v`` in
+    ``[0, size[1]]``. ``corner_cells`` are the parameter
     boxes ``((u0, u1), (v0, v1))`` that approximate the surface (irregular corners); everything else
     is the limit surface. ``faces``: base faces covered, (a, b) grid; ``corners``: base vertex ids at
     (0,0), (a,0), (a,b), (0,b); ``irregular``: which of them are irregular.
@@ -353,8 +362,12 @@ def _valid(g, cls, H, taken):
     return True
 
 
-def pack(cage, cls=None, holes=None):
-    """Greedy maximal rectangles of faces: a list of (a, b) half-edge grids ``H``."""
+def pack(cage, cls=None, holes=None, accept=None, refused=None):
+    """Greedy maximal rectangles of faces: a list of (a, b) half-edge grids ``H``.
+
+    accept : optional predicate ``accept(H)`` every rectangle must pass as well (non-uniform
+        NURSS: tensor-product knot intervals); faces whose own 1x1 rectangle fails it are left out
+        and appended to the list ``refused``."""
     t = cage.topology
     cls = cls or _Classes(cage)
     g = _Grid(t)
@@ -364,12 +377,18 @@ def pack(cage, cls=None, holes=None):
         if taken[f]:
             continue
         H = np.array([[t.face_offsets[f]]], dtype=np.int64)
+        if accept is not None and not accept(H):
+            taken[f] = True
+            if refused is not None:
+                refused.append(f)
+            continue
         grown = True
         while grown:
             grown = False
             for d in range(4):
                 H2 = _step(g, cls, H, d)
-                if H2 is not None and _valid(g, cls, H2, taken):
+                if H2 is not None and _valid(g, cls, H2, taken) and (accept is None or
+                                                                      accept(H2)):
                     H = H2
                     grown = True
         taken[g.face[H].ravel()] = True
@@ -438,6 +457,176 @@ def window(g, sharp, P, H, corner_ok):
         else:
             W[target] = P[org[ch]]                 # placeholder: only the corner cell sees it
     return W
+
+
+# ---- non-uniform cubic NURSS: tensor-product knot intervals -------------------------------------
+#
+# On a regular quad region whose intervals form a tensor-product grid (every edge of a column
+# strip has the same interval), cubic NURSS is the non-uniform bicubic B-spline on the cage net
+# whose knot vector is the cumulative sum of the intervals (pole i sits at the middle knot of its
+# support; a zero interval is a repeated knot). The limit over a rectangle depends on its window
+# (the vertex grid and one ring), on the window edges' intervals and on sigma (SPEC §5) at every
+# window vertex for every window edge: sigma / 2 is the interval "one further" along that line
+# (valence 4: the spoke straight across), so the knots one step beyond the ring come from the ring
+# vertices' sigma. A rectangle is exact when all of these agree with one knot vector per
+# direction (:class:`_TensorIntervals`). At a boundary the core applies the 1-D rule along the
+# boundary polygon with mirrored intervals across it (a boundary vertex's missing spokes are
+# reflections of the present ones, and ``edge-and-corner`` corners mirror the boundary interval),
+# which is the tensor-product spline with the mirrored phantom row ``P_-1 = 2 P_0 - P_1`` and
+# mirrored intervals ``d_-1 = d_0, d_-2 = d_1``: the same phantom poles as Catmull-Clark.
+# Extraordinary corners use the Catmull-Clark machinery, which is NURSS only where every interval
+# of the rectangle's window and of the two rings around the vertex is the same value (NURSS with
+# equal intervals is Catmull-Clark): elsewhere they are refused.
+
+def window_ids(g, sharp, H, corner_ok):
+    """(A+3, B+3) vertex ids of :func:`window`: ``-1`` phantom (reflected) poles, ``-2`` the
+    placeholder at an irregular corner."""
+    A, B = H.shape
+    I = np.full((A + 3, B + 3), -1, dtype=np.int64)
+    I[1:A + 2, 1:B + 2] = g.vertices(H)
+    twin, nxt, prv, org = g.twin, g.nxt, g.prv, g.org
+
+    def across(side_he):
+        tw = twin[side_he]
+        sh = sharp[g.edge[side_he]] | (tw < 0)
+        tw = np.maximum(tw, 0)
+        ids = np.concatenate([org[nxt[nxt[tw]]], [org[prv[tw[-1]]]]])
+        return np.where(np.concatenate([sh, [sh[-1]]]), -1, ids)
+
+    bottom, right, top, left = g.sides(H)
+    I[1:A + 2, 0] = across(bottom)
+    I[A + 2, 1:B + 2] = across(right)
+    I[A + 1:0:-1, B + 2] = across(top)
+    I[0, B + 1:0:-1] = across(left)
+    targets = ((0, 0), (A + 2, 0), (A + 2, B + 2), (0, B + 2))
+    sides = (bottom, right, top, left)
+    for k, ch in enumerate(g.corner_halfedges(H)):
+        out_side, in_side = sides[k][0], sides[k - 1][-1]
+        if sharp[g.edge[out_side]] or twin[out_side] < 0 or sharp[g.edge[in_side]] or \
+                twin[in_side] < 0:
+            I[targets[k]] = -1
+        elif corner_ok[k]:
+            r = twin[prv[twin[prv[ch]]]]
+            I[targets[k]] = org[nxt[nxt[r]]]
+        else:
+            I[targets[k]] = -2
+    return I
+
+
+class _TensorIntervals:
+    """Knot intervals and sigma of a non-uniform cubic NURSS quad cage, per rectangle."""
+
+    def __init__(self, cage, cls, g):
+        from .schemes.nurss_cubic import _Rules, _corners
+        t = cage.topology
+        self.t, self.cls, self.g = t, cls, g
+        self.d = np.asarray(cage.edge_knot(), dtype=float)
+        r = _Rules(t, self.d, _corners(cage))
+        self.dh, self.so, self.st = r.dh, r.so, r.st
+        self.look = _HeLookup(t)
+        self.tol = 1e-9 * max(float(np.abs(self.d).max()), 1e-300)
+        self._around = {}
+
+    def _axis(self, I):
+        """Extended intervals ``[d_-1, U_0 .. U_{A+1}, d_{A+2}]`` along the first axis of the window
+        ids ``I`` (edges between ``I[i, j]`` and ``I[i+1, j]``), or None where they are not one
+        knot vector."""
+        n = I.shape[0] - 1                          # window edges per row: A + 2
+        I0, I1 = I[:-1], I[1:]
+        real = (I0 >= 0) & (I1 >= 0)
+        h = self.look.find(I0, I1)
+        h2 = self.look.find(I1, I0)
+        if (real & (h < 0) & (h2 < 0)).any():
+            return None
+        hh, hb = np.maximum(h, 0), np.maximum(h2, 0)
+        d = np.where(h >= 0, self.dh[hh], self.dh[hb])
+        s_lo = 0.5 * np.where(h >= 0, self.so[hh], self.st[hb])
+        s_hi = 0.5 * np.where(h >= 0, self.st[hh], self.so[hb])
+        U = np.full(n, np.nan)
+        for i in range(n):
+            vals = d[i][real[i]]
+            if len(vals):
+                if np.ptp(vals) > self.tol:
+                    return None
+                U[i] = vals.mean()
+        if np.isnan(U[1:n - 1]).any():
+            return None
+        if np.isnan(U[0]):
+            U[0] = U[1]                             # phantom column: mirrored
+        if np.isnan(U[-1]):
+            U[-1] = U[-2]
+
+        def outer(vals, mirror):
+            if not len(vals):
+                return mirror
+            if np.ptp(vals) > self.tol:
+                return None
+            return float(vals.mean())
+
+        lo = outer(s_lo[0][real[0]], U[2])
+        hi = outer(s_hi[-1][real[-1]], U[-3])
+        if lo is None or hi is None:
+            return None
+        ext = np.concatenate([[lo], U, [hi]])
+        # sigma / 2 at both ends of every window edge: the interval one further along its line
+        ii = np.broadcast_to(np.arange(n)[:, None], real.shape)
+        if (np.abs(s_lo - ext[ii]) > self.tol)[real].any() or \
+                (np.abs(s_hi - ext[ii + 2]) > self.tol)[real].any():
+            return None
+        return ext
+
+    def uniform_around(self, v):
+        """The single interval of every edge within two rings of vertex ``v`` (None if they
+        differ)."""
+        if v not in self._around:
+            t = self.t
+            r_off, r_he = t.vertex_rings()
+            fs = np.unique(t.he_face[r_he[r_off[v]:r_off[v + 1]]])
+            fs = fs[fs >= 0]
+            verts = np.unique(np.concatenate(
+                [t.face_indices[t.face_offsets[f]:t.face_offsets[f + 1]] for f in fs]))
+            near = np.isin(t.edge_vertices, verts).any(axis=1)
+            vals = self.d[near]
+            self._around[v] = float(vals[0]) if np.ptp(vals) <= self.tol else None
+        return self._around[v]
+
+    def intervals(self, H):
+        """``(U, V)`` extended intervals of rectangle ``H``, or None when it is not exact (not a
+        tensor-product grid, or not uniform around an irregular corner)."""
+        ch = self.g.corner_halfedges(H)
+        ok = [bool(self.cls.corner_regular[h]) for h in ch]
+        I = window_ids(self.g, self.cls.sharp, H, ok)
+        U = self._axis(I)
+        V = self._axis(I.T) if U is not None else None
+        if V is None:
+            return None
+        if not all(ok):
+            c = U[0]
+            if np.ptp(np.concatenate([U, V])) > self.tol or c <= 0:
+                return None
+            for k in range(4):
+                if not ok[k]:
+                    a = self.uniform_around(int(self.g.org[ch[k]]))
+                    if a is None or abs(a - c) > self.tol:
+                        return None
+        return U, V
+
+    def accept(self, H):
+        return self.intervals(H) is not None
+
+
+def _nonuniform_clamp(ext):
+    """``(knots, C)``: the clamped non-uniform cubic of a window row (``len(ext) - 1`` poles) from
+    its extended intervals ``[d_-1, U_0 .., d_{A+2}]``, knots shifted to start at 0."""
+    diffs = np.concatenate([[ext[0]], ext, [ext[-1]]])
+    t = np.concatenate([[0.0], np.cumsum(diffs)])
+    n = len(ext) - 1                                # poles A + 3
+    lo, hi = float(t[3]), float(t[n])
+    if hi - lo <= 0:
+        raise CageError("B-spline patches: non-uniform cubic NURSS rectangle with zero total knot "
+                        "interval (every interval of a strip is zero)")
+    tc, C = clamp_matrix(t, DEGREE, lo, hi)
+    return tc - lo, C
 
 
 def _graded(n_cells, scale, depth, lo, hi):
@@ -510,25 +699,46 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
         raise CageError(f"B-spline patches: scheme {scheme!r} is not supported (catmull-clark, "
                         f"nurss-cubic with uniform knots, doo-sabin, nurss-quadratic with uniform "
                         f"knots)")
+    nonuniform = False
     if scheme_key == "nurss-cubic":
         k = cage.edge_knot()
-        if not np.allclose(k, k[0]):
-            raise CageError("B-spline patches: non-uniform cubic NURSS knot spacings are not "
-                            "supported yet")
+        nonuniform = not np.allclose(k, k[0], rtol=0, atol=1e-12 * max(abs(k).max(), 1e-300))
+        if nonuniform and (np.any(np.asarray(cage.edge_sharpness) > 0) or
+                           np.any(np.asarray(cage.vertex_sharpness) > 0)):
+            raise CageError("B-spline patches: non-uniform cubic NURSS ignores edge and vertex "
+                            "sharpness (zero knot intervals make its creases); clear it")
         scheme_key = "catmull-clark"
     depth = int(depth)
     if depth < 1:
         raise CageError("B-spline patches: depth must be >= 1")
     sub = make_subdivider(scheme_key)
-    k0, base = base_cage(cage, scheme_key)
+    if nonuniform:
+        k0, base = 0, cage
+        if not cage.topology.is_quad:
+            k0, base = 1, make_subdivider("nurss-cubic").refine(cage, 1)
+    else:
+        k0, base = base_cage(cage, scheme_key)
     cls = _Classes(base)
     t = base.topology
     g = _Grid(t)
     holes = effective_holes(base)
+    tensor = _TensorIntervals(base, cls, g) if nonuniform else None
+    refused = []
     if pack_faces:
-        rects = pack(base, cls, holes)
+        rects = pack(base, cls, holes, accept=tensor.accept if tensor else None, refused=refused)
     else:
         rects = [np.array([[t.face_offsets[f]]]) for f in range(t.n_faces) if not holes[f]]
+        if tensor:
+            refused = [int(g.face[H[0, 0]]) for H in rects if not tensor.accept(H)]
+    if refused:
+        faces = refused if k0 == 0 else sorted({int(f) for f in cage.topology.he_face[refused]})
+        raise CageError(
+            "B-spline patches: non-uniform cubic NURSS is a bicubic B-spline only where the knot "
+            "intervals form a tensor-product grid (equal intervals across every row / column "
+            "strip, up to one ring beyond the face) and, at extraordinary or irregular vertices, "
+            "where every interval within two rings is the same; not so at cage faces "
+            f"{', '.join(map(str, faces[:16]))}{' ...' if len(faces) > 16 else ''} "
+            f"({len(faces)} faces)")
     irregular_rect = [not all(cls.corner_regular[h] for h in g.corner_halfedges(H)) for H in rects]
     deep = None
     if any(irregular_rect):
@@ -556,6 +766,11 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
             tu, Mu = _reduction(a * scale, scale, depth, lo_u, hi_u)
             tv, Mv = _reduction(b * scale, scale, depth, lo_v, hi_v)
             tu, tv = tu / scale, tv / scale
+        elif tensor is not None:
+            W = window(g, sharp_b, base.points, H, ok)
+            U, V = tensor.intervals(H)
+            tu, Mu = _nonuniform_clamp(U)
+            tv, Mv = _nonuniform_clamp(V)
         else:
             W = window(g, sharp_b, base.points, H, ok)
             tu, Mu = _reduction(a, 1, 0, False, False)
@@ -568,7 +783,8 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
         for k in range(4):
             if not ok[k]:
                 cells.append(boxes[k])
-        patch = Patch(poles=Q, uknots=tu, vknots=tv, degree=(DEGREE, DEGREE), size=(a, b),
+        size = (a, b) if (irr or tensor is None) else (float(tu[-1]), float(tv[-1]))
+        patch = Patch(poles=Q, uknots=tu, vknots=tv, degree=(DEGREE, DEGREE), size=size,
                       faces=g.face[H], corners=corners, irregular=tuple(not x for x in ok),
                       corner_cells=cells, level=k0 + (depth if irr else 0), halfedges=H)
         patches.append(patch)

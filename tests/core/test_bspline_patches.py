@@ -287,3 +287,127 @@ def test_non_uniform_quadratic_nurss_is_refused_clearly():
     cage.edge_knots = k
     with pytest.raises(CageError, match="non-uniform quadratic"):
         bp.extract_patches(cage, scheme="nurss-quadratic")
+
+
+# ---- non-uniform cubic NURSS -------------------------------------------------------------------
+def nurss_grid(du, dv, seed=0, boundary="edge-and-corner"):
+    """Grid cage (vertex (i, j) = i * (len(dv) + 1) + j), column intervals ``du``, row intervals
+    ``dv``, and the knot parameters of its vertices."""
+    rng = np.random.default_rng(seed)
+    m, n = len(du) + 1, len(dv) + 1
+    G = np.arange(m * n).reshape(m, n)
+    X = np.concatenate([[0.0], np.cumsum(du)])
+    Y = np.concatenate([[0.0], np.cumsum(dv)])
+    xx, yy = np.meshgrid(np.arange(m, dtype=float), np.arange(n, dtype=float), indexing="ij")
+    pts = np.stack([xx, yy, np.sin(xx) * np.cos(0.7 * yy) + 0.3 * rng.standard_normal(xx.shape)],
+                   -1).reshape(-1, 3)
+    faces = [(G[i, j], G[i + 1, j], G[i + 1, j + 1], G[i, j + 1])
+             for i in range(m - 1) for j in range(n - 1)]
+    knots = {}
+    for i in range(m - 1):
+        for j in range(n):
+            knots[(int(G[i, j]), int(G[i + 1, j]))] = float(du[i])
+    for i in range(m):
+        for j in range(n - 1):
+            knots[(int(G[i, j]), int(G[i, j + 1]))] = float(dv[j])
+    cage = Cage(pts, faces, knots=knots, boundary=boundary)
+    par = np.stack(np.meshgrid(X, Y, indexing="ij"), -1).reshape(-1, 2)
+    return cage, par
+
+
+def refined_params(cage, par, k):
+    """Knot parameters of the vertices ``k`` levels down: knots are inserted at interval midpoints
+    (vertex points keep theirs, edge points the edge midpoint, face points the face centre)."""
+    for _ in range(k):
+        t = cage.topology
+        fc = np.add.reduceat(par[t.face_indices], t.face_offsets[:-1]) / t.face_sizes[:, None]
+        par = np.concatenate([par, par[t.edge_vertices].mean(1), fc])
+        cage = make_subdivider("nurss-cubic").refine(cage, 1)
+    return par
+
+
+def nurss_errors(cage, par, ps, k=3):
+    """Max distance (relative to the cage) between the core's limit points ``k`` levels down and
+    the patches evaluated at the same knot parameters."""
+    ref = make_subdivider("nurss-cubic").refine(cage, k, limit=True).points
+    fine = refined_params(cage, par, k)
+    err, covered = 0.0, np.zeros(len(ref), dtype=bool)
+    for p in ps.patches:
+        c0, c1, c3 = (par[p.corners[i]] for i in (0, 1, 3))
+        ax_u = int(np.argmax(np.abs(c1 - c0)))
+        ax_v = int(np.argmax(np.abs(c3 - c0)))
+        su, sv = np.sign(c1[ax_u] - c0[ax_u]), np.sign(c3[ax_v] - c0[ax_v])
+        u = su * (fine[:, ax_u] - c0[ax_u])
+        v = sv * (fine[:, ax_v] - c0[ax_v])
+        inside = (u >= -1e-12) & (u <= p.size[0] + 1e-12) & (v >= -1e-12) & (v <= p.size[1] + 1e-12)
+        X = p.evaluate(u[inside], v[inside])
+        err = max(err, float(np.linalg.norm(X - ref[inside], axis=1).max()))
+        covered |= inside
+    assert covered.all()
+    return err / cage.bounding_size()
+
+
+def scipy_net_surface(cage, du, dv, u, v):
+    """Independent reference: scipy's tensor-product B-spline on the cage net with the phantom rows
+    ``2 P_0 - P_1`` and mirrored intervals at the boundary (SPEC §5: the 1-D rule along it)."""
+    from scipy.interpolate import BSpline
+    m, n = len(du) + 1, len(dv) + 1
+    P = cage.points.reshape(m, n, 3)
+    P = np.concatenate([2 * P[:1] - P[1:2], P, 2 * P[-1:] - P[-2:-1]], axis=0)
+    P = np.concatenate([2 * P[:, :1] - P[:, 1:2], P, 2 * P[:, -1:] - P[:, -2:-1]], axis=1)
+
+    def knots(d):
+        d = np.asarray(d, dtype=float)
+        # mirrored: phantom edge d_0, then d_1 (d_-2 unused) | the edges | d_last, d_last-1
+        ext = np.concatenate([[d[1], d[1], d[0]], d, [d[-1], d[-2], d[-2]]])
+        t = np.concatenate([[0.0], np.cumsum(ext)])
+        return t - t[3]
+    tu, tv = knots(du), knots(dv)
+    Bu = BSpline.design_matrix(u, tu, 3).toarray()
+    Bv = BSpline.design_matrix(v, tv, 3).toarray()
+    return np.einsum("ki,ijc,kj->kc", Bu, P, Bv)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_non_uniform_cubic_nurss_patches_are_the_limit_surface(seed):
+    rng = np.random.default_rng(seed)
+    du = rng.uniform(0.3, 2.5, 6)
+    dv = rng.uniform(0.3, 2.5, 5)
+    du[2] = 0.0                                     # a double knot (C1 line)
+    dv[0 if seed else 3] = 0.0                      # at the boundary, or inside
+    cage, par = nurss_grid(du, dv, seed)
+    ps = bp.extract_patches(cage, scheme="nurss-cubic")
+    assert ps.n_patches == 1
+    err = nurss_errors(cage, par, ps)
+    assert err < 1e-9
+    # scipy on the cage net with the mirrored end conditions, at random parameters
+    p = ps.patches[0]
+    u = rng.uniform(0, p.size[0], 200)
+    v = rng.uniform(0, p.size[1], 200)
+    ref = scipy_net_surface(cage, du, dv, u, v)
+    assert np.abs(p.evaluate(u, v) - ref).max() / cage.bounding_size() < 1e-9
+    # the zero interval is a double knot of the emitted surface
+    (ku, mu), (kv, mv) = p.mults()
+    assert mu[1:-1].max() == 2 and mv[1:-1].max() == (1 if seed else 2)
+    # a wrong pole is caught by the limit comparison
+    p.poles[3, 3] += 1e-6
+    assert nurss_errors(cage, par, ps) > 1e-8
+
+
+def test_non_uniform_cubic_nurss_splits_rectangles_and_refuses_non_tensor_faces():
+    du = np.array([1.0, 2.0, 0.5, 1.5, 1.0])
+    dv = np.array([1.0, 0.7, 1.3, 2.0])
+    cage, par = nurss_grid(du, dv, 3)
+    # one row strip gets a different interval on a single edge in its middle: not tensor there
+    k = cage.edge_knot().copy()
+    e = int(cage.topology.edge_lookup(np.array([[2 * 5 + 2, 3 * 5 + 2]]))[0])
+    k[e] = 3.0
+    bad = Cage(cage.points, cage.faces, knots={tuple(map(int, ed)): float(x)
+                                               for ed, x in zip(cage.edges, k)},
+               boundary="edge-and-corner")
+    with pytest.raises(CageError, match=r"non-uniform cubic NURSS .* cage faces"):
+        bp.extract_patches(bad, scheme="nurss-cubic")
+    # the per-face (unpacked) patches of a tensor cage are exact too
+    ps = bp.extract_patches(cage, scheme="nurss-cubic", pack_faces=False)
+    assert ps.n_patches == cage.n_faces
+    assert nurss_errors(cage, par, ps) < 1e-9
