@@ -245,3 +245,31 @@ def test_doo_sabin_open_cage_shell_and_continuity():
     shape, info = ds_shape_of("cube")
     assert info["max_gap"] < 1e-9
     assert info["max_angle"] < 2.0           # the corner-cell G1 defect (measured, reported)
+
+
+def test_non_uniform_cubic_nurss_box_solid_and_volume(tmp_path):
+    """Cubic NURSS with per-strip intervals (one zero) on a closed box cage: a valid solid of
+    non-uniform bicubic faces whose volume is the NURSS limit mesh's; STEP round trip."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        "_bp_tests", os.path.join(os.path.dirname(__file__), "..", "core", "test_bspline_patches.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    cage = mod.nurss_box([1, 1, 1, 2.0, 0.0, 0.5, 1, 1, 1])
+    shape, info = brep.build_shape(cage, scheme="nurss-cubic")
+    assert shape.ShapeType == "Solid" and shape.isValid() and shape.isClosed()
+    assert info["faces"] == info["patches"] < cage.n_faces / 10
+    assert info["max_angle"] < 0.5
+    nurss = make_subdivider("nurss-cubic")
+    v = []
+    for k in (3, 4):
+        r = nurss.refine(cage, k, limit=True)
+        v.append(brep.mesh_volume(r.points, r.triangles()))
+    ref = (4 * v[1] - v[0]) / 3
+    vol = brep.precise_volume(shape)
+    assert abs(vol - ref) / ref < 1e-4, (vol, ref)
+    path = str(tmp_path / "nurss_box.step")
+    brep.export(shape, path)
+    back = Part.read(path)
+    assert len(back.Faces) == len(shape.Faces)
+    assert abs(back.Volume - shape.Volume) / shape.Volume < 1e-6

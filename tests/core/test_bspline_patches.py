@@ -411,3 +411,84 @@ def test_non_uniform_cubic_nurss_splits_rectangles_and_refuses_non_tensor_faces(
     ps = bp.extract_patches(cage, scheme="nurss-cubic", pack_faces=False)
     assert ps.n_patches == cage.n_faces
     assert nurss_errors(cage, par, ps) < 1e-9
+
+
+def nurss_box(I, bulge=0.5):
+    """Closed box cage, ``len(I)`` cells per cube edge, every edge at cell position ``k`` along any
+    axis with interval ``I[k]`` (a tensor-product grid that wraps around; 8 valence-3 corners)."""
+    n = len(I)
+    pts, index, faces = [], {}, []
+
+    def vid(c):
+        key = tuple(int(x) for x in c)
+        if key not in index:
+            index[key] = len(pts)
+            pts.append(key)
+        return index[key]
+    for ax in range(3):
+        for sgn in (-1, 1):
+            a1, a2 = (ax + 1) % 3, (ax + 2) % 3
+            if sgn < 0:
+                a1, a2 = a2, a1
+            for i in range(n):
+                for j in range(n):
+                    quad = []
+                    for di, dj in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                        c = [0, 0, 0]
+                        c[ax], c[a1], c[a2] = sgn * n, 2 * (i + di) - n, 2 * (j + dj) - n
+                        quad.append(vid(c))
+                    faces.append(quad)
+    G = np.array(pts)
+    P = G / float(n)
+    P = P / np.linalg.norm(P, axis=1, keepdims=True) ** bulge * np.array([1.0, 0.8, 0.6])
+    knots = {}
+    for f in faces:
+        for a, b in zip(f, f[1:] + f[:1]):
+            ax = int(np.argmax(np.abs(G[b] - G[a])))
+            knots[(a, b)] = float(I[(min(G[a][ax], G[b][ax]) + n) // 2])
+    return Cage(P, faces, knots=knots)
+
+
+def nurss_nn_errors(cage, ps, s=3):
+    """Like :func:`dyadic_errors` for (non-)uniform cubic NURSS: exact non-uniform patches are
+    sampled at their knots split ``2^s`` times (the knots of the vertices ``s`` levels down), the
+    Catmull-Clark-unit ones at dyadic parameters; nearest core limit point ``s`` levels down."""
+    ref = make_subdivider("nurss-cubic").refine(cage, ps.base_level + s, limit=True).points
+    tree = cKDTree(ref)
+    exact, corner = [], []
+
+    def split(t):
+        t = np.unique(t)
+        return np.unique(np.concatenate([np.linspace(a, b, 2 ** s + 1)
+                                         for a, b in zip(t[:-1], t[1:])]))
+    for p in ps.patches:
+        if any(p.irregular):
+            us = np.arange(p.size[0] * 2 ** s + 1) / 2 ** s
+            vs = np.arange(p.size[1] * 2 ** s + 1) / 2 ** s
+        else:
+            us, vs = split(p.uknots), split(p.vknots)
+        X = p.evaluate_grid(us, vs)
+        U, V = np.meshgrid(us, vs, indexing="ij")
+        d = tree.query(X.reshape(-1, 3))[0].reshape(U.shape)
+        inside = p.in_corner_cell(U, V)
+        exact.append(d[~inside].max())
+        if inside.any():
+            corner.append(d[inside].max())
+    return max(exact) / cage.bounding_size(), max(corner, default=0.0) / cage.bounding_size()
+
+
+def test_non_uniform_cubic_nurss_closed_box_with_extraordinary_corners():
+    """Non-uniform (with a zero interval) away from the corners, equal intervals within two rings
+    of them: exact non-uniform rectangles, Catmull-Clark corner machinery at the corners."""
+    cage = nurss_box([1, 1, 1, 2.0, 0.0, 0.5, 1, 1, 1])
+    ps = bp.extract_patches(cage, scheme="nurss-cubic")
+    assert len(ps.irregular_vertices) == 8 and ps.n_patches < cage.n_faces / 10
+    assert any(len(np.unique(p.uknots)) < len(p.uknots) - 8 for p in ps.patches)   # double knot
+    exact, corner = nurss_nn_errors(cage, ps)
+    assert exact < 1e-9 and corner < 1e-9
+    assert max(x[1] for x in bp.spoke_continuity(ps).values()) < 0.5
+    ps.patches[-1].poles[2, 2] += 1e-6
+    assert nurss_nn_errors(cage, ps)[0] > 1e-8
+    # unequal intervals next to the extraordinary corners: refused, naming faces
+    with pytest.raises(CageError, match="non-uniform cubic NURSS.*extraordinary.*cage faces"):
+        bp.extract_patches(nurss_box([1, 2.0, 1, 1, 1, 1]), scheme="nurss-cubic")
