@@ -186,17 +186,131 @@ def new_point_matrix(t, c, boundary=None, boundary_weights=None, n_rows=None):
     return sp.csr_matrix((val, idx, indptr), shape=(n_rows, t.n_vertices))
 
 
+def new_point_step(t, c, boundary, boundary_weights, n_rows):
+    """The level's :class:`Step` ``P' = B @ [P; A @ P]``, with the same points as
+    :func:`new_point_matrix` but laid out without sorting or scattering for quads.
+
+    A quad's new points (eq. 3.13) are ``P_i' = P_i / 2 + V_f - u_i D_f``, with
+    ``V_f = sum a_j P_j`` (``a_j = c_j / (2 sum c)``), ``D_f = sum s_j P_j`` (``s = +1, -1, +1,
+    -1``) and ``u_i = s_i a_{i+2} / 2``: two rows of ``A`` per quad and three entries per corner in
+    ``B``. The corners of other faces get one row of ``A`` each (their eq. 3.13 row without its
+    diagonal) and ``B`` rows ``[P_i: W_ii, that row: 1, P_i: 0]``, so every corner row has three
+    entries; then the two points of each boundary half-edge."""
+    nv, nh, nf = t.n_vertices, t.n_halfedges, t.n_faces
+    fi, sizes, he_face = t.face_indices, t.face_sizes, t.he_face
+    nb = len(boundary)
+    if t.is_quad:
+        c4 = c.reshape(-1, 4)
+        C = c4[:, 0] + c4[:, 1] + c4[:, 2] + c4[:, 3]
+        ok = C > 0
+        a4 = c4 * (0.5 / np.where(ok, C, 1.0))[:, None]
+        if not ok.all():
+            a4[~ok] = 0.125                                   # Doo-Sabin: 9, 3, 3, 1 / 16
+        a = a4.ravel()
+        u = 0.5 * a4[:, [2, 3, 0, 1]]
+        u[:, 1::2] *= -1.0
+        u = u.ravel()
+        quad_he = None
+        qcol = nv + 2 * (np.arange(nh, dtype=np.int64) >> 2)
+        n_quad = nf
+    else:
+        C = np.add.reduceat(c, t.face_offsets[:-1])
+        ok = C > 0
+        a = c * (0.5 / np.where(ok, C, 1.0))[he_face]
+        quad = sizes == 4
+        uni = (~ok & quad)[he_face]
+        a[uni] = 0.125
+        pos = np.arange(nh) - t.face_offsets[he_face]
+        nn = t.he_next[t.he_next]
+        u = 0.5 * a[nn] * (1.0 - 2.0 * (pos & 1))
+        qrank = np.cumsum(quad) - 1
+        qcol = nv + 2 * qrank[he_face].astype(np.int64)
+        n_quad = int(quad.sum())
+        quad_he = np.flatnonzero(quad[he_face])
+    # ---- B: three entries per corner row, then two per boundary point
+    n_other = 0 if quad_he is None else nh - len(quad_he)
+    n_aux = 2 * n_quad + n_other
+    big = max(3 * nh + 4 * nb, nv + n_aux) >= 2 ** 31 - 1
+    itype = np.int64 if big else np.int32
+    idx = np.empty(3 * nh + 4 * nb, dtype=itype)
+    val = np.empty(3 * nh + 4 * nb)
+    I, V = idx[:3 * nh].reshape(nh, 3), val[:3 * nh].reshape(nh, 3)
+    I[:, 0], I[:, 1], I[:, 2] = fi, qcol, qcol + 1
+    V[:, 0], V[:, 1], V[:, 2] = 0.5, 1.0, -u
+    if nb:
+        u_, w_ = fi[boundary], t.he_tip[boundary]
+        idx[3 * nh:] = np.stack([u_, w_, u_, w_], axis=1).ravel()
+        val[3 * nh:] = np.stack(boundary_weights, axis=1).ravel()
+    indptr = np.empty(n_rows + 1, dtype=itype)
+    indptr[:nh + 1] = 3 * np.arange(nh + 1)
+    indptr[nh + 1:] = 3 * nh + 2 * np.arange(1, 2 * nb + 1)
+    # ---- A: V_f and D_f of every quad, in the order of the quads, then one row per corner of
+    # the other faces
+    if quad_he is not None and n_other:
+        other = np.flatnonzero(~quad)
+        o_he = np.flatnonzero(~quad[he_face])                  # their corners, in order
+        lengths = sizes[he_face[o_he]].astype(np.int64)
+        o_start = np.zeros(n_other + 1, dtype=np.int64)
+        np.cumsum(lengths, out=o_start[1:])
+    else:
+        o_start = np.zeros(1, dtype=np.int64)
+    q_nnz = 8 * n_quad
+    a_idx = np.empty(q_nnz + int(o_start[-1]), dtype=itype)
+    a_val = np.empty(q_nnz + int(o_start[-1]))
+    a_ptr = np.empty(n_aux + 1, dtype=itype)
+    a_ptr[:2 * n_quad + 1] = 4 * np.arange(2 * n_quad + 1)
+    qi = a_idx[:q_nnz].reshape(n_quad, 2, 4)
+    qv = a_val[:q_nnz].reshape(n_quad, 2, 4)
+    if quad_he is None:
+        qi[:, 0] = qi[:, 1] = fi.reshape(-1, 4)
+        qv[:, 0] = a.reshape(-1, 4)
+    else:
+        qi[:, 0] = qi[:, 1] = fi[quad_he].reshape(-1, 4)
+        qv[:, 0] = a[quad_he].reshape(-1, 4)
+    qv[:, 1] = [1.0, -1.0, 1.0, -1.0]
+    if n_other:
+        a_ptr[2 * n_quad + 1:] = q_nnz + o_start[1:]
+        row_of = np.full(nh, -1, dtype=np.int64)
+        row_of[o_he] = np.arange(n_other)
+        oi, ov = a_idx[q_nnz:], a_val[q_nnz:]
+        for n in np.unique(sizes[other]):
+            n = int(n)
+            faces = other[sizes[other] == n]
+            he = t.face_offsets[faces][:, None] + np.arange(n)[None, :]
+            W = face_weights(c[he])
+            k = np.arange(n)
+            diag = W[:, k, k].copy()
+            W[:, k, k] = 0.0
+            slot = o_start[row_of[he]][:, :, None] + k[None, None, :]
+            oi[slot] = fi[he][:, None, :]
+            ov[slot] = W
+            h = he.ravel()
+            V[h, 0], V[h, 1], V[h, 2] = diag.ravel(), 1.0, 0.0
+            I[h, 1] = nv + 2 * n_quad + row_of[h]
+            I[h, 2] = fi[h]
+    A = sp.csr_matrix((a_val, a_idx, a_ptr), shape=(n_aux, nv))
+    B = sp.csr_matrix((val, idx, indptr), shape=(n_rows, nv + n_aux))
+    return Step(B, A)
+
+
 def cross_intervals(t, ko, kt, average):
     """At the new point of every corner h: ``(x_plus, x_minus)``, the intervals of its edges that
     cross ``e+ = edge(h)`` and ``e- = edge(prev h)`` (eqs. 3.15 / 3.16)."""
     prv = t.he_prev
-    xp = 0.5 * kt[prv]
-    xm = 0.5 * ko
-    if average:
-        rcw = t.he_rot_cw                      # the spoke clockwise of e+ (away from the face)
-        xp = np.where(rcw >= 0, 0.25 * (kt[prv] + ko[np.maximum(rcw, 0)]), xp)
-        rot = t.he_rot                         # e- outgoing; the spoke after it: edge(prev(rot))
-        xm = np.where(rot >= 0, 0.25 * (ko + kt[prv[np.maximum(rot, 0)]]), xm)
+    kp = kt[prv]                                 # d_{i,i-1}: at P_i for e-
+    if not average:
+        return 0.5 * kp, 0.5 * ko
+    twin = t.he_twin
+    if (twin >= 0).all():
+        # e+' = next(twin h) (the spoke clockwise of e+, away from the face), at P_i: ko there;
+        # e-' = the spoke after e- (edge of prev(twin(prev h))), at P_i: kt of that prev
+        xp = 0.25 * (kp + ko[t.he_next][twin])
+        xm = 0.25 * (ko + kp[twin][prv])
+        return xp, xm
+    rcw = t.he_rot_cw
+    xp = np.where(rcw >= 0, 0.25 * (kp + ko[np.maximum(rcw, 0)]), 0.5 * kp)
+    rot = t.he_rot
+    xm = np.where(rot >= 0, 0.25 * (ko + kt[prv[np.maximum(rot, 0)]]), 0.5 * ko)
     return xp, xm
 
 
@@ -226,8 +340,9 @@ def child_knots(t, K, ko, kt, average):
     bdv = np.flatnonzero(t.boundary_vertex_mask)
     out = np.empty((4 * ne + len(bdv), 2))
     E = out[:4 * ne].reshape(ne, 4, 2)
-    E[:, 0, 0], E[:, 0, 1] = 0.5 * K[:, 1], 0.5 * K[:, 0]      # F-edges: d/2 at each end
-    E[:, 2] = 0.5 * K                                        # (and B0 -> B1 on a boundary)
+    half = 0.5 * K
+    E[:, 0] = half[:, ::-1]                                  # F-edges: d/2 at each end
+    E[:, 2] = half                                           # (and B0 -> B1 on a boundary)
     E[:, 1, 0] = xp[a]
     E[:, 3, 1] = xm[na]
     if closed:
@@ -265,14 +380,14 @@ class NurssQuadratic(Subdivider):
         K = cage.resolved_knots()
         ko, kt = directed_intervals(t, K)
         c = corner_products(t, ko, kt)
-        B = new_point_matrix(t, c, boundary, curve_edge_weights(ko[boundary], kt[boundary]),
-                             child_topo.n_vertices)
+        step = new_point_step(t, c, boundary, curve_edge_weights(ko[boundary], kt[boundary]),
+                              child_topo.n_vertices)
         knots = child_knots(t, K, ko, kt, self.knot_update == "average")
         holes = np.zeros(child_topo.n_faces, dtype=bool)
         holes[:cage.n_faces] = cage.face_holes
         child = Cage.from_topology(None, child_topo, edge_knots=knots, boundary=cage.boundary,
                                    default_knot=cage.default_knot, face_holes=holes)
-        return Step(B), child
+        return step, child
 
     def limit_masks(self, cage):
         return limit_masks(cage, self.knot_update == "average")
