@@ -71,11 +71,14 @@ def shape_from_patches(patchset, tolerance=None, solid=True):
     return shape, info
 
 
-def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=True):
+def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=True, report=False):
     """``(shape, info)``: the limit surface of ``cage`` as a valid B-rep (see the module docstring).
 
     ``info`` has counts, times, the patch summary and the spoke continuity measured on the patches
-    (``max_gap``, ``max_angle`` in degrees over smooth irregular vertices, ``cone_points``)."""
+    (``max_gap``, ``max_angle`` in degrees over smooth irregular vertices, ``cone_points``; numpy,
+    along every spoke of every extraordinary point, where the only G1 defect is). ``report=True``
+    adds :func:`continuity_report` of the B-rep (every shared edge, evaluated by OCCT; seconds on
+    big shapes) as ``info["report"]`` and takes the larger of both."""
     t0 = time.perf_counter()
     ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
     t1 = time.perf_counter()
@@ -83,10 +86,10 @@ def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=Tru
     sc = bp.spoke_continuity(ps)
     size = max(cage.bounding_size(), 1e-300)
     smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]
-    if ps.patches and ps.patches[0].degree[0] == 2:
-        # biquadratic (Doo-Sabin): every shared edge of the B-rep, sampled densely at its ends
+    if report:
         rep = continuity_report(shape)
-        smooth = [(rep["max_gap"], rep["max_angle"])]
+        info["report"] = {k: v for k, v in rep.items() if k != "edges"}
+        smooth.append((rep["max_gap"], rep["max_angle"]))
     info.update(cage_faces=cage.n_faces, patches_s=t1 - t0, total_s=time.perf_counter() - t0,
                 summary=ps.summary(), irregular_vertices=len(ps.irregular_vertices),
                 max_gap=max([g for g, _ in smooth], default=0.0) / size,

@@ -32,20 +32,18 @@ def run(outdir, names=None, depth=3, schemes=("catmull-clark", "doo-sabin")):
 
 def _one(cage, name, scheme, outdir, depth):
     import Part
-    if True:
-        t0 = time.perf_counter()
-        shape, info = brep.build_shape(cage, scheme=scheme, depth=depth)
-        took = time.perf_counter() - t0
-        tag = "" if scheme == "catmull-clark" else "_" + scheme.replace("-", "_")
-        out = os.path.join(outdir, f"{name}{tag}.step")
-        brep.export(shape, out)
-        back = Part.read(out)
-        row = (dict(name=name, scheme=scheme, cage_faces=cage.n_faces, brep_faces=len(shape.Faces),
-                         type=shape.ShapeType, valid=shape.isValid(), seconds=round(took, 3),
-                         max_normal_deviation_deg=round(info["max_angle"], 4),
-                         volume=getattr(shape, "Volume", 0.0),
-                         step_faces=len(back.Faces), step=out))
-        print(f"  {name:12s} {scheme:14s} {cage.n_faces:4d} cage faces -> {len(shape.Faces):4d} B-spline faces, "
-              f"{shape.ShapeType}, {took:.2f} s, normal deviation {info['max_angle']:.3f} deg "
-              f"-> {out}")
+    t0 = time.perf_counter()
+    shape, info = brep.build_shape(cage, scheme=scheme, depth=depth)
+    took = time.perf_counter() - t0
+    tag = "" if scheme == "catmull-clark" else "_" + scheme.replace("-", "_")
+    out = os.path.join(outdir, f"{name}{tag}.step")
+    brep.export(shape, out)
+    back = Part.read(out)
+    row = dict(name=name, scheme=scheme, cage_faces=cage.n_faces, brep_faces=len(shape.Faces),
+               type=shape.ShapeType, valid=shape.isValid(), seconds=round(took, 3),
+               max_normal_deviation_deg=round(info["max_angle"], 4),
+               volume=getattr(shape, "Volume", 0.0), step_faces=len(back.Faces), step=out)
+    print(f"  {name:12s} {scheme:14s} {cage.n_faces:4d} cage faces -> {len(shape.Faces):4d} "
+          f"B-spline faces, {shape.ShapeType}, {took:.2f} s, normal deviation "
+          f"{info['max_angle']:.3f} deg -> {out}")
     return row

@@ -200,6 +200,7 @@ class PatchSet:
     irregular_vertices: np.ndarray     # base vertex ids treated as irregular corners
     notes: list = field(default_factory=list)
     spokes: dict = field(default_factory=dict)   # (vertex, base edge) -> shared spoke pole
+    spoke_pairs: list = field(default_factory=list)  # biquadratic: (face, side A, side B)
 
     @property
     def n_patches(self):
@@ -940,7 +941,7 @@ def spoke_continuity(ps, samples=9, reach=2.0):
     ``{vertex: (gap, angle, kind)}``, kind ``"smooth"``, ``"crease"`` (a sharp edge at the vertex) or
     ``"cone"`` (a sharp vertex without sharp edges: no tangent plane there, large by nature)."""
     if ps.patches and ps.patches[0].degree[0] != DEGREE:
-        return {}                        # biquadratic sets: measured on the B-rep (brep.py)
+        return _spoke_continuity_quadratic(ps, samples * 4, reach)
     h = 2.0 ** -ps.depth
     t = np.linspace(h / samples, reach * h, samples)
     by_spoke = {}
@@ -973,6 +974,24 @@ def spoke_continuity(ps, samples=9, reach=2.0):
         g0, a0, _ = out.get(v, (0.0, 0.0, None))
         kind = "crease" if n_sharp[v] else ("cone" if cls.corner_rule[v] else "smooth")
         out[v] = (max(g0, gap), max(a0, ang), kind)
+    return out
+
+
+def _spoke_continuity_quadratic(ps, samples, reach):
+    """:func:`spoke_continuity` of a biquadratic set: keyed by the extraordinary face of the
+    Doo-Sabin level ``depth`` below the base; the corner cell is ``2 * 2^-depth``."""
+    h = 2.0 * 2.0 ** -ps.depth
+    t = np.linspace(h / samples, reach * h, samples)
+    out = {}
+    for f, A, B in ps.spoke_pairs:
+        pa, pb = ps.patches[A[0]], ps.patches[B[0]]
+        ua, va = _spoke_params(pa, A[1], A[2], t)
+        ub, vb = _spoke_params(pb, B[1], B[2], t)
+        gap = float(np.linalg.norm(pa.evaluate(ua, va) - pb.evaluate(ub, vb), axis=1).max())
+        c = (patch_normals(pa, ua, va) * patch_normals(pb, ub, vb)).sum(1)
+        ang = float(np.degrees(np.arccos(np.clip(c, -1, 1))).max())
+        g0, a0, _ = out.get(f, (0.0, 0.0, None))
+        out[f] = (max(g0, gap), max(a0, ang), "smooth")
     return out
 
 
@@ -1302,11 +1321,14 @@ def _ngon_frame(P, t, face):
     return Q.mean(0), N / max(np.linalg.norm(N), 1e-300)
 
 
-def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True):
+def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True,
+                              fit_twists=True):
     """Biquadratic B-spline patches of a Doo-Sabin / uniform quadratic NURSS limit surface (see
     the comment above :class:`_DualSlots`). Irregular corners (faces of n != 4 sides) are taken
     ``depth`` levels deeper, reduced exactly to a graded knot vector, and their corner pole is the
-    face centroid (the limit point), the two spoke poles moved into the limit tangent plane."""
+    face centroid (the limit point), the two spoke poles moved into the limit tangent plane, and
+    (``fit_twists``) the twist poles fitted for one normal along the spokes
+    (:func:`_fit_twists_quadratic`)."""
     sub = make_subdivider(scheme)
     depth = int(depth)
     if depth < 1:
@@ -1336,7 +1358,7 @@ def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True
     looks = [_HeLookup(c.topology) for c in levels] if any(irregular) else []
     if any(irregular):
         limit_deep = sub.limit_masks(levels[-1])[0] @ levels[-1].points
-    patches = []
+    patches, records = [], []
     corner_idx = ((0, 0), (-1, 0), (-1, -1), (0, -1))
     h = 2.0 ** -depth
     irr_vertices = []
@@ -1388,11 +1410,105 @@ def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True
                 d = Q[off] - L
                 Q[off] = L + d - (d @ N) * N
             irr_vertices.append(int(dt.he_face[he]))
+            records.append((len(patches), k, f))
         patches.append(Patch(poles=Q, uknots=tu, vknots=tv, degree=(QDEG, QDEG), size=(a, b),
                              faces=V, corners=tuple(corners), irregular=tuple(not x for x in ok),
                              corner_cells=cells, level=1 + level, halfedges=None,
                              boundary_sides=tuple(k for k, x in enumerate(
                                  (W[1, 0], W[-1, 1], W[1, -1], W[0, 1])) if x == _PHANTOM)))
+    pairs = _ds_spoke_pairs(patches, records, max(base.bounding_size(), 1e-300))
+    if fit_twists and pairs:
+        _fit_twists_quadratic(patches, records, pairs, depth)
     return PatchSet(patches=patches, scheme=str(scheme), base_level=1, depth=depth, base=base,
+                    spoke_pairs=pairs,
                     irregular_vertices=np.unique(irr_vertices).astype(np.int64)
                     if irr_vertices else np.zeros(0, dtype=np.int64))
+
+
+
+def _ds_spoke_pairs(patches, records, scale):
+    """``[(face, side A, side B)]``: the two patch sides ``(patch, corner, along_out)`` of every
+    spoke at an extraordinary point (matched by their shared spoke pole)."""
+    by_face = {}
+    for p, k, f in records:
+        by_face.setdefault(f, []).append((p, k))
+    pairs = []
+    for f, recs in by_face.items():
+        spokes = []
+        for p, k in recs:
+            Q = patches[p].poles
+            c, s_out, s_in, _ = _CORNER_POLES[k]
+            spokes += [(p, k, True, Q[s_out]), (p, k, False, Q[s_in])]
+        used = set()
+        for i, a in enumerate(spokes):
+            if i in used:
+                continue
+            for j in range(i + 1, len(spokes)):
+                b = spokes[j]
+                if j not in used and (b[0], b[1]) != (a[0], a[1]) and \
+                        np.linalg.norm(a[3] - b[3]) <= 1e-9 * scale:
+                    pairs.append((f, a[:3], b[:3]))
+                    used.update((i, j))
+                    break
+    return pairs
+
+
+def _fit_twists_quadratic(patches, records, pairs, depth, iters=8, samples=16, regular=1e-2):
+    """Twists of the biquadratic corner cells at extraordinary points, fitted so that the two
+    patches along every spoke share one normal on the spoke inside the corner cells: each twist by
+    linear least squares on ``N . D = 0`` (``D`` its patch's derivative across the spoke, ``N`` the
+    mean of the two patches' normals there), pulled towards the exact spline's twist, iterated.
+    The corner point and the spoke poles stay (limit point, tangent plane), so positions along
+    the spokes are unchanged: C0 holds exactly."""
+    h = 2.0 ** -depth
+    t = np.linspace(2 * h / samples, 2 * h, samples)
+    natural = {(p, k): patches[p].poles[_CORNER_POLES[k][3]].copy() for p, k, _ in records}
+    pairs = [(A, B) for _, A, B in pairs]
+    # basis values on every paired spoke, once: (Bu, Bu', Bv, Bv', across_v)
+    basis = {}
+    for pair in pairs:
+        for S in pair:
+            p, k, out = S
+            patch = patches[p]
+            u, v = _spoke_params(patch, k, out, t)
+            basis[S] = (basis_matrix(patch.uknots, QDEG, u), basis_matrix(patch.uknots, QDEG, u, 1),
+                        basis_matrix(patch.vknots, QDEG, v), basis_matrix(patch.vknots, QDEG, v, 1),
+                        (k % 2 == 0) == bool(out))
+
+    def derivs(S):
+        Bu, Bu1, Bv, Bv1, _ = basis[S]
+        Q = patches[S[0]].poles
+        return np.einsum("ai,ijc,aj->ac", Bu1, Q, Bv), np.einsum("ai,ijc,aj->ac", Bu, Q, Bv1)
+
+    for _ in range(iters):
+        target = {}
+        for A, B in pairs:
+            N = np.zeros((len(t), 3))
+            for S in (A, B):
+                n = np.cross(*derivs(S))
+                N += n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+            N /= np.maximum(np.linalg.norm(N, axis=1, keepdims=True), 1e-300)
+            target[A] = target[B] = N
+        for (p, k), x_nat in natural.items():
+            patch = patches[p]
+            tw = _CORNER_POLES[k][3]
+            ti, tj = tw[0] % patch.poles.shape[0], tw[1] % patch.poles.shape[1]
+            rows, rhs = [], []
+            for out in (True, False):
+                S = (p, k, out)
+                N = target.get(S)
+                if N is None:
+                    continue
+                Bu, Bu1, Bv, Bv1, across_v = basis[S]
+                su, sv = derivs(S)
+                D, a = (sv, Bu[:, ti] * Bv1[:, tj]) if across_v else (su, Bu1[:, ti] * Bv[:, tj])
+                rows.append(a[:, None] * N)
+                rhs.append(-(N * D).sum(1))
+            if not rows:
+                continue
+            A = np.vstack(rows)
+            lam = regular * max(float(np.abs(A).max()), 1e-300)
+            x0 = patch.poles[tw].copy()
+            M = np.vstack([A, lam * np.eye(3)])
+            r = np.concatenate([np.concatenate(rhs), lam * (x_nat - x0)])
+            patch.poles[tw] = x0 + np.linalg.lstsq(M, r, rcond=None)[0]

@@ -244,7 +244,9 @@ def test_doo_sabin_open_cage_shell_and_continuity():
     assert shape.ShapeType == "Shell" and shape.isValid() and not shape.isClosed()
     shape, info = ds_shape_of("cube")
     assert info["max_gap"] < 1e-9
-    assert info["max_angle"] < 2.0           # the corner-cell G1 defect (measured, reported)
+    assert info["max_angle"] < 0.5           # the corner-cell G1 defect after the twist fit
+    _, full = brep.build_shape(example("cube"), scheme="doo-sabin", report=True)
+    assert full["report"]["max_angle"] < 0.5 and full["report"]["max_gap"] < 1e-9 * 2
 
 
 def test_non_uniform_cubic_nurss_box_solid_and_volume(tmp_path):

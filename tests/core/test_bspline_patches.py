@@ -492,3 +492,28 @@ def test_non_uniform_cubic_nurss_closed_box_with_extraordinary_corners():
     # unequal intervals next to the extraordinary corners: refused, naming faces
     with pytest.raises(CageError, match="non-uniform cubic NURSS.*extraordinary.*cage faces"):
         bp.extract_patches(nurss_box([1, 2.0, 1, 1, 1, 1]), scheme="nurss-cubic")
+
+
+@pytest.mark.parametrize("name", ["cube", "cross"])
+def test_doo_sabin_twists_fitted_for_one_normal_along_the_spokes(name):
+    """Fitted corner-cell twists bring the normal deviation on the spokes of extraordinary points
+    below 0.5 deg (the exact spline's twists leave about 1.1 deg), without moving the spokes
+    (positions: C0 exact, corner points still the limit points) or anything outside the cells."""
+    cage = example(name)
+    raw = bp.extract_patches_quadratic(cage, "doo-sabin", fit_twists=False)
+    fit = bp.extract_patches(cage, scheme="doo-sabin")
+    before = max(a for _, a, _ in bp.spoke_continuity(raw).values())
+    after = bp.spoke_continuity(fit)
+    assert before > 1.0
+    assert max(a for _, a, _ in after.values()) < 0.5
+    assert max(g for g, _, _ in after.values()) < 1e-12 * cage.bounding_size()
+    assert len(after) == len(raw.spoke_pairs and {f for f, _, _ in raw.spoke_pairs})
+    exact, corner = ds_errors(cage, fit)
+    assert exact < 1e-9 and corner < 2e-3
+    moved = [np.abs(p.poles - q.poles).max() for p, q in zip(fit.patches, raw.patches)]
+    assert max(moved) > 0
+    for p, q in zip(fit.patches, raw.patches):      # only twist poles differ
+        diff = np.argwhere(np.abs(p.poles - q.poles).max(-1) > 0)
+        twists = {tuple(np.array(_tw) % p.poles.shape[:2]) for _tw in
+                  (c[3] for c in bp._CORNER_POLES)}
+        assert all(tuple(d) in twists for d in diff)
