@@ -350,9 +350,14 @@ def test_sharpness_is_ignored_with_a_warning():
 
 
 # ---- limit masks away from tensor-product nets -----------------------------------------------
-def test_limit_at_extraordinary_vertices_matches_deeper_refinement():
+@pytest.mark.parametrize("tolerance", [None, 1e-11])
+def test_limit_at_extraordinary_vertices_matches_deeper_refinement(tolerance, monkeypatch):
     """The local refinement of the limit masks agrees with real refinement: the limit computed
-    now and after 3 more levels, and the vertices converge to it."""
+    now and after 3 more levels, and the vertices converge to it. (The masks refine the ring
+    until the non-stationarity left is below ``LIMIT_TOLERANCE`` of its size.)"""
+    if tolerance is not None:
+        monkeypatch.setattr(ncmod, "LIMIT_TOLERANCE", tolerance)
+    tol = ncmod.LIMIT_TOLERANCE
     pts, faces = mixed_cage()
     cage = random_knots(pts, faces, seed=2, zeros=0.15)
     c1 = NC.refine(cage, 1)
@@ -360,14 +365,14 @@ def test_limit_at_extraordinary_vertices_matches_deeper_refinement():
     nv = c1.n_vertices
     lim1 = NC.refine(c1, 0, limit=True)
     lim4 = NC.refine(c1, 3, limit=True)
-    assert np.abs(lim1.points - lim4.points[:nv]).max() < 1e-9 * size
+    assert np.abs(lim1.points - lim4.points[:nv]).max() < 10 * tol * size
     t = c1.topology
     k = c1.edge_knot()
     has_zero = np.zeros(nv, dtype=bool)
     has_zero[c1.edges[k == 0].ravel()] = True
     ev = (t.valence != 4) & ~has_zero
     assert ev.sum() >= 8
-    assert np.abs(lim1.normals[~has_zero] - lim4.normals[:nv][~has_zero]).max() < 1e-6
+    assert np.abs(lim1.normals[~has_zero] - lim4.normals[:nv][~has_zero]).max() < max(1e-6, 100 * tol)
     errs = [np.abs(NC.refine(c1, m).points[:nv] - lim1.points).max() / size for m in (2, 4, 6)]
     assert errs[2] < errs[1] < errs[0] and errs[2] < 4e-3
     # normals against the deep mesh: mean normal of the faces around each vertex

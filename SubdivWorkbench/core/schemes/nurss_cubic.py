@@ -62,7 +62,7 @@ from ._sharp import effective_holes
 from .base import Subdivider
 
 #: relative non-stationarity left after the local refinement of the limit masks
-LIMIT_TOLERANCE = 1e-8
+LIMIT_TOLERANCE = 1e-6
 
 
 def _div(num, den, fallback=0.0):
@@ -479,8 +479,8 @@ def limit_masks_quads(cage):
     interior = ~t.boundary_vertex_mask
     for n in np.unique(count[interior]):
         vs = np.flatnonzero(interior & (count == n))
-        for lo in range(0, len(vs), 20000):
-            _interior_limits(t, r, vs[lo:lo + 20000], int(n), r_off, r_he, trip)
+        for lo in range(0, len(vs), 100000):
+            _interior_limits(t, r, vs[lo:lo + 100000], int(n), r_off, r_he, trip)
     return tuple(coo(*x, (nv, nv)) for x in trip)
 
 
@@ -537,38 +537,28 @@ def _boundary_limits(t, r, corner, trip):
 
 
 def _ring_roll(x, s):
-    """``x[:, j + s]`` (cyclic)."""
-    return np.roll(x, -s, axis=1)
+    """``x[..., j + s]`` (cyclic in the last axis)."""
+    n = x.shape[-1]
+    return np.take(x, (np.arange(n) + s) % n, axis=-1)
 
 
-def _local_coefficients(h, a, b):
-    """Weights of the 1-ring rules of V when its neighbours are regular and stationary
-    (``c = h``, ``o_a = a``, ``o_b = b``: every level after the first), from the spokes ``h``,
-    the 1-ring face sides ``a_j = |P_j Q_j|``, ``b_j = |Q_j P_{j+1}|``; (N, n) arrays."""
+def _rsum(x):
+    """Sum over the last axis."""
+    return x @ np.ones(x.shape[-1])
+
+
+def _local_vertex(h):
+    """The parts of the 1-ring rules that depend on the spokes ``h`` only (N, n): the M weights
+    of the spokes, the vertex rule."""
     n = h.shape[1]
     R = _ring_roll
     sV = R(h, 2) + R(h, -2)
-    h1 = R(h, 1)
-    dd = (h, a, b, h1)                       # face j: V->P_j, P_j->Q_j, Q_j->P_{j+1}, P_{j+1}->V
-    so = (sV, 2.0 * R(b, -1), 2.0 * b, 2.0 * h1)
-    st = (2.0 * h, 2.0 * a, 2.0 * R(a, 1), R(sV, 1))
-    go = [dd[i] + so[i] for i in range(4)]
-    gt = [dd[i] + st[i] for i in range(4)]
-    A = np.stack([gt[i] + go[(i - 2) % 4] for i in range(4)], axis=-1)
-    B = np.stack([go[(i - 1) % 4] + gt[(i + 1) % 4] for i in range(4)], axis=-1)
-    w = A * B
-    flat = w.sum(axis=-1) <= 0
-    if flat.any():
-        w[flat] = _eps_face_weights(A[flat], B[flat])
-    fw = _div(w, w.sum(axis=-1, keepdims=True), 0.25)
-    den = 4.0 * h + sV
+    h1, hm1 = R(h, 1), R(h, -1)
+    den = 4.0 * h + sV                      # 2 d + sigma_V + sigma_P, sigma_P = 2 h
     muV, muP = _div(3.0 * h, den, 0.5), _div(h + sV, den, 0.5)
-    s_own, s_twin = h1 + a, R(h, -1) + R(b, -1)
-    S = 2.0 * (s_own + s_twin)
-    a_own, a_twin = _div(s_twin, S), _div(s_own, S)
-    mw = 0.5 * (R(h, -1) + h1) * sV
-    fv = R(h, -1) * R(h, 2)
-    total = (mw + fv).sum(axis=1)
+    mw = 0.5 * (hm1 + h1) * sV
+    fv = hm1 * R(h, 2)
+    total = _rsum(mw + fv)
     flat = np.flatnonzero(total <= 0)
     if len(flat):
         owner = np.repeat(np.arange(len(flat)), n)
@@ -577,25 +567,55 @@ def _local_coefficients(h, a, b):
                                         R(hs, -2).ravel(), R(hs, 2).ravel(), hs.ravel(),
                                         len(flat))
         mw[flat], fv[flat] = m2.reshape(-1, n), f2.reshape(-1, n)
-        total = (mw + fv).sum(axis=1)
+        total = _rsum(mw + fv)
     coef = _div(3.0, n * total)[:, None]
     cM = coef * mw
-    vc = np.where(total > 0, (n - 3.0) / n + (cM * muV).sum(axis=1), 1.0)
-    return fw, muV, muP, a_own, a_twin, vc, cM * muP, coef * fv
+    vc = np.where(total > 0, (n - 3.0) / n + _rsum(cM * muV), 1.0)
+    return sV, h1, hm1, muV, muP, vc, cM * muP, coef * fv
+
+
+def _local_coefficients(h, a, b, vertex=None):
+    """Weights of the 1-ring rules of V when its neighbours are regular and stationary
+    (``c = h``, ``o_a = a``, ``o_b = b``: every level after the first), from the spokes ``h``,
+    the 1-ring face sides ``a_j = |P_j Q_j|``, ``b_j = |Q_j P_{j+1}|``; (N, n) arrays.
+    ``vertex``: :func:`_local_vertex` of ``h`` when known."""
+    R = _ring_roll
+    sV, h1, hm1, muV, muP, vc, vP, vF = _local_vertex(h) if vertex is None else vertex
+    dd = (h, a, b, h1)                       # face j: V->P_j, P_j->Q_j, Q_j->P_{j+1}, P_{j+1}->V
+    so = (sV, 2.0 * R(b, -1), 2.0 * b, 2.0 * h1)
+    st = (2.0 * h, 2.0 * a, 2.0 * R(a, 1), R(sV, 1))
+    go = [dd[i] + so[i] for i in range(4)]
+    gt = [dd[i] + st[i] for i in range(4)]
+    w = np.empty(h.shape + (4,))
+    for i in range(4):
+        np.multiply(gt[i] + go[(i - 2) % 4], go[(i - 1) % 4] + gt[(i + 1) % 4], out=w[..., i])
+    W = _rsum(w)
+    flat = W <= 0
+    if flat.any():
+        A = np.stack([gt[i] + go[(i - 2) % 4] for i in range(4)], axis=-1)
+        B = np.stack([go[(i - 1) % 4] + gt[(i + 1) % 4] for i in range(4)], axis=-1)
+        w[flat] = _eps_face_weights(A[flat], B[flat])
+        W = _rsum(w)
+    fw = _div(w, W[..., None], 0.25)
+    s_own, s_twin = h1 + a, hm1 + R(b, -1)
+    S = 2.0 * (s_own + s_twin)
+    a_own, a_twin = _div(s_twin, S), _div(s_own, S)
+    return fw, muV, muP, a_own, a_twin, vc, vP, vF
 
 
 def _left_apply(vec, co):
-    """Row vectors ``vec`` (N, 2n+1) times the ring matrices given by coefficients ``co``."""
+    """Row vectors ``vec`` (N, 2n+1), or (k, N, 2n+1), times the ring matrices given by the
+    coefficients ``co`` (of :func:`_local_coefficients`)."""
     fw, muV, muP, a_own, a_twin, vc, vP, vF = co
     n = muV.shape[1]
-    lV, lE, lF = vec[:, 0], vec[:, 1:1 + n], vec[:, 1 + n:]
-    g = lV[:, None] * vF + lE * a_own + _ring_roll(lE * a_twin, 1) + lF
+    lV, lE, lF = vec[..., 0], vec[..., 1:1 + n], vec[..., 1 + n:]
+    g = lV[..., None] * vF + lE * a_own + _ring_roll(lE * a_twin, 1) + lF
     one = lE * (1.0 - a_own - a_twin)
     out = np.empty_like(vec)
-    out[:, 0] = lV * vc + (one * muV).sum(axis=1) + (g * fw[..., 0]).sum(axis=1)
-    out[:, 1:1 + n] = lV[:, None] * vP + one * muP + g * fw[..., 1] + np.roll(
-        g * fw[..., 3], 1, axis=1)
-    out[:, 1 + n:] = g * fw[..., 2]
+    out[..., 0] = lV * vc + _rsum(one * muV) + _rsum(g * fw[..., 0])
+    out[..., 1:1 + n] = lV[..., None] * vP + one * muP + g * fw[..., 1] + _ring_roll(
+        g * fw[..., 3], -1)
+    out[..., 1 + n:] = g * fw[..., 2]
     return out
 
 
@@ -713,10 +733,21 @@ def _interior_limits(t, r, vs, n, r_off, r_he, trip):
 
 def _refined_functionals(h, a, b, co0, K):
     """``l S_K ... S_1 S_0`` for the limit and tangent functionals ``l`` of the stationary ring."""
-    F = list(_stationary_functionals(h))
+    F = np.stack(_stationary_functionals(h), axis=0)            # (3, N, 2n+1)
     h1 = _ring_roll(h, 1)
+    vertex = _local_vertex(h) if K else None
     for k in range(K, 0, -1):
         f = 0.5 ** k
-        co = _local_coefficients(h, h1 + (a - h1) * f, h + (b - h) * f)
-        F = [_left_apply(x, co) for x in F]
-    return [_left_apply(x, co0) for x in F]
+        F = _left_apply(F, _local_coefficients(h, h1 + (a - h1) * f, h + (b - h) * f, vertex))
+        _keep_tangents(F)
+    F = _left_apply(F, co0)
+    _keep_tangents(F)
+    return [F[0], F[1], F[2]]
+
+
+def _keep_tangents(F):
+    """Keep the tangent functionals ``F[1:]`` (which shrink by the subdominant eigenvalue each
+    level) free of the limit mode and of unit size: rounding would otherwise grow their row sums
+    (exactly 0) relative to them like ``2^K``."""
+    F[1:] -= _rsum(F[1:])[..., None] * F[0][None]
+    F[1:] /= np.maximum(np.abs(F[1:]).max(axis=-1, keepdims=True), 1e-300)
