@@ -1464,20 +1464,27 @@ def _fit_twists_quadratic(patches, records, pairs, depth, iters=8, samples=16, r
     t = np.linspace(2 * h / samples, 2 * h, samples)
     natural = {(p, k): patches[p].poles[_CORNER_POLES[k][3]].copy() for p, k, _ in records}
     pairs = [(A, B) for _, A, B in pairs]
-    # basis values on every paired spoke, once: (Bu, Bu', Bv, Bv', across_v)
+    # basis values on every paired spoke, once, on the poles they reach: (rows, cols, Bu, Bu',
+    # Bv, Bv', across_v, the twist's coefficient in the cross derivative)
     basis = {}
     for pair in pairs:
         for S in pair:
             p, k, out = S
             patch = patches[p]
             u, v = _spoke_params(patch, k, out, t)
-            basis[S] = (basis_matrix(patch.uknots, QDEG, u), basis_matrix(patch.uknots, QDEG, u, 1),
-                        basis_matrix(patch.vknots, QDEG, v), basis_matrix(patch.vknots, QDEG, v, 1),
-                        (k % 2 == 0) == bool(out))
+            Bu, Bu1 = basis_matrix(patch.uknots, QDEG, u), basis_matrix(patch.uknots, QDEG, u, 1)
+            Bv, Bv1 = basis_matrix(patch.vknots, QDEG, v), basis_matrix(patch.vknots, QDEG, v, 1)
+            across_v = (k % 2 == 0) == bool(out)
+            tw = _CORNER_POLES[k][3]
+            ti, tj = tw[0] % patch.poles.shape[0], tw[1] % patch.poles.shape[1]
+            a = Bu[:, ti] * Bv1[:, tj] if across_v else Bu1[:, ti] * Bv[:, tj]
+            iu = np.flatnonzero((np.abs(Bu) + np.abs(Bu1)).max(0) > 0)
+            jv = np.flatnonzero((np.abs(Bv) + np.abs(Bv1)).max(0) > 0)
+            basis[S] = (np.ix_(iu, jv), Bu[:, iu], Bu1[:, iu], Bv[:, jv], Bv1[:, jv], across_v, a)
 
     def derivs(S):
-        Bu, Bu1, Bv, Bv1, _ = basis[S]
-        Q = patches[S[0]].poles
+        ix, Bu, Bu1, Bv, Bv1 = basis[S][:5]
+        Q = patches[S[0]].poles[ix]
         return np.einsum("ai,ijc,aj->ac", Bu1, Q, Bv), np.einsum("ai,ijc,aj->ac", Bu, Q, Bv1)
 
     for _ in range(iters):
@@ -1492,16 +1499,15 @@ def _fit_twists_quadratic(patches, records, pairs, depth, iters=8, samples=16, r
         for (p, k), x_nat in natural.items():
             patch = patches[p]
             tw = _CORNER_POLES[k][3]
-            ti, tj = tw[0] % patch.poles.shape[0], tw[1] % patch.poles.shape[1]
             rows, rhs = [], []
             for out in (True, False):
                 S = (p, k, out)
                 N = target.get(S)
                 if N is None:
                     continue
-                Bu, Bu1, Bv, Bv1, across_v = basis[S]
+                across_v, a = basis[S][5:]
                 su, sv = derivs(S)
-                D, a = (sv, Bu[:, ti] * Bv1[:, tj]) if across_v else (su, Bu1[:, ti] * Bv[:, tj])
+                D = sv if across_v else su
                 rows.append(a[:, None] * N)
                 rhs.append(-(N * D).sum(1))
             if not rows:
