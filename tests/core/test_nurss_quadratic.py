@@ -369,3 +369,25 @@ def test_stationary_face_matrix():
                 a = c0[f0[f]:f0[f + 1]]
                 b = ck[t.face_offsets[f]:t.face_offsets[f + 1]]
                 assert np.allclose(b * 4 ** k, a)
+
+
+@pytest.mark.parametrize("scheme", ["nurss-quadratic", "nurss-cubic"])
+def test_refined_intervals_go_through_obj(scheme, tmp_path):
+    """A refined cage writes its intervals (``t knot`` tags) and refines on from the file."""
+    pts, faces = open_prism()
+    sub = make_subdivider(scheme)
+    if scheme == "nurss-cubic":
+        c = Cage(pts, faces)
+        rng = np.random.default_rng(6)
+        cage = Cage(pts, faces, knots={tuple(e): float(v) for e, v in
+                                       zip(c.edges.tolist(), rng.uniform(0, 2, c.n_edges))})
+    else:
+        cage = random_cage(pts, faces, seed=6, zeros=0.2)
+    one = sub.refine(cage, 1)
+    path = str(tmp_path / "one.obj")
+    one.write(path)
+    back = Cage.from_file(path)
+    assert back.knots == pytest.approx(one.knots)
+    a, b = sub.refine(back, 1).points, sub.refine(cage, 2).points      # (edge order may differ)
+    a, b = a[np.lexsort(a.T)], b[np.lexsort(b.T)]
+    assert np.abs(a - b).max() < 1e-12
