@@ -739,7 +739,8 @@ def _refined_functionals(h, a, b, co0, K):
     for k in range(K, 0, -1):
         f = 0.5 ** k
         F = _left_apply(F, _local_coefficients(h, h1 + (a - h1) * f, h + (b - h) * f, vertex))
-        _keep_tangents(F)
+        if k % 4 == 0:
+            _keep_tangents(F)
     F = _left_apply(F, co0)
     _keep_tangents(F)
     return [F[0], F[1], F[2]]
