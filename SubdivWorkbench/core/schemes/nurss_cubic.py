@@ -409,13 +409,20 @@ def child_knots(t, d, dh):
     """(n_e', 2) intervals of the refined edges (fig. 3.25, SPEC §5), both ends equal:
     ``2e, 2e+1 -> d/2``; ``2 n_e + h -> (d(prev h) + d(next h)) / 4``."""
     ne = t.n_edges
-    out = np.empty((2 * ne + t.n_halfedges, 2))
-    half = out[:2 * ne].reshape(ne, 4)
-    half[:] = 0.5 * d[:, None]
-    inner = 0.25 * (dh[t.he_prev] + dh[t.he_next])
-    out[2 * ne:, 0] = inner
-    out[2 * ne:, 1] = inner
-    return out
+    k = np.empty(2 * ne + t.n_halfedges)
+    k[:2 * ne].reshape(ne, 2)[:] = 0.5 * d[:, None]
+    np.add(dh[t.he_prev], dh[t.he_next], out=k[2 * ne:])
+    k[2 * ne:] *= 0.25
+    # one value per edge, seen at both ends (a read-only view, no copy)
+    return np.broadcast_to(k[:, None], (len(k), 2))
+
+
+def _edge_intervals(cage):
+    """One interval per edge: :meth:`Cage.edge_knot`, or straight from a level made here."""
+    k = cage.edge_knots
+    if k.ndim == 2 and k.strides[1] == 0 and not k.flags.writeable:
+        return k[:, 0]
+    return cage.edge_knot()
 
 
 def _warn_sharpness(cage, name):
@@ -435,13 +442,13 @@ class NurssCubic(Subdivider):
         return v + e + f, 2 * e + h, h, 4 * h, 2 * b
 
     def check(self, cage):
-        cage.edge_knot()                    # raises on (i, j) != (j, i)
+        _edge_intervals(cage)               # raises on (i, j) != (j, i)
         _warn_sharpness(cage, self.name)
 
     def step(self, cage):
         t = cage.topology
         nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
-        d = cage.edge_knot()
+        d = _edge_intervals(cage)
         r = _Rules(t, d, _corners(cage))
         B = csr_from_blocks([r.vertex_block(), r.edge_block(),
                              (np.arange(nf + 1), nv + np.arange(nf), np.ones(nf))],
@@ -471,7 +478,7 @@ def limit_masks_quads(cage):
     t = cage.topology
     nv = t.n_vertices
     corner = _corners(cage)
-    r = _Rules(t, cage.edge_knot(), corner)
+    r = _Rules(t, _edge_intervals(cage), corner)
     trip = [[[], [], []] for _ in range(3)]
     _boundary_limits(t, r, corner, trip)
     r_off, r_he = t.vertex_rings()

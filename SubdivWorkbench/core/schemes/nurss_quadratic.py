@@ -338,23 +338,23 @@ def child_knots(t, K, ko, kt, average):
     na, nb_ = nxt[a], nxt[bb]
     xp, xm = cross_intervals(t, ko, kt, average)
     bdv = np.flatnonzero(t.boundary_vertex_mask)
-    out = np.empty((4 * ne + len(bdv), 2))
-    E = out[:4 * ne].reshape(ne, 4, 2)
-    half = 0.5 * K
-    E[:, 0] = half[:, ::-1]                                  # F-edges: d/2 at each end
-    E[:, 2] = half                                           # (and B0 -> B1 on a boundary)
-    E[:, 1, 0] = xp[a]
-    E[:, 3, 1] = xm[na]
+    # built as two contiguous rows (origin, tip) and handed over as their (n, 2) transpose
+    out = np.empty((2, 4 * ne + len(bdv)))
+    O, T = out[0, :4 * ne].reshape(ne, 4), out[1, :4 * ne].reshape(ne, 4)
+    O[:, 0], T[:, 0] = 0.5 * K[:, 1], 0.5 * K[:, 0]          # F-edges: d/2 at each end
+    O[:, 2], T[:, 2] = 0.5 * K[:, 0], 0.5 * K[:, 1]          # (and B0 -> B1 on a boundary)
+    O[:, 1] = xp[a]
+    T[:, 3] = xm[na]
     if closed:
-        E[:, 1, 1], E[:, 3, 0] = xm[nb_], xp[b]
+        T[:, 1], O[:, 3] = xm[nb_], xp[b]
     else:
-        E[:, 1, 1] = np.where(inner, xm[nb_], E[:, 1, 0])
-        E[:, 3, 0] = np.where(inner, xp[bb], E[:, 3, 1])
+        T[:, 1] = np.where(inner, xm[nb_], O[:, 1])
+        O[:, 3] = np.where(inner, xp[bb], T[:, 3])
     if len(bdv):
         _, out_he, in_he = boundary_half_edges(t)
-        out[4 * ne:, 0] = 0.5 * kt[in_he[bdv]]
-        out[4 * ne:, 1] = 0.5 * ko[out_he[bdv]]
-    return out
+        out[0, 4 * ne:] = 0.5 * kt[in_he[bdv]]
+        out[1, 4 * ne:] = 0.5 * ko[out_he[bdv]]
+    return out.T
 
 
 @register
@@ -377,7 +377,9 @@ class NurssQuadratic(Subdivider):
     def step(self, cage):
         t = cage.topology
         child_topo, boundary = refine_dual(t)
-        K = cage.resolved_knots()
+        K = cage.edge_knots
+        if np.isnan(K).any():
+            K = cage.resolved_knots()
         ko, kt = directed_intervals(t, K)
         c = corner_products(t, ko, kt)
         step = new_point_step(t, c, boundary, curve_edge_weights(ko[boundary], kt[boundary]),
