@@ -40,7 +40,10 @@ names the faces.
 Doo-Sabin (and uniform quadratic NURSS) is a uniform biquadratic B-spline on regular regions
 (``P_-1 = P_0`` at its boundaries, which follow the Chaikin curve): :func:`extract_patches_quadratic`
 packs rectangles of vertices of the first Doo-Sabin level (the dual structure), see the comment
-above :class:`_DualSlots`.
+above :class:`_DualSlots`. Non-uniform quadratic NURSS is the non-uniform biquadratic spline where
+the first level's per-point intervals form a tensor-product net (:class:`_QuadraticIntervals`);
+its n-gon points (the corners of an open grid too) need equal intervals around them, else a
+``CageError`` names the faces.
 """
 
 import math
@@ -619,7 +622,8 @@ class _TensorIntervals:
 def _nonuniform_clamp(ext):
     """``(knots, C)``: the clamped non-uniform cubic of a window row (``len(ext) - 1`` poles) from
     its extended intervals ``[d_-1, U_0 .., d_{A+2}]``, knots shifted to start at 0."""
-    diffs = np.concatenate([[ext[0]], ext, [ext[-1]]])
+    fill = max(float(np.max(ext)), 1e-300)          # the outermost knots are not seen
+    diffs = np.concatenate([[fill], ext, [fill]])
     t = np.concatenate([[0.0], np.cumsum(diffs)])
     n = len(ext) - 1                                # poles A + 3
     lo, hi = float(t[3]), float(t[n])
@@ -690,16 +694,10 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
     """
     scheme_key = str(scheme).strip().lower().replace("_", "-")
     if scheme_key in ("doo-sabin", "nurss-quadratic"):
-        if scheme_key == "nurss-quadratic" and cage.has_knots:
-            k = np.asarray(cage.edge_knots, dtype=float)
-            if not np.allclose(k, k.flat[0]):
-                raise CageError("B-spline patches: non-uniform quadratic NURSS knot spacings are "
-                                "not supported yet (uniform spacings are Doo-Sabin)")
         return extract_patches_quadratic(cage, scheme_key, depth, pack_faces)
     if scheme_key not in ("catmull-clark", "nurss-cubic"):
         raise CageError(f"B-spline patches: scheme {scheme!r} is not supported (catmull-clark, "
-                        f"nurss-cubic with uniform knots, doo-sabin, nurss-quadratic with uniform "
-                        f"knots)")
+                        f"nurss-cubic, doo-sabin, nurss-quadratic)")
     nonuniform = False
     if scheme_key == "nurss-cubic":
         k = cage.edge_knot()
@@ -785,6 +783,10 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
             if not ok[k]:
                 cells.append(boxes[k])
         size = (a, b) if (irr or tensor is None) else (float(tu[-1]), float(tv[-1]))
+        if tensor is not None and not irr:
+            sc = max(float(np.abs(Q).max()), 1e-300)
+            tu, Q = _drop_excess_knots(tu, Q, DEGREE, 0, sc)
+            tv, Q = _drop_excess_knots(tv, Q, DEGREE, 1, sc)
         patch = Patch(poles=Q, uknots=tu, vknots=tv, degree=(DEGREE, DEGREE), size=size,
                       faces=g.face[H], corners=corners, irregular=tuple(not x for x in ok),
                       corner_cells=cells, level=k0 + (depth if irr else 0), halfedges=H)
@@ -1114,8 +1116,10 @@ def _dual_valid(ds, V, S, taken):
     return True
 
 
-def pack_dual(cage, ds=None, holes=None):
-    """Greedy maximal rectangles of vertices of a Doo-Sabin level: ``(v00, s00, a, b)`` each."""
+def pack_dual(cage, ds=None, holes=None, accept=None, refused=None):
+    """Greedy maximal rectangles of vertices of a Doo-Sabin level: ``(v00, s00, a, b)`` each.
+    ``accept(V, S)``: an extra condition every rectangle must pass (non-uniform quadratic NURSS);
+    vertices whose 1x1 rectangle fails it are left out and appended to ``refused``."""
     t = cage.topology
     ds = ds or _DualSlots(t)
     taken = np.zeros(t.n_vertices, dtype=bool)
@@ -1141,6 +1145,11 @@ def pack_dual(cage, ds=None, holes=None):
                     best = (v, s, 1, 1)
                     break
         v00, s00, a, b = best
+        if accept is not None and not accept(*_dual_grid(ds, v00, s00, a, b)):
+            taken[v] = True
+            if refused is not None:
+                refused.append(int(v))
+            continue
         grown = True
         while grown:
             grown = False
@@ -1160,7 +1169,8 @@ def pack_dual(cage, ds=None, holes=None):
                         continue
                     cand = (n, (ds.back(n, v00) + 3) % 4, a, b + 1)
                 g = _dual_grid(ds, *cand)
-                if g is not None and _dual_valid(ds, *g, taken):
+                if g is not None and _dual_valid(ds, *g, taken) and (accept is None or
+                                                                    accept(*g)):
                     v00, s00, a, b = cand
                     grown = True
         V, S = _dual_grid(ds, v00, s00, a, b)
@@ -1311,6 +1321,103 @@ def _reduction_q(n_cells, level, depth, lo, hi, p=QDEG):
     return t_g, np.linalg.pinv(T) @ C
 
 
+class _QuadraticIntervals:
+    """Per-point knot intervals of a non-uniform quadratic NURSS Doo-Sabin level (SPEC §4: the
+    interval ``d_ij`` is stored at vertex i for edge ij). On a tensor-product net every point has
+    one interval per direction, carried at its end of both its edges in that direction, the same
+    for every point of a column (row); the biquadratic knot vector then has point k's interval
+    as ``[t_{k+1}, t_{k+2}]`` (the cell of the vertex). The surface over a rectangle depends only
+    on its window's points and their intervals (the ``halve`` update uses nothing else), phantom
+    rows copy the boundary row and their interval (which the surface does not see)."""
+
+    def __init__(self, cage):
+        t = cage.topology
+        self.t = t
+        K = cage.resolved_knots()
+        self.K, self.ev = K, t.edge_vertices
+        self.tol = 1e-9 * max(float(np.abs(K).max()), 1e-300)
+
+    def at(self, a, b):
+        """Interval stored at ``a`` for edge ``ab`` (NaN where not an edge)."""
+        e = self.t.edge_lookup(np.stack([a.ravel(), b.ravel()], 1))
+        ee = np.maximum(e, 0)
+        val = np.where(self.ev[ee, 0] == a.ravel(), self.K[ee, 0], self.K[ee, 1])
+        return np.where(e >= 0, val, np.nan).reshape(a.shape)
+
+    def _axis(self, W):
+        n = W.shape[0]
+        A, B = W[:-1], W[1:]
+        real = (A >= 0) & (B >= 0)
+        lo = self.at(np.where(real, A, 0), np.where(real, B, 0))
+        hi = self.at(np.where(real, B, 0), np.where(real, A, 0))
+        if np.isnan(lo[real]).any() or np.isnan(hi[real]).any():
+            return None
+        own = np.full(n, np.nan)
+        for i in range(n):
+            vals = np.concatenate([lo[i][real[i]] if i < n - 1 else [],
+                                   hi[i - 1][real[i - 1]] if i > 0 else []])
+            if len(vals):
+                if np.ptp(vals) > self.tol:
+                    return None
+                own[i] = vals.mean()
+        if np.isnan(own[1:-1]).any():
+            return None
+        own[0] = own[1] if np.isnan(own[0]) else own[0]
+        own[-1] = own[-2] if np.isnan(own[-1]) else own[-1]
+        return own
+
+    def intervals(self, W):
+        """``(own u, own v)`` intervals of the window ``W`` (ids as :func:`_dual_window_ids`), or
+        None where the intervals are not a tensor-product net, or not all equal around an
+        extraordinary corner."""
+        U = self._axis(W)
+        V = self._axis(W.T) if U is not None else None
+        if V is None:
+            return None
+        if (W == _IRREG).any():
+            t = self.t
+            fs = np.unique(t.he_face[np.isin(t.face_indices, W[W >= 0])])
+            verts = np.unique(t.face_indices[np.isin(t.he_face, fs)])
+            near = np.isin(self.ev, verts).any(axis=1)
+            if np.ptp(self.K[near]) > self.tol or np.ptp(np.concatenate([U, V])) > self.tol or \
+                    abs(self.K[near].flat[0] - U[0]) > self.tol:
+                return None
+        return U, V
+
+
+def _quadratic_clamp(own):
+    """``(knots, C)``: the clamped biquadratic of a window row with per-point intervals ``own``."""
+    fill = max(float(np.max(own)), 1e-300)          # the outermost knots are not seen
+    diffs = np.concatenate([[fill], own, [fill]])
+    t = np.concatenate([[0.0], np.cumsum(diffs)])
+    n = len(own)
+    lo, hi = float(t[2]), float(t[n])
+    if hi - lo <= 0:
+        return None, None                # zero width: a curve, the neighbours' common side
+    tc, C = clamp_matrix(t, QDEG, lo, hi)
+    return tc - lo, C
+
+
+def _drop_excess_knots(t, Q, p, axis, scale):
+    """Knots of multiplicity ``p + 1`` inside (consecutive zero intervals) removed with one of the
+    two poles they separate, which coincide where the surface is continuous there (OCCT takes at
+    most ``p``)."""
+    t = np.asarray(t, dtype=float)
+    while True:
+        vals, mults = unique_knots(t)
+        inner = np.flatnonzero(mults[1:-1] > p) + 1
+        if not len(inner):
+            return t, Q
+        x = vals[inner[0]]
+        k = int(np.flatnonzero(np.abs(t - x) <= 1e-12)[0])
+        A, B = np.take(Q, k - 1, axis=axis), np.take(Q, k, axis=axis)
+        if np.abs(A - B).max() > 1e-9 * scale:
+            raise CageError("B-spline patches: a discontinuous non-uniform NURSS surface (more "
+                            "than degree zero intervals in a row)")
+        t = np.delete(t, k)
+        Q = np.delete(Q, k, axis=axis)
+
+
 def _ngon_frame(P, t, face):
     """Centroid (the Doo-Sabin limit point of a face) and unit normal of its tangent plane."""
     ids = t.face_indices[t.face_offsets[face]:t.face_offsets[face + 1]]
@@ -1338,16 +1445,41 @@ def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True
     base = sub.refine(cage, 1)
     t = base.topology
     ds = _DualSlots(t)
+    tensor, accept, refused = None, None, []
+    if str(scheme) == "nurss-quadratic" and cage.has_knots:
+        K = base.resolved_knots()
+        if np.ptp(K) > 1e-12 * max(float(np.abs(K).max()), 1e-300):
+            tensor = _QuadraticIntervals(base)
+
+            def accept(V, S):
+                return tensor.intervals(_dual_window_ids(ds, V, S)) is not None
     if pack_faces:
-        rects = pack_dual(base, ds)
+        rects = pack_dual(base, ds, accept=accept, refused=refused)
     else:
         rects = []
         for v in range(t.n_vertices):
             for s in range(4):
                 g = _dual_grid(ds, v, s, 1, 1)
                 if g is not None:
-                    rects.append(g)
+                    if accept is not None and not accept(*g):
+                        refused.append(v)
+                    else:
+                        rects.append(g)
                     break
+    if refused:
+        ct = cage.topology
+        bh = np.flatnonzero(ct.he_twin < 0)
+        r = np.asarray(refused, dtype=np.int64)
+        he = np.where(r < ct.n_halfedges, r, bh[np.maximum(r - ct.n_halfedges, 0) // 2]
+                      if len(bh) else 0)
+        faces = sorted({int(f) for f in ct.he_face[he]})
+        raise CageError(
+            "B-spline patches: non-uniform quadratic NURSS is a biquadratic B-spline only where "
+            "the knot intervals form a tensor-product net (every point one interval per "
+            "direction, at its end of both edges, equal along each row / column strip) and, at "
+            "extraordinary faces, where every interval around is the same; not so at cage faces "
+            f"{', '.join(map(str, faces[:16]))}{' ...' if len(faces) > 16 else ''} "
+            f"({len(faces)} faces)")
     windows = [_dual_window_ids(ds, V, S) for V, S in rects]
     irregular = [bool((W[[0, -1, -1, 0], [0, 0, -1, -1]] == _IRREG).any()) for W in windows]
     levels = [base]
@@ -1373,8 +1505,15 @@ def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True
         X = _dual_poles(deep.points, Wd)
         lo_u, hi_u = not (ok[0] and ok[3]), not (ok[1] and ok[2])
         lo_v, hi_v = not (ok[0] and ok[1]), not (ok[3] and ok[2])
-        tu, Mu = _reduction_q(a, level, depth, lo_u, hi_u)
-        tv, Mv = _reduction_q(b, level, depth, lo_v, hi_v)
+        if tensor is not None and not irr:
+            own_u, own_v = tensor.intervals(W)
+            tu, Mu = _quadratic_clamp(own_u)
+            tv, Mv = _quadratic_clamp(own_v)
+            if tu is None or tv is None:
+                continue
+        else:
+            tu, Mu = _reduction_q(a, level, depth, lo_u, hi_u)
+            tv, Mv = _reduction_q(b, level, depth, lo_v, hi_v)
         Q = np.einsum("ia,abc,jb->ijc", Mu, X, Mv)
         cells = []
         boxes = (((0, 2 * h), (0, 2 * h)), ((a - 2 * h, a), (0, 2 * h)),
@@ -1411,7 +1550,12 @@ def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True
                 Q[off] = L + d - (d @ N) * N
             irr_vertices.append(int(dt.he_face[he]))
             records.append((len(patches), k, f))
-        patches.append(Patch(poles=Q, uknots=tu, vknots=tv, degree=(QDEG, QDEG), size=(a, b),
+        size = (a, b) if (tensor is None or irr) else (float(tu[-1]), float(tv[-1]))
+        if tensor is not None and not irr:
+            sc = max(float(np.abs(Q).max()), 1e-300)
+            tu, Q = _drop_excess_knots(tu, Q, QDEG, 0, sc)
+            tv, Q = _drop_excess_knots(tv, Q, QDEG, 1, sc)
+        patches.append(Patch(poles=Q, uknots=tu, vknots=tv, degree=(QDEG, QDEG), size=size,
                              faces=V, corners=tuple(corners), irregular=tuple(not x for x in ok),
                              corner_cells=cells, level=1 + level, halfedges=None,
                              boundary_sides=tuple(k for k, x in enumerate(

@@ -249,15 +249,43 @@ def test_doo_sabin_open_cage_shell_and_continuity():
     assert full["report"]["max_angle"] < 0.5 and full["report"]["max_gap"] < 1e-9 * 2
 
 
-def test_non_uniform_cubic_nurss_box_solid_and_volume(tmp_path):
-    """Cubic NURSS with per-strip intervals (one zero) on a closed box cage: a valid solid of
-    non-uniform bicubic faces whose volume is the NURSS limit mesh's; STEP round trip."""
+def _core_tests():
     import importlib.util
     spec = importlib.util.spec_from_file_location(
         "_bp_tests", os.path.join(os.path.dirname(__file__), "..", "core", "test_bspline_patches.py"))
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    cage = mod.nurss_box([1, 1, 1, 2.0, 0.0, 0.5, 1, 1, 1])
+    return mod
+
+
+def test_non_uniform_quadratic_nurss_shell_with_a_zero_interval():
+    """Biquadratic faces with the double knot of a zero interval (the first level's two zero
+    intervals in a row are one knot too many for OCCT: removed, the poles coincide)."""
+    rng = np.random.default_rng(2)
+    du, dv = rng.uniform(0.3, 2.0, 10), rng.uniform(0.3, 2.0, 9)
+    du[:3] = du[-3:] = dv[:3] = dv[-3:] = 1.0
+    du[5] = 0.0
+    cage = _core_tests().quadratic_grid(du, dv)
+    shape, info = brep.build_shape(cage, scheme="nurss-quadratic")
+    assert shape.ShapeType == "Shell" and shape.isValid() and not shape.isClosed()
+    assert info["faces"] == info["patches"] < 20
+    ref = make_subdivider("nurss-quadratic").refine(cage, 4, limit=True).points
+    tree = cKDTree(ref)
+    worst = 0.0
+    for f in shape.Faces:                     # the double knot's line lies on every surface
+        s = f.Surface
+        u0, u1, v0, v1 = s.bounds()
+        for k in s.getUKnots():
+            for v in np.linspace(v0, v1, 5):
+                p = s.value(k, float(v))
+                worst = max(worst, tree.query([p.x, p.y, p.z])[0])
+    assert worst < 0.01 * cage.bounding_size()     # within the level-4 vertex spacing
+
+
+def test_non_uniform_cubic_nurss_box_solid_and_volume(tmp_path):
+    """Cubic NURSS with per-strip intervals (one zero) on a closed box cage: a valid solid of
+    non-uniform bicubic faces whose volume is the NURSS limit mesh's; STEP round trip."""
+    cage = _core_tests().nurss_box([1, 1, 1, 2.0, 0.0, 0.5, 1, 1, 1])
     shape, info = brep.build_shape(cage, scheme="nurss-cubic")
     assert shape.ShapeType == "Solid" and shape.isValid() and shape.isClosed()
     assert info["faces"] == info["patches"] < cage.n_faces / 10

@@ -517,3 +517,96 @@ def test_doo_sabin_twists_fitted_for_one_normal_along_the_spokes(name):
         twists = {tuple(np.array(_tw) % p.poles.shape[:2]) for _tw in
                   (c[3] for c in bp._CORNER_POLES)}
         assert all(tuple(d) in twists for d in diff)
+
+
+# ---- non-uniform quadratic NURSS -----------------------------------------------------------------
+def quadratic_grid(du, dv, seed=0):
+    """Grid cage whose point (i, j) carries ``du[i]`` at its end of its u-edges and ``dv[j]`` of
+    its v-edges (SPEC §4: intervals per point and direction)."""
+    rng = np.random.default_rng(seed)
+    m, n = len(du), len(dv)
+    xx, yy = np.meshgrid(np.arange(m, dtype=float), np.arange(n, dtype=float), indexing="ij")
+    pts = np.stack([xx, yy, np.sin(xx) * np.cos(0.7 * yy) + 0.3 * rng.standard_normal(xx.shape)],
+                   -1).reshape(-1, 3)
+    G = np.arange(m * n).reshape(m, n)
+    faces = [(G[i, j], G[i + 1, j], G[i + 1, j + 1], G[i, j + 1])
+             for i in range(m - 1) for j in range(n - 1)]
+    knots = {}
+    for i in range(m):
+        for j in range(n):
+            for a, b in ((i + 1, j), (i - 1, j)):
+                if 0 <= a < m:
+                    knots[(int(G[i, j]), int(G[a, b]))] = float(du[i])
+            for a, b in ((i, j + 1), (i, j - 1)):
+                if 0 <= b < n:
+                    knots[(int(G[i, j]), int(G[a, b]))] = float(dv[j])
+    return Cage(pts, faces, knots=knots)
+
+
+def quadratic_samples(ps, s):
+    """Per patch: sample parameters that are limit vertices ``s`` levels below the base (cell
+    centres of the knot spans split 2^s times; boundary rows on the side), and the mask of the
+    exact ones."""
+    out = []
+    for p in ps.patches:
+        def samp(t, lo_bd, hi_bd, size):
+            if any(p.irregular):
+                x = (np.arange(int(size) * 2 ** s) + 0.5) / 2 ** s
+            else:
+                t = np.unique(t)
+                x = np.concatenate([a + (b - a) * (np.arange(2 ** s) + 0.5) / 2 ** s
+                                    for a, b in zip(t[:-1], t[1:])])
+            if lo_bd:
+                x[0] = 0.0
+            if hi_bd:
+                x[-1] = size
+            return x
+        us = samp(p.uknots, 3 in p.boundary_sides, 1 in p.boundary_sides, p.size[0])
+        vs = samp(p.vknots, 0 in p.boundary_sides, 2 in p.boundary_sides, p.size[1])
+        U, V = np.meshgrid(us, vs, indexing="ij")
+        out.append((p.evaluate_grid(us, vs), ~p.in_corner_cell(U, V)))
+    return out
+
+
+@pytest.mark.parametrize("zero", [False, True])
+def test_non_uniform_quadratic_nurss_patches_are_the_limit_surface(zero):
+    from scipy.interpolate import BSpline
+    rng = np.random.default_rng(2)
+    du, dv = rng.uniform(0.3, 2.0, 10), rng.uniform(0.3, 2.0, 9)
+    du[:3] = du[-3:] = dv[:3] = dv[-3:] = 1.0       # equal intervals at the (irregular) corners
+    if zero:
+        du[5] = 0.0                                 # a double knot: C0 line
+    cage = quadratic_grid(du, dv)
+    ps = bp.extract_patches(cage, scheme="nurss-quadratic")
+    assert ps.n_patches < 20 and len(ps.irregular_vertices) == 4
+    s = 2
+    ref = make_subdivider("nurss-quadratic").refine(cage, 1 + s, limit=True).points
+    tree = cKDTree(ref)
+    samples = quadratic_samples(ps, s)
+    err = max(tree.query(X[m])[0].max() for X, m in samples)
+    assert err / cage.bounding_size() < 1e-9
+    # scipy on the cage net (point k owns [t_{k+1}, t_{k+2}]), interior cells, same lattice
+    def knots(d):
+        t = np.concatenate([[0.0], np.cumsum(d)])
+        return np.concatenate([[t[0] - 1.0], t, [t[-1] + 1.0]])
+
+    def lattice(d):
+        t = knots(d)
+        x = [t[k + 1] + (t[k + 2] - t[k + 1]) * (np.arange(2 ** (1 + s)) + 0.5) / 2 ** (1 + s)
+             for k in range(1, len(d) - 1) if d[k] > 0]
+        return np.concatenate(x)
+    P = cage.points.reshape(len(du), len(dv), 3)
+    Bu = BSpline.design_matrix(lattice(du), knots(du), 2).toarray()
+    Bv = BSpline.design_matrix(lattice(dv), knots(dv), 2).toarray()
+    S = np.einsum("ai,ijc,bj->abc", Bu, P, Bv).reshape(-1, 3)
+    exact = np.concatenate([X[m] for X, m in samples])
+    assert cKDTree(exact).query(S)[0].max() / cage.bounding_size() < 1e-9
+    # a wrong pole is caught
+    p = max(ps.patches, key=lambda q: q.poles.size)
+    p.poles[3, 3] += 1e-6
+    err = max(tree.query(X[m])[0].max() for X, m in quadratic_samples(ps, s))
+    assert err / cage.bounding_size() > 1e-8
+    # unequal intervals at the corners (extraordinary at the first Doo-Sabin level): refused
+    du[0] = 2.0
+    with pytest.raises(CageError, match="non-uniform quadratic NURSS.*cage faces 0"):
+        bp.extract_patches(quadratic_grid(du, dv), scheme="nurss-quadratic")
