@@ -480,7 +480,8 @@ def window(g, sharp, P, H, corner_ok):
 # mirrored intervals ``d_-1 = d_0, d_-2 = d_1``: the same phantom poles as Catmull-Clark.
 # Extraordinary corners use the Catmull-Clark machinery, which is NURSS only where every interval
 # of the rectangle's window and of the two rings around the vertex is the same value (NURSS with
-# equal intervals is Catmull-Clark): elsewhere they are refused.
+# equal intervals is Catmull-Clark): elsewhere they are refused. Irregular corners include the
+# corners of an open grid under boundary ``edge-only`` (``edge-and-corner`` pins them: regular).
 
 def window_ids(g, sharp, H, corner_ok):
     """(A+3, B+3) vertex ids of :func:`window`: ``-1`` phantom (reflected) poles, ``-2`` the

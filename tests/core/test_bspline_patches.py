@@ -407,6 +407,13 @@ def test_non_uniform_cubic_nurss_splits_rectangles_and_refuses_non_tensor_faces(
                boundary="edge-and-corner")
     with pytest.raises(CageError, match=r"non-uniform cubic NURSS .* cage faces"):
         bp.extract_patches(bad, scheme="nurss-cubic")
+    # boundary "edge-only": the grid corners are not pinned, i.e. irregular corners (the
+    # Catmull-Clark machinery), which needs equal intervals around them: refused at the corners
+    loose = Cage(cage.points, cage.faces, knots={tuple(map(int, ed)): float(x)
+                                                 for ed, x in zip(cage.edges, cage.edge_knot())},
+                 boundary="edge-only")
+    with pytest.raises(CageError, match=r"cage faces 0, 3, 16, 19 "):
+        bp.extract_patches(loose, scheme="nurss-cubic")
     # the per-face (unpacked) patches of a tensor cage are exact too
     ps = bp.extract_patches(cage, scheme="nurss-cubic", pack_faces=False)
     assert ps.n_patches == cage.n_faces
