@@ -167,3 +167,22 @@ def test_one_face_corner_normals():
         n = np.cross(p[1] - p[2], d[0])               # boundary tangent x approach direction
         n /= np.linalg.norm(n)
         assert abs(abs(n @ lim.normals[v]) - 1.0) < 1e-6, v
+
+
+@pytest.mark.parametrize("scheme", ["catmull-clark", "doo-sabin", "loop", "nurss-cubic",
+                                    "nurss-quadratic"])
+def test_limit_at_level_zero_on_any_cage(scheme):
+    """Level 0 with limit=True: the cage's own vertices on the limit surface, the same points as
+    a level-1 limit gives for the vertices it keeps (primal schemes) or a finite result."""
+    if scheme == "loop":
+        pts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+        faces = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
+    else:
+        pts, faces = mixed_cage()
+    c = Cage(pts, faces)
+    out0 = make_subdivider(scheme).refine(c, 0, limit=True)
+    assert out0.n_vertices == c.n_vertices
+    assert np.isfinite(out0.points).all() and np.isfinite(out0.normals).all()
+    if scheme in ("catmull-clark", "loop", "nurss-cubic"):
+        out1 = make_subdivider(scheme).refine(c, 1, limit=True)
+        assert np.abs(out1.points[:c.n_vertices] - out0.points).max() < 1e-9

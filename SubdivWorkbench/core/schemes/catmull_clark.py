@@ -109,7 +109,7 @@ class CatmullClark(Subdivider):
         if not t.is_quad:
             # the limit of a vertex is that of its child: go through one step
             step, child = self.step(cage)
-            m = step.matrix()[:cage.n_vertices]
+            m = step.matrix()
             return tuple((x[:cage.n_vertices] @ m).tocsr() for x in self.limit_masks(child))
         return limit_masks_quads(cage, classify(cage, effective_edge_sharpness(cage),
                                                 effective_vertex_sharpness(cage)),
