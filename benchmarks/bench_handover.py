@@ -87,5 +87,10 @@ def main():
     FreeCAD.closeDocument(doc.Name)
 
 
+def run():
+    """Entry point for benchmarks/run.py."""
+    main()
+
+
 if __name__ == "__main__":
     main()
