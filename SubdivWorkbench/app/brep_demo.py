@@ -17,7 +17,6 @@ SKIP = ("tri_blob",)          # a Loop cage: Loop patches are not B-splines here
 
 
 def run(outdir, names=None, depth=3, schemes=("catmull-clark", "doo-sabin")):
-    import Part
     os.makedirs(outdir, exist_ok=True)
     rows = []
     for path in sorted(glob.glob(os.path.join(EXAMPLES, "*.obj"))):

@@ -33,6 +33,7 @@ import Part
 
 from ..core import CageError, curves
 from . import compat, convert
+from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivCurve"
 STATE_VERSION = 1
@@ -78,11 +79,8 @@ def setup_properties(obj):
             obj.Degree = (3, 1, MAX_DEGREE, 1)
         elif name == "Levels":
             obj.Levels = (3, 0, MAX_LEVELS, 1)
-    for name, values, default in (("Scheme", SCHEMES, "cubic"), ("Output", OUTPUTS, "B-spline")):
-        current = getattr(obj, name)
-        if list(obj.getEnumerationsOfProperty(name) or []) != list(values):
-            setattr(obj, name, list(values))
-        setattr(obj, name, current if current in values else default)
+    set_enum(obj, "Scheme", SCHEMES, "cubic")
+    set_enum(obj, "Output", OUTPUTS, "B-spline")
     obj.Degree = (min(max(int(obj.Degree), 1), MAX_DEGREE), 1, MAX_DEGREE, 1)
     obj.Levels = (min(max(int(obj.Levels), 0), MAX_LEVELS), 0, MAX_LEVELS, 1)
     obj.setEditorMode("Status", 1)
@@ -109,7 +107,7 @@ def polygon_from_shape(shape):
     return points.reshape(-1, 3), closed
 
 
-class SubdivCurve:
+class SubdivCurve(StoredState):
     """Proxy of a subdivision-curve feature (``Part::FeaturePython``)."""
 
     def __init__(self, obj):
@@ -118,23 +116,10 @@ class SubdivCurve:
         obj.Proxy = self
         setup_properties(obj)
 
-    # ---- state: JSON-safe, validated ----------------------------------------------------------
-    def dumps(self):
-        return {"type": TYPE, "version": STATE_VERSION}
+    TYPE = TYPE
+    STATE_VERSION = STATE_VERSION
 
-    def loads(self, state):
-        self.Type = TYPE
-        self._state_error = None
-        try:
-            check_state(state)
-        except ValueError as exc:
-            self._state_error = str(exc)
-            raise
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
-
+    # ---- state: JSON-safe, validated: proxy.StoredState ------------------------------------
     def onDocumentRestored(self, obj):
         """Checks and migrations of restored documents live here, in one place."""
         error = getattr(self, "_state_error", "the stored proxy state could not be read")
@@ -155,12 +140,12 @@ class SubdivCurve:
                                       obj.Output, int(obj.Levels), bool(obj.PinEnds))
         except Exception as exc:
             reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
-            _set_if_changed(obj, "Status", f"Error: {reason}")
+            set_if_changed(obj, "Status", f"Error: {reason}")
             FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
             raise
         shape.Placement = obj.Placement
         obj.Shape = shape
-        _set_if_changed(obj, "Status", f"{obj.Scheme}, {text} in "
+        set_if_changed(obj, "Status", f"{obj.Scheme}, {text} in "
                                        f"{time.perf_counter() - start:.3f} s")
 
     def polygon(self, obj):
@@ -174,7 +159,7 @@ class SubdivCurve:
             old = np.array([tuple(p) for p in obj.Points], dtype=float).reshape(-1, 3)
             if old.shape != points.shape or not np.allclose(old, points, rtol=0, atol=1e-12):
                 obj.Points = [FreeCAD.Vector(*p) for p in points.tolist()]
-            _set_if_changed(obj, "Closed", closed)
+            set_if_changed(obj, "Closed", closed)
             return points, closed
         points = np.array([tuple(p) for p in obj.Points], dtype=float).reshape(-1, 3)
         if len(points) == 0:
@@ -220,30 +205,6 @@ def build_shape(points, closed, degree, intervals, output, levels, pin_ends=Fals
     if len(vecs) < 2:
         raise CageError("the refined polygon has fewer than two distinct points")
     return Part.makePolygon(vecs), f"polyline of {len(pts)} points ({levels} levels)"
-
-
-def check_state(state):
-    """Validate a restored proxy state: a dict ``{"type": "SubdivCurve", "version": int}``."""
-    if state is None:
-        return
-    if not isinstance(state, dict):
-        raise ValueError(f"SubdivCurve: stored state must be a mapping, got "
-                         f"{type(state).__name__}")
-    unknown = set(state) - {"type", "version"}
-    if unknown:
-        raise ValueError(f"SubdivCurve: unknown keys in stored state: {sorted(unknown)}")
-    if state.get("type", TYPE) != TYPE:
-        raise ValueError(f"SubdivCurve: stored state is for {state.get('type')!r}")
-    version = state.get("version", STATE_VERSION)
-    if not isinstance(version, int) or isinstance(version, bool) or \
-            not 1 <= version <= STATE_VERSION:
-        raise ValueError(f"SubdivCurve: unsupported state version {version!r} "
-                         f"(this workbench reads 1..{STATE_VERSION})")
-
-
-def _set_if_changed(obj, name, value):
-    if getattr(obj, name) != value:
-        setattr(obj, name, value)
 
 
 def is_subdiv_curve(obj):

@@ -25,6 +25,7 @@ import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
 from . import brep, convert, edgedata
+from .proxy import StoredState, set_enum
 
 TYPE = "SubdivShape"
 STATE_VERSION = 1
@@ -66,15 +67,12 @@ def setup_properties(obj):
                 obj.Depth = (3, 1, MAX_DEPTH, 1)
             elif name == "MakeSolid":
                 obj.MakeSolid = True
-    for name, values in (("Scheme", list(SCHEMES)), ("BoundaryMode", list(BOUNDARY_MODES))):
-        current = getattr(obj, name)
-        if list(obj.getEnumerationsOfProperty(name) or []) != values:
-            setattr(obj, name, values)
-        setattr(obj, name, current if current in values else values[0])
+    set_enum(obj, "Scheme", SCHEMES, SCHEMES[0])
+    set_enum(obj, "BoundaryMode", BOUNDARY_MODES, BOUNDARY_MODES[0])
     obj.setEditorMode("Status", 1)
 
 
-class SubdivShape:
+class SubdivShape(StoredState):
     """Proxy of a B-rep limit-surface feature (``Part::FeaturePython``)."""
 
     def __init__(self, obj):
@@ -84,24 +82,13 @@ class SubdivShape:
         obj.Proxy = self
         setup_properties(obj)
 
-    # ---- state: JSON-safe, validated ----------------------------------------------------------
-    def dumps(self):
-        return {"type": TYPE, "version": STATE_VERSION}
+    TYPE = TYPE
+    STATE_VERSION = STATE_VERSION
 
-    def loads(self, state):
-        self.Type = TYPE
+    def _reset(self):
         self.info = None
-        self._state_error = None
-        try:
-            check_state(state)
-        except ValueError as exc:
-            self._state_error = str(exc)
-            raise
-        return None
 
-    __getstate__ = dumps
-    __setstate__ = loads
-
+    # ---- state: JSON-safe, validated: proxy.StoredState ------------------------------------
     def onDocumentRestored(self, obj):
         error = getattr(self, "_state_error", None)
         self.info = None
@@ -179,23 +166,6 @@ def convert_points(points, placement):
     m = placement.toMatrix()
     r = np.array([[m.A11, m.A12, m.A13], [m.A21, m.A22, m.A23], [m.A31, m.A32, m.A33]])
     return np.asarray(points, dtype=float) @ r.T + np.array([m.A14, m.A24, m.A34])
-
-
-def check_state(state):
-    """Validate a restored proxy state: ``{"type": "SubdivShape", "version": int}`` or None."""
-    if state is None:
-        return
-    if not isinstance(state, dict):
-        raise ValueError(f"SubdivShape: stored state must be a mapping, got {type(state).__name__}")
-    unknown = set(state) - {"type", "version"}
-    if unknown:
-        raise ValueError(f"SubdivShape: unknown keys in stored state: {sorted(unknown)}")
-    if state.get("type", TYPE) != TYPE:
-        raise ValueError(f"SubdivShape: stored state is for {state.get('type')!r}")
-    version = state.get("version", STATE_VERSION)
-    if not isinstance(version, int) or isinstance(version, bool) or \
-            not 1 <= version <= STATE_VERSION:
-        raise ValueError(f"SubdivShape: unsupported state version {version!r}")
 
 
 def is_subdiv_shape(obj):

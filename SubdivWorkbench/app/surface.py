@@ -32,6 +32,7 @@ import FreeCAD
 from ..core import BOUNDARY_MODES, CREASE_METHODS, CageError, available_schemes, make_subdivider
 from ..core.schemes._sharp import visible_faces
 from . import compat, convert, edgedata
+from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivSurface"
 STATE_VERSION = 1
@@ -93,9 +94,9 @@ def setup_properties(obj, defaults=None):
                 obj.Limit = True
             elif name == "DefaultKnotSpacing":
                 obj.DefaultKnotSpacing = 1.0
-    _set_enum(obj, "Scheme", available_schemes(), "catmull-clark")
-    _set_enum(obj, "BoundaryMode", list(BOUNDARY_MODES), BOUNDARY_MODES[0])
-    _set_enum(obj, "CreaseMethod", list(CREASE_METHODS), CREASE_METHODS[0])
+    set_enum(obj, "Scheme", available_schemes(), "catmull-clark")
+    set_enum(obj, "BoundaryMode", list(BOUNDARY_MODES), BOUNDARY_MODES[0])
+    set_enum(obj, "CreaseMethod", list(CREASE_METHODS), CREASE_METHODS[0])
     level = int(obj.Levels)
     obj.Levels = (min(max(level, 0), MAX_LEVELS), 0, MAX_LEVELS, 1)
     obj.setEditorMode("Status", 1)          # read-only
@@ -103,18 +104,11 @@ def setup_properties(obj, defaults=None):
         setattr(obj, name, value)
 
 
-def _set_enum(obj, name, values, default):
-    current = getattr(obj, name)
-    if list(obj.getEnumerationsOfProperty(name) or []) != list(values):
-        setattr(obj, name, list(values))
-    if current in values:
-        setattr(obj, name, current)
-    elif not current:
-        setattr(obj, name, default)
-
-
-class SubdivSurface:
+class SubdivSurface(StoredState):
     """Proxy of a subdivision-surface feature (``Mesh::FeaturePython``)."""
+
+    TYPE = TYPE
+    STATE_VERSION = STATE_VERSION
 
     def __init__(self, obj, **defaults):
         self.Type = TYPE
@@ -133,24 +127,7 @@ class SubdivSurface:
         #: how many times a Plan was built (tests check that point edits reuse it)
         self.plan_builds = 0
 
-    # ---- state: JSON-safe, validated ----------------------------------------------------------
-    def dumps(self):
-        return {"type": TYPE, "version": STATE_VERSION}
-
-    def loads(self, state):
-        self._reset()
-        self.Type = TYPE
-        self._state_error = None
-        try:
-            check_state(state)
-        except ValueError as exc:
-            self._state_error = str(exc)
-            raise
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
-
+    # ---- state: JSON-safe, validated: proxy.StoredState ------------------------------------
     def onDocumentRestored(self, obj):
         """Checks and migrations of restored documents live here, in one place."""
         error = getattr(self, "_state_error", "the stored proxy state could not be read "
@@ -165,7 +142,7 @@ class SubdivSurface:
                             f"set to {obj.Levels}")
         if problems:
             text = "Error: " + "; ".join(problems)
-            _set_if_changed(obj, "Status", text)
+            set_if_changed(obj, "Status", text)
             FreeCAD.Console.PrintError(f"{obj.Label}: {text}\n")
         attach_view_provider(obj)
 
@@ -180,7 +157,7 @@ class SubdivSurface:
             mesh = convert.mesh_from_arrays(pos, self._triangles, neighbours=self._neighbours)
         except Exception as exc:
             reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
-            _set_if_changed(obj, "Status", f"Error: {reason}")
+            set_if_changed(obj, "Status", f"Error: {reason}")
             FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
             raise
         self._positions = pos
@@ -192,7 +169,7 @@ class SubdivSurface:
                 f"{len(self._triangles)} triangles in {took:.3f} s"
                 f"{f' ({self._hidden_faces} hole faces left out)' if self._hidden_faces else ''}"
                 f"{' (stencils reused)' if reused else ''}")
-        _set_if_changed(obj, "Status", "; ".join([text] + notes))
+        set_if_changed(obj, "Status", "; ".join([text] + notes))
 
     def build_cage(self, obj):
         """``(Cage, notes)`` from the Source or the stored cage with the per-edge values."""
@@ -360,30 +337,6 @@ def topology_key(obj, cage):
     h.update(json.dumps([obj.Scheme, int(obj.Levels), bool(obj.Limit), cage.boundary,
                          cage.crease_method, cage.default_knot, cage.n_vertices]).encode())
     return h.hexdigest()
-
-
-def check_state(state):
-    """Validate a restored proxy state: a dict ``{"type": "SubdivSurface", "version": int}``."""
-    if state is None:
-        return
-    if not isinstance(state, dict):
-        raise ValueError(f"SubdivSurface: stored state must be a mapping, got "
-                         f"{type(state).__name__}")
-    unknown = set(state) - {"type", "version"}
-    if unknown:
-        raise ValueError(f"SubdivSurface: unknown keys in stored state: {sorted(unknown)}")
-    if state.get("type", TYPE) != TYPE:
-        raise ValueError(f"SubdivSurface: stored state is for {state.get('type')!r}")
-    version = state.get("version", STATE_VERSION)
-    if not isinstance(version, int) or isinstance(version, bool) or not \
-            1 <= version <= STATE_VERSION:
-        raise ValueError(f"SubdivSurface: unsupported state version {version!r} "
-                         f"(this workbench reads 1..{STATE_VERSION})")
-
-
-def _set_if_changed(obj, name, value):
-    if getattr(obj, name) != value:
-        setattr(obj, name, value)
 
 
 def is_subdiv_surface(obj):

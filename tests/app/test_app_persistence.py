@@ -91,6 +91,7 @@ class TestTampered(DocCase):
         super().setUp()
         self.tmp = tempfile.mkdtemp(prefix="subdiv-tamper-")
         self.surf = sw.make_cage_primitive("cube", doc=self.doc, levels=1)
+        self.state_of_a_proxy = self.surf.Proxy.dumps()
         self.name = self.surf.Name
         self.facets = self.surf.Mesh.CountFacets
         self.path = os.path.join(self.tmp, "orig.FCStd")
@@ -116,7 +117,7 @@ class TestTampered(DocCase):
         return self.doc.getObject(self.name)
 
     def state(self, raw):
-        good = base64.b64encode(json.dumps(surface.SubdivSurface.dumps(None)).encode()).decode()
+        good = base64.b64encode(json.dumps(self.state_of_a_proxy).encode()).decode()
         return re.escape(good), base64.b64encode(raw.encode()).decode()
 
     def assert_refuses(self, obj, *words):

@@ -14,7 +14,7 @@ import Part
 
 import SubdivWorkbench as sw
 from SubdivWorkbench.app import brep
-from SubdivWorkbench.app.shape import check_state
+from SubdivWorkbench.app.proxy import check_state
 from SubdivWorkbench.core import io, make_subdivider
 
 EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
@@ -154,9 +154,9 @@ def test_subdiv_shape_feature_follows_its_surface(tmp_path):
     sw.set_cage_points(surf, cage.points * 2.0)
     assert abs(obj.Shape.Volume - 8 * v0) / (8 * v0) < 1e-9
     json.dumps(obj.Proxy.dumps())
-    check_state(obj.Proxy.dumps())
+    check_state(obj.Proxy.dumps(), "SubdivShape", 1)
     with pytest.raises(ValueError):
-        check_state({"type": "SubdivShape", "code": "eval()"})
+        check_state({"type": "SubdivShape", "code": "eval()"}, "SubdivShape", 1)
     # a failed recompute keeps the previous shape and says why
     direct = sw.make_subdiv_shape(points=cage.points, faces=cage.faces, doc=doc,
                                   sharpness={(0, 1): float("inf")})
