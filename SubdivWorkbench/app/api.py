@@ -11,7 +11,7 @@ import numpy as np
 import FreeCAD
 
 from ..core import CageError
-from . import compat, edgedata, primitives
+from . import compat, convert, edgedata, primitives
 from .surface import SubdivSurface, is_subdiv_surface
 
 
@@ -68,13 +68,7 @@ def make_cage_primitive(kind, doc=None, scheme="catmull-clark", levels=3, **para
 def set_cage(obj, points, faces, recompute=True):
     """Store a cage on ``obj`` (per-edge values on edges that remain keep their values)."""
     _require(obj)
-    pts = np.asarray(points, dtype=float)
-    if pts.ndim != 2 or pts.shape[1] != 3 or not np.isfinite(pts).all():
-        raise CageError(f"cage points must be a finite (n, 3) array, got shape {pts.shape}")
-    faces = [tuple(int(v) for v in f) for f in faces]
-    obj.CagePoints = [FreeCAD.Vector(*p) for p in pts.tolist()]
-    obj.CageFaceSizes = [len(f) for f in faces]
-    obj.CageFaceIndices = [v for f in faces for v in f]
+    convert.store_cage(obj, points, faces)
     _recompute(obj, recompute)
     return obj
 

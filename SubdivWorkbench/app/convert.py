@@ -398,3 +398,17 @@ def to_local(points, placement):
 def make_cage(points, faces, **options):
     """A core :class:`Cage` (validated) from ``points`` and ``faces``."""
     return Cage(points, faces, **options)
+
+
+def store_cage(obj, points, faces):
+    """Write a cage into the ``CagePoints`` / ``CageFaceSizes`` / ``CageFaceIndices`` properties
+    of a feature (checked: finite (n, 3) points, integer faces)."""
+    import FreeCAD
+    pts = np.asarray(points, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 3 or not np.isfinite(pts).all():
+        raise CageError(f"cage points must be a finite (n, 3) array, got shape {pts.shape}")
+    faces = [tuple(int(v) for v in f) for f in faces]
+    obj.CagePoints = [FreeCAD.Vector(*p) for p in pts.tolist()]
+    obj.CageFaceSizes = [len(f) for f in faces]
+    obj.CageFaceIndices = [v for f in faces for v in f]
+    return faces

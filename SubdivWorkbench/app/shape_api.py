@@ -7,12 +7,11 @@
 >>> sw.export_shape(shp, "/tmp/part.step")
 """
 
-import numpy as np
 
 import FreeCAD
 
 from ..core import CageError
-from . import brep, edgedata
+from . import brep, convert, edgedata
 from .shape import SubdivShape, is_subdiv_shape
 
 
@@ -38,13 +37,7 @@ def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-cla
         obj.Surface = surface
     else:
         obj.Scheme = scheme
-        pts = np.asarray(points, dtype=float)
-        if pts.ndim != 2 or pts.shape[1] != 3 or not np.isfinite(pts).all():
-            raise CageError(f"cage points must be a finite (n, 3) array, got shape {pts.shape}")
-        faces = [tuple(int(v) for v in f) for f in faces]
-        obj.CagePoints = [FreeCAD.Vector(*p) for p in pts.tolist()]
-        obj.CageFaceSizes = [len(f) for f in faces]
-        obj.CageFaceIndices = [v for f in faces for v in f]
+        faces = convert.store_cage(obj, points, faces)
         for prop, values, directed in (("Sharpness", sharpness, False),
                                        ("KnotSpacings", knots, True)):
             mapping = {}
