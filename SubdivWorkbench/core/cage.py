@@ -198,16 +198,18 @@ class Cage:
         self._face_holes = face_holes
         return self
 
-    def with_points(self, points):
-        """The same cage (topology, sharpness, knots) with other points."""
+    def with_points(self, points, check=True):
+        """The same cage (topology, sharpness, knots) with other points (copied and checked;
+        ``check=False`` takes an (n, 3) float array as it is, e.g. one just computed)."""
+        if not check:
+            return Cage.from_topology(points, self.topology, **self._attributes())
         points = np.asarray(points, dtype=float)
         if points.shape != (self.n_vertices, 3):
             raise CageError(f"expected {self.n_vertices} points, got shape {points.shape}")
         bad = np.flatnonzero(~np.isfinite(points).all(axis=1))
         if len(bad):
             fail("NaN or infinite coordinates at points", bad)
-        new = Cage.from_topology(points.copy(), self.topology, **self._attributes())
-        return new
+        return Cage.from_topology(points.copy(), self.topology, **self._attributes())
 
     def _attributes(self):
         return dict(edge_sharpness=self._edge_sharpness, vertex_sharpness=self._vertex_sharpness,

@@ -103,7 +103,7 @@ class Plan:
     def output(self, points):
         """The output :class:`Cage` for these cage points."""
         pos, normals = self.apply(points)
-        out = self.result.with_points(pos) if pos is not None else None
+        out = self.result.with_points(np.ascontiguousarray(pos, dtype=float), check=False)
         out.normals = normals
         return out
 

@@ -38,10 +38,18 @@ class RingRows:
         self.spoke_owner = np.concatenate([owner, bdv])
         self.spoke_slot = np.concatenate([first, start[bdv] + 1 + m[bdv]])
         self.spoke_nb = np.concatenate([t.he_tip[r_he], t.face_indices[incoming]])
-        self.spoke_edge = np.concatenate([t.he_edge[r_he], t.he_edge[incoming]])
+        self._t, self._incoming = t, incoming
         self.spoke_pos = np.concatenate([k, m[bdv]])   # ring position of each spoke
         self.face = t.he_face[r_he]
         self.nnz = int(start[-1])
+
+    @property
+    def spoke_edge(self):
+        """Edge of each spoke (made on first use: only sharp-rule vertices need it)."""
+        if getattr(self, "_spoke_edge", None) is None:
+            he_edge = self._t.he_edge
+            self._spoke_edge = np.concatenate([he_edge[self.corner], he_edge[self._incoming]])
+        return self._spoke_edge
 
     def spoke_end(self, edge_vertices):
         """0 or 1: which end of its edge the owner of each spoke is."""
@@ -97,11 +105,11 @@ def csr_from_blocks(blocks, shape):
         indptr.append(base + np.asarray(off[1:], dtype=np.int64))
         base += int(off[-1])
     indptr = np.concatenate(indptr)
-    indices = np.concatenate([b[1] for b in blocks])
-    data = np.concatenate([b[2] for b in blocks])
     small = base < 2 ** 31 - 1 and shape[1] < 2 ** 31 - 1
     dt = np.int32 if small else np.int64
-    m = sp.csr_matrix((data, indices.astype(dt), indptr.astype(dt)), shape=shape)
+    indices = np.concatenate([np.asarray(b[1], dtype=dt) for b in blocks])
+    data = np.concatenate([b[2] for b in blocks])
+    m = sp.csr_matrix((data, indices, indptr.astype(dt)), shape=shape)
     if (data == 0).any():
         m.eliminate_zeros()
     return m

@@ -58,11 +58,17 @@ def vertex_rows(t, rule_p, rule_c, w, s_edge, s_child):
     inv2 = coef[SMOOTH] / np.maximum(n, 1.0) ** 2
     self_w = coef[SMOOTH] * (n - 2.0) / np.maximum(n, 1.0) + 0.75 * coef[CREASE] + coef[CORNER]
     o = rr.spoke_owner
-    e = rr.spoke_edge
-    end = rr.spoke_end(t.edge_vertices)
-    sharp_p = (s_edge[e] > 0) & (rule_p[o] == CREASE)
-    sharp_c = (s_child[e, end] > 0) & (rule_c[o] == CREASE)
-    spoke_w = inv2[o] + 0.125 * (np.where(sharp_p, w[o], 0.0) + np.where(sharp_c, 1.0 - w[o], 0.0))
+    spoke_w = inv2[o]
+    # the crease rule's sharp spokes, looked up only for the (few) vertices that use it
+    cs = np.flatnonzero(((rule_p == CREASE) | (rule_c == CREASE))[o])
+    if len(cs):
+        oc = o[cs]
+        e = rr.spoke_edge[cs]
+        end = (t.edge_vertices[e, 0] != oc).astype(np.int8)
+        sharp_p = (s_edge[e] > 0) & (rule_p[oc] == CREASE)
+        sharp_c = (s_child[e, end] > 0) & (rule_c[oc] == CREASE)
+        spoke_w[cs] += 0.125 * (np.where(sharp_p, w[oc], 0.0) + np.where(sharp_c, 1.0 - w[oc],
+                                                                          0.0))
     face_w = inv2[rr.corner_owner]
     idx, val = rr.fill(self_w, spoke_w, face_w, t.n_vertices)
     return rr.start, idx, val
@@ -89,7 +95,8 @@ class CatmullClark(Subdivider):
         B = csr_from_blocks([vertex_rows(t, sh.rule_parent, sh.rule_child, sh.weight, sh.edge,
                                          sh.edge_child),
                              edge_rows(t, sh.edge_weight),
-                             (np.arange(nf + 1), nv + np.arange(nf), np.ones(nf))],
+                             (np.arange(nf + 1), nv + np.arange(nf, dtype=np.int32),
+                              np.ones(nf))],
                             (nv + ne + nf, nv + nf))
         child_topo = refine_primal(t)
         edge_s = np.zeros(child_topo.n_edges)

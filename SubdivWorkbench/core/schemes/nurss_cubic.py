@@ -51,7 +51,6 @@ Limit masks (:meth:`NurssCubic.limit_masks`):
 import warnings
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..cage import Cage
 from ..stencils import Step, coo, rows_matrix
