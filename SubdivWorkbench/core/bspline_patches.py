@@ -896,7 +896,7 @@ def _fit_twists(patches, records, sharp, cone, regular=1.0):
             spoke_faces.setdefault(r[4], []).append((r, 0))
             spoke_faces.setdefault(r[5], []).append((r, 1))
         rows, rhs = [], []
-        for e, users in spoke_faces.items():
+        for _e, users in spoke_faces.items():
             if len(users) != 2:
                 break
             row = np.zeros(n)
@@ -1495,7 +1495,7 @@ def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True
     corner_idx = ((0, 0), (-1, 0), (-1, -1), (0, -1))
     h = 2.0 ** -depth
     irr_vertices = []
-    for (V, S), W, irr in zip(rects, windows, irregular):
+    for (V, _S), W, irr in zip(rects, windows, irregular):
         a, b = V.shape
         ok = [W[i, j] != _IRREG for i, j in corner_idx]
         level = depth if irr else 0

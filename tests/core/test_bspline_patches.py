@@ -261,7 +261,7 @@ def test_doo_sabin_c1_across_patch_edges():
     ends = []
     t = np.linspace(0.1, 0.9, 5)
     for p in ps.patches:
-        for side, (u, v, du, dv, sgn) in enumerate(((t, 0 * t, 0, 1, -1), (1 + 0 * t, t, 1, 0, 1),
+        for _side, (u, v, du, dv, sgn) in enumerate(((t, 0 * t, 0, 1, -1), (1 + 0 * t, t, 1, 0, 1),
                                                     (t, 1 + 0 * t, 0, 1, 1),
                                                     (0 * t, t, 1, 0, -1))):
             ends.append((p.evaluate(u, v), sgn * p.evaluate(u, v, du=du, dv=dv),

@@ -307,7 +307,7 @@ def test_one_zero_interval_makes_a_C0_crease(update):
                         height=lambda x, y: 2.0 - 0.8 * np.abs(x - 6) + 0.04 * (x - 6) ** 2
                         + 0.3 * np.sin(0.8 * y))
     cur, jumps, smooth = cage, [], []
-    for level in (1, 2, 3, 4):
+    for _level in (1, 2, 3, 4):
         G = refined_grid(cur.topology, G)
         cur = NQ[update].refine(cur, 1)
         ru, _ = grid_intervals(cur, G)

@@ -8,7 +8,6 @@ screenshots.
 import json
 import math
 import os
-import sys
 import tempfile
 import traceback
 
@@ -45,7 +44,6 @@ try:
         assert type(wb).__name__ == "SubdivWorkbenchGui", type(wb).__name__
         return FreeCAD.Version()[:3]
 
-    import SubdivWorkbench as sw
     from SubdivWorkbench.gui import commands, panels, view_surface
 
     @check("commands registered with icons")
@@ -85,7 +83,7 @@ try:
         state["surf"] = surf
         return surf.Status
 
-    for kind, values, counts in (("Cube", {"divisions": 2}, (98 + 0, None)),
+    for kind, values, _counts in (("Cube", {"divisions": 2}, (98 + 0, None)),
                                  ("Cylinder", {"sides": 5, "segments": 2}, None),
                                  ("Torus", {"sides": 5, "rings": 3}, None),
                                  ("Plane", {"nx": 3, "ny": 2}, None)):
