@@ -1,5 +1,6 @@
 """The control cage: points, polygons, per-edge sharpness and knot spacings, validated once."""
 
+import itertools
 import math
 import warnings
 
@@ -21,17 +22,27 @@ def _faces_to_arrays(faces):
     if isinstance(faces, np.ndarray) and faces.ndim == 2:
         k = faces.shape[1]
         return k * np.arange(len(faces) + 1, dtype=np.int64), faces.astype(np.int64).ravel()
-    sizes, flat = [], []
-    for i, f in enumerate(faces):
-        try:
-            f = [int(v) for v in f]
-        except (TypeError, ValueError):
-            raise CageError(f"face {i} is not a sequence of vertex indices: {f!r}", [i]) from None
-        sizes.append(len(f))
-        flat.extend(f)
+    faces = list(faces)
+    try:                      # the common case, done by numpy's and itertools' own loops
+        sizes = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+        values = np.fromiter(itertools.chain.from_iterable(faces), dtype=float,
+                             count=int(sizes.sum()))
+        if not (np.isfinite(values) & (values == np.round(values))).all():
+            raise ValueError
+    except (TypeError, ValueError):
+        bad = next(i for i, f in enumerate(faces) if not _is_index_sequence(f))
+        raise CageError(f"face {bad} is not a sequence of vertex indices: {faces[bad]!r}",
+                        [bad]) from None
     offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
     np.cumsum(sizes, out=offsets[1:])
-    return offsets, np.asarray(flat, dtype=np.int64)
+    return offsets, values.astype(np.int64)
+
+
+def _is_index_sequence(face):
+    try:
+        return all(float(v) == int(v) for v in face)
+    except (TypeError, ValueError, OverflowError):
+        return False
 
 
 def _pairs_values(mapping, what):

@@ -129,3 +129,10 @@ def test_edge_ids_and_boundary_loops():
     top = [f for f in CUBE_FACES if all(v & 1 for v in f)]
     open_box = Cage(CUBE_POINTS, [f for f in CUBE_FACES if f not in top])
     assert open_box.n_boundary_loops == 1 and len(open_box.boundary_edges) == 4
+
+
+@pytest.mark.parametrize("faces", [[(0, 1, 2), (0, "x", 3)], [(0, 1, 2), 5],
+                                   [(0, 1, 2), (0, 1.5, 3)]])
+def test_faces_that_are_not_index_sequences(faces):
+    with pytest.raises(CageError, match="face 1 is not a sequence of vertex indices"):
+        Cage(SQUARE, faces)
