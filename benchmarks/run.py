@@ -2,7 +2,8 @@
 
     /usr/bin/python3 benchmarks/run.py [--cage examples/rook.obj] [--levels 5] [--repeat 3]
 
-Each case runs in a fresh child process so its peak memory (ru_maxrss) is its own. Figures are
+Each case runs in a fresh child process so its peak memory (ru_maxrss after the first
+refinement: the process, the cage and one refinement) is its own. Figures are
 printed with the issue's targets (OpenSubdiv's C++ on this machine: 0.175 s refinement and 0.020 s
 stencil re-application for the rook to level 5). Other benchmark modules in this folder
 (``bench_*.py`` with a ``run()`` function) are run afterwards unless ``--core-only``.
@@ -34,11 +35,14 @@ def measure(cage_path, scheme, levels, repeat, limit):
     sub = make_subdivider(scheme)
     times = []
     out = None
+    peak = None
     for _ in range(repeat):
         out = None                                     # one output alive at a time
         t0 = time.perf_counter()
         out = sub.refine(cage, levels, limit=limit)
         times.append(time.perf_counter() - t0)
+        if peak is None:                               # the peak of one refinement, from start
+            peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     counts = out.n_vertices, out.n_faces
     out = None
     plan = sub.plan(cage, levels, limit=limit)
@@ -48,7 +52,6 @@ def measure(cage_path, scheme, levels, repeat, limit):
         t0 = time.perf_counter()
         plan.apply(moved)
         apply.append(time.perf_counter() - t0)
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return {"scheme": scheme, "levels": levels, "cage_vertices": cage.n_vertices,
             "cage_faces": cage.n_faces, "vertices": counts[0], "faces": counts[1],
             "time_s": min(times), "apply_s": min(apply), "memory_mb": peak,
