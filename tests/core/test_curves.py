@@ -424,10 +424,9 @@ def test_bad_polygons():
     np.testing.assert_allclose(Q[:, 0], np.linspace(0, 2, 5), atol=1e-14)
 
 
-def test_refinement_is_vectorised():
-    import time
+def test_large_closed_curve():
+    """A long closed polygon refines to the counts expected (its speed is in benchmarks/)."""
     P = np.random.default_rng(0).normal(size=(100_000, 3))
-    start = time.perf_counter()
     Q, d = C.refine(P, 3, 2, True, np.ones(100_000))
     assert len(Q) == 400_000 and len(d) == 400_000
-    assert time.perf_counter() - start < 3.0
+    assert np.allclose(d, 0.25)
