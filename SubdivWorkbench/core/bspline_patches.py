@@ -727,7 +727,8 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
     if pack_faces:
         rects = pack(base, cls, holes, accept=tensor.accept if tensor else None, refused=refused)
     else:
-        rects = [np.array([[t.face_offsets[f]]]) for f in range(t.n_faces) if not holes[f]]
+        # one 1 x 1 half-edge grid per visible face
+        rects = list(t.face_offsets[:-1][~holes].astype(np.int64).reshape(-1, 1, 1))
         if tensor:
             refused = [int(g.face[H[0, 0]]) for H in rects if not tensor.accept(H)]
     if refused:
