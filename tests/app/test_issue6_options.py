@@ -7,17 +7,11 @@ from subdiv_app_helpers import DocCase, mesh_points
 
 import SubdivWorkbench as sw
 from SubdivWorkbench.core import Cage, make_subdivider
+from tests.core import shapes
 
 
 def tri_grid(m, n):
-    i, j = np.meshgrid(np.arange(m, dtype=float), np.arange(n, dtype=float), indexing="ij")
-    pts = np.stack([i, j, 0.3 * np.sin(i + 2 * j)], -1).reshape(-1, 3)
-    faces = []
-    for a in range(m - 1):
-        for b in range(n - 1):
-            v = a * n + b
-            faces += [(v, v + n, v + n + 1), (v, v + n + 1, v + 1)]
-    return pts, faces
+    return shapes.tri_grid(m, n, lambda i, j: 0.3 * np.sin(i + 2 * j))
 
 
 def quad_grid(m, n):

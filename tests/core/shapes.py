@@ -49,3 +49,15 @@ def open_grid(m=6, n=5, seed=0):
     faces = [(a * n + b, (a + 1) * n + b, (a + 1) * n + b + 1, a * n + b + 1)
              for a in range(m - 1) for b in range(n - 1)]
     return pts, faces
+
+
+def tri_grid(m, n, height=None):
+    """An open m x n vertex grid of triangles (two per square, counter-clockwise from +z);
+    ``height(i, j)`` gives z (flat without it)."""
+    i, j = np.meshgrid(np.arange(m, dtype=float), np.arange(n, dtype=float), indexing="ij")
+    z = np.zeros_like(i) if height is None else height(i, j)
+    pts = np.stack([i, j, z], -1).reshape(-1, 3)
+    v = (np.arange(m - 1)[:, None] * n + np.arange(n - 1)[None, :]).ravel()
+    faces = np.stack([np.stack([v, v + n, v + n + 1], 1), np.stack([v, v + n + 1, v + 1], 1)],
+                     1).reshape(-1, 3)
+    return pts, [tuple(int(x) for x in f) for f in faces]

@@ -20,22 +20,34 @@ def example(name):
     return io.read(os.path.join(EXAMPLES, f"{name}.obj"))
 
 
-def dyadic_errors(cage, ps, s=3):
-    ref = make_subdivider("catmull-clark").refine(cage, ps.base_level + s, limit=True).points
+def patch_errors(cage, ps, ref, params):
+    """Largest distance of sampled patch points to the nearest of the core's limit points
+    ``ref`` (relative to the cage size): ``(exact regions, corner cells)``. ``params(p)`` gives
+    a patch's ``(us, vs)`` sample parameters."""
     tree = cKDTree(ref)
     exact, corner = [], []
     for p in ps.patches:
-        a, b = p.size
-        us = np.arange(a * 2 ** s + 1) / 2 ** s
-        vs = np.arange(b * 2 ** s + 1) / 2 ** s
+        us, vs = params(p)
         X = p.evaluate_grid(us, vs)
         U, V = np.meshgrid(us, vs, indexing="ij")
         d = tree.query(X.reshape(-1, 3))[0].reshape(U.shape)
         inside = p.in_corner_cell(U, V)
-        exact.append(d[~inside].max())
+        if (~inside).any():
+            exact.append(d[~inside].max())
         if inside.any():
             corner.append(d[inside].max())
-    return max(exact) / cage.bounding_size(), max(corner, default=0.0) / cage.bounding_size()
+    size = cage.bounding_size()
+    return max(exact, default=0.0) / size, max(corner, default=0.0) / size
+
+
+def dyadic(p, s):
+    """Parameters ``k / 2^s`` over a patch: where the vertices ``s`` levels down sit."""
+    return tuple(np.arange(n * 2 ** s + 1) / 2 ** s for n in p.size)
+
+
+def dyadic_errors(cage, ps, s=3):
+    ref = make_subdivider("catmull-clark").refine(cage, ps.base_level + s, limit=True).points
+    return patch_errors(cage, ps, ref, lambda p: dyadic(p, s))
 
 
 @pytest.mark.parametrize("name", ["cube", "torus", "cross", "grid_open", "crease_cube"])
@@ -193,9 +205,8 @@ def ds_errors(cage, ps, scheme="doo-sabin", s=3):
     centre of its cell (``(i + 1/2) 2^-s``); on a boundary side the vertex's limit point is on the
     boundary curve, so that row is sampled on the side itself."""
     ref = make_subdivider(scheme).refine(cage, ps.base_level + s, limit=True).points
-    tree = cKDTree(ref)
-    exact, corner = [0.0], [0.0]
-    for p in ps.patches:
+
+    def params(p):
         a, b = p.size
         us = (np.arange(a * 2 ** s) + 0.5) / 2 ** s
         vs = (np.arange(b * 2 ** s) + 0.5) / 2 ** s
@@ -207,16 +218,8 @@ def ds_errors(cage, ps, scheme="doo-sabin", s=3):
             vs[0] = 0.0
         if 2 in p.boundary_sides:
             vs[-1] = b
-        X = p.evaluate_grid(us, vs)
-        U, V = np.meshgrid(us, vs, indexing="ij")
-        d = tree.query(X.reshape(-1, 3))[0].reshape(U.shape)
-        inside = p.in_corner_cell(U, V)
-        if (~inside).any():
-            exact.append(d[~inside].max())
-        if inside.any():
-            corner.append(d[inside].max())
-    size = cage.bounding_size()
-    return max(exact) / size, max(corner) / size
+        return us, vs
+    return patch_errors(cage, ps, ref, params)
 
 
 @pytest.mark.parametrize("name", ["cube", "torus", "cross", "grid_open", "tri_blob"])
@@ -461,27 +464,15 @@ def nurss_nn_errors(cage, ps, s=3):
     sampled at their knots split ``2^s`` times (the knots of the vertices ``s`` levels down), the
     Catmull-Clark-unit ones at dyadic parameters; nearest core limit point ``s`` levels down."""
     ref = make_subdivider("nurss-cubic").refine(cage, ps.base_level + s, limit=True).points
-    tree = cKDTree(ref)
-    exact, corner = [], []
 
     def split(t):
         t = np.unique(t)
         return np.unique(np.concatenate([np.linspace(a, b, 2 ** s + 1)
                                          for a, b in zip(t[:-1], t[1:])]))
-    for p in ps.patches:
-        if any(p.irregular):
-            us = np.arange(p.size[0] * 2 ** s + 1) / 2 ** s
-            vs = np.arange(p.size[1] * 2 ** s + 1) / 2 ** s
-        else:
-            us, vs = split(p.uknots), split(p.vknots)
-        X = p.evaluate_grid(us, vs)
-        U, V = np.meshgrid(us, vs, indexing="ij")
-        d = tree.query(X.reshape(-1, 3))[0].reshape(U.shape)
-        inside = p.in_corner_cell(U, V)
-        exact.append(d[~inside].max())
-        if inside.any():
-            corner.append(d[inside].max())
-    return max(exact) / cage.bounding_size(), max(corner, default=0.0) / cage.bounding_size()
+
+    def params(p):
+        return dyadic(p, s) if any(p.irregular) else (split(p.uknots), split(p.vknots))
+    return patch_errors(cage, ps, ref, params)
 
 
 def test_non_uniform_cubic_nurss_closed_box_with_extraordinary_corners():

@@ -9,20 +9,14 @@ from scipy.spatial import cKDTree
 from SubdivWorkbench.core import Cage, make_subdivider
 from SubdivWorkbench.core import io
 
+from . import shapes
 from .shapes import CUBE_FACES, CUBE_POINTS, open_grid
 
 INF = float("inf")
 
 
 def tri_grid(m, n):
-    i, j = np.meshgrid(np.arange(m, dtype=float), np.arange(n, dtype=float), indexing="ij")
-    pts = np.stack([i, j, 0.2 * np.sin(i + 2 * j)], -1).reshape(-1, 3)
-    faces = []
-    for a in range(m - 1):
-        for b in range(n - 1):
-            v = a * n + b
-            faces += [(v, v + n, v + n + 1), (v, v + n + 1, v + 1)]
-    return pts, faces
+    return shapes.tri_grid(m, n, lambda i, j: 0.2 * np.sin(i + 2 * j))
 
 
 def same_cage(a, b):

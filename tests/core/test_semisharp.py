@@ -18,6 +18,7 @@ import pytest
 from SubdivWorkbench.core import Cage, make_subdivider
 from SubdivWorkbench.core.schemes._sharp import LevelSharpness, visible_faces
 
+from . import shapes
 from .shapes import CUBE_FACES, CUBE_POINTS, open_grid
 
 INF = float("inf")
@@ -35,14 +36,7 @@ def octahedron():
 
 def tri_grid(m, n, seed=1):
     rng = np.random.default_rng(seed)
-    i, j = np.meshgrid(np.arange(m, dtype=float), np.arange(n, dtype=float), indexing="ij")
-    pts = np.stack([i, j, 0.4 * rng.standard_normal(i.shape)], -1).reshape(-1, 3)
-    faces = []
-    for a in range(m - 1):
-        for b in range(n - 1):
-            v = a * n + b
-            faces += [(v, v + n, v + n + 1), (v, v + n + 1, v + 1)]
-    return pts, faces
+    return shapes.tri_grid(m, n, lambda i, j: 0.4 * rng.standard_normal(i.shape))
 
 
 # cages with sharpness features: (scheme, points, faces, edge sharpness, vertex sharpness)
