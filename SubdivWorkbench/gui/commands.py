@@ -10,7 +10,7 @@ import FreeCADGui
 
 from ..app import api
 from ..app.compat import QT_TRANSLATE_NOOP, translate
-from ..app.surface import is_subdiv_surface
+from ..app.surface import MAX_LEVELS, is_subdiv_surface
 from . import icon_path
 from .panels import PrimitivePanel, transaction
 
@@ -91,9 +91,9 @@ class EditEdges(_Command):
         FreeCADGui.ActiveDocument.setEdit(selected_surfaces()[0].Name, 0)
 
 
-class ChangeLevel(_Command):
-    def __init__(self, step, icon, menu, tip):
-        self.step, self.icon, self.menu, self.tip = step, icon, menu, tip
+class _OnSelectedSurfaces(_Command):
+    """A command on every selected surface, as one undo step named ``undo`` (in ``context``)."""
+    context = undo = ""
 
     def IsActive(self):
         return bool(selected_surfaces())
@@ -101,47 +101,45 @@ class ChangeLevel(_Command):
     def Activated(self):
         surfaces = selected_surfaces()
         doc = surfaces[0].Document
+        transaction(doc, translate(self.context, self.undo), lambda: self.act(surfaces, doc))
 
-        def change():
-            for obj in surfaces:
-                obj.Levels = max(0, min(obj.Levels + self.step, 12))
-            doc.recompute()
-        transaction(doc, translate("Subdiv_Level", "Change subdivision level"), change)
+    def act(self, surfaces, doc):
+        raise NotImplementedError
 
 
-class ToggleCage(_Command):
+class ChangeLevel(_OnSelectedSurfaces):
+    context, undo = "Subdiv_Level", QT_TRANSLATE_NOOP("Subdiv_Level", "Change subdivision level")
+
+    def __init__(self, step, icon, menu, tip):
+        self.step, self.icon, self.menu, self.tip = step, icon, menu, tip
+
+    def act(self, surfaces, doc):
+        for obj in surfaces:
+            obj.Levels = max(0, min(obj.Levels + self.step, MAX_LEVELS))
+        doc.recompute()
+
+
+class ToggleCage(_OnSelectedSurfaces):
     icon = "ToggleCage.svg"
     menu = QT_TRANSLATE_NOOP("Subdiv_ToggleCage", "Toggle cage")
     tip = QT_TRANSLATE_NOOP("Subdiv_ToggleCage", "Show or hide the control cage of the "
                             "selected subdivision surfaces")
+    context, undo = "Subdiv_ToggleCage", menu
 
-    def IsActive(self):
-        return bool(selected_surfaces())
-
-    def Activated(self):
-        surfaces = selected_surfaces()
-        doc = surfaces[0].Document
-
-        def toggle():
-            for obj in surfaces:
-                obj.ViewObject.ShowCage = not obj.ViewObject.ShowCage
-        transaction(doc, translate("Subdiv_ToggleCage", "Toggle cage"), toggle)
+    def act(self, surfaces, doc):
+        for obj in surfaces:
+            obj.ViewObject.ShowCage = not obj.ViewObject.ShowCage
 
 
-class ToMesh(_Command):
+class ToMesh(_OnSelectedSurfaces):
     icon = "ToMesh.svg"
     menu = QT_TRANSLATE_NOOP("Subdiv_ToMesh", "Convert to mesh")
     tip = QT_TRANSLATE_NOOP("Subdiv_ToMesh", "Copy the selected surfaces' limit meshes into "
                             "plain Mesh features")
+    context, undo = "Subdiv_ToMesh", menu
 
-    def IsActive(self):
-        return bool(selected_surfaces())
-
-    def Activated(self):
-        surfaces = selected_surfaces()
-        doc = surfaces[0].Document
-        transaction(doc, translate("Subdiv_ToMesh", "Convert to mesh"),
-                    lambda: [api.to_mesh_feature(o) for o in surfaces])
+    def act(self, surfaces, doc):
+        return [api.to_mesh_feature(o) for o in surfaces]
 
 
 class Export(_Command):
