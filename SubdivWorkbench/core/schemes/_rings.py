@@ -51,10 +51,6 @@ class RingRows:
             self._spoke_edge = np.concatenate([he_edge[self.corner], he_edge[self._incoming]])
         return self._spoke_edge
 
-    def spoke_end(self, edge_vertices):
-        """0 or 1: which end of its edge the owner of each spoke is."""
-        return (edge_vertices[self.spoke_edge, 0] != self.spoke_owner).astype(np.int8)
-
     def columns(self, face_col0=0, face_cols=None):
         """Column of every slot: V, the spoke neighbours, ``face_col0 + face`` (or
         ``face_cols``, one per corner, e.g. the vertex opposite in a quad)."""

@@ -152,19 +152,6 @@ def classify(cage, s_edge, s_vertex):
     return _rule(n, s_vertex)
 
 
-def crease_entries(ev, sharp, coef, row_offset=0):
-    """Triplets ``(v, other end, coef[v] / 8)`` of the crease rule over the ``sharp`` edges."""
-    rows, cols, vals = [], [], []
-    for end in (0, 1):
-        v = ev[:, end]
-        m = sharp[:, end] if sharp.ndim == 2 else sharp
-        m = m & (coef[v] != 0)
-        rows.append(v[m] + row_offset)
-        cols.append(ev[m, 1 - end])
-        vals.append(coef[v[m]] / 8.0)
-    return rows, cols, vals
-
-
 class LevelSharpness:
     """Everything one primal refinement step needs to know about sharpness (module docstring).
 

@@ -5,8 +5,6 @@ cage without points) and :meth:`Subdivider.limit_masks`; planning, refining, ste
 output-size guard live here once.
 """
 
-import numpy as np
-
 from ..cage import Cage
 from ..errors import CageError
 from ..stencils import Plan
@@ -93,8 +91,3 @@ class Subdivider:
 
     def __repr__(self):
         return f"<Subdivider {self.name}>"
-
-
-def angles(k, n):
-    """``2 pi k / n`` as floats."""
-    return 2.0 * np.pi * np.asarray(k, dtype=float) / np.asarray(n, dtype=float)

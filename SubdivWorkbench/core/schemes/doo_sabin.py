@@ -28,28 +28,6 @@ def corner_weights(n):
     return a
 
 
-def face_corner_entries(t, weights_of_size, row_of_he=None, scale=None):
-    """Triplets ``(row_of_he[h], P_j, scale[h] * W[i, j])`` for every corner h (position i in its
-    face) and every corner j of the same face, with ``W = weights_of_size(n)``."""
-    rows, cols, vals = [], [], []
-    sizes = t.face_sizes
-    for n in np.unique(sizes):
-        faces = np.flatnonzero(sizes == n)
-        base = t.face_offsets[faces]
-        W = weights_of_size(int(n))
-        i = np.arange(n)
-        he_i = base[:, None, None] + i[None, :, None]         # (f, n, 1)
-        he_j = base[:, None, None] + i[None, None, :]         # (f, 1, n)
-        r = he_i if row_of_he is None else row_of_he[he_i]
-        w = np.broadcast_to(W[None], (len(faces), n, n))
-        if scale is not None:
-            w = w * scale[he_i]
-        rows.append(np.broadcast_to(r, w.shape).ravel())
-        cols.append(np.broadcast_to(t.face_indices[he_j], w.shape).ravel())
-        vals.append(w.ravel())
-    return rows, cols, vals
-
-
 def corner_matrix(t, weights_of_size, boundary, n_rows, boundary_weights=None):
     """CSR matrix of the new corner points (rows ``h``: ``sum_j W[i, j] P_j`` over the face of
     corner h, ``W = weights_of_size(n)``, an (n, n) array) and the
@@ -85,15 +63,6 @@ def corner_matrix(t, weights_of_size, boundary, n_rows, boundary_weights=None):
     indptr[nh:nh + 2 * len(boundary)] = b0 + 2 * np.arange(2 * len(boundary))
     indptr[-1] = nnz
     return sp.csr_matrix((val, idx, indptr.astype(np.int32)), shape=(n_rows, t.n_vertices))
-
-
-def boundary_entries(t, boundary, row0):
-    """Triplets of the Chaikin points of each boundary half-edge ``u -> w``."""
-    u = t.face_indices[boundary]
-    w = t.he_tip[boundary]
-    r = row0 + 2 * np.arange(len(boundary))
-    return [r, r, r + 1, r + 1], [u, w, u, w], [np.full(len(r), 0.75), np.full(len(r), 0.25),
-                                                np.full(len(r), 0.25), np.full(len(r), 0.75)]
 
 
 @register
