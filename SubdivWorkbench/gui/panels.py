@@ -1,10 +1,8 @@
-"""Task panels: editing knot spacings / sharpness of cage edges, creating cage primitives.
+"""Task panels: creating cage primitives (the cage edit panel is in :mod:`.cage_editor_panel`).
 
 Each change a panel makes is one undo step (``openTransaction`` / ``commitTransaction``).
 ``ACTIVE`` holds the panel on screen (tests and macros reach it there).
 """
-
-import math
 
 import FreeCAD
 import FreeCADGui
@@ -13,7 +11,6 @@ from PySide import QtGui
 from ..app import api
 from ..app.compat import translate
 from . import icon_path
-from .view_surface import stored_edges
 
 #: the panel currently shown, or None
 ACTIVE = None
@@ -41,142 +38,10 @@ def _spin(value, lo, hi, decimals=3, step=0.1):
     return box
 
 
-class EdgePanel:
-    """Knot spacings and sharpness of the selected cage edges of a SubdivSurface."""
-
-    def __init__(self, obj):
-        global ACTIVE
-        self.obj = obj
-        self.form = QtGui.QWidget()
-        self.form.setWindowTitle(translate("SubdivWorkbench", "Cage edges"))
-        self.form.setWindowIcon(QtGui.QIcon(icon_path("EditEdges.svg")))
-        layout = QtGui.QVBoxLayout(self.form)
-        layout.addWidget(QtGui.QLabel(translate(
-            "SubdivWorkbench", "Select edges here or click cage edges in the 3D view.")))
-        self.list = QtGui.QListWidget()
-        self.list.setSelectionMode(QtGui.QAbstractItemView.ExtendedSelection)
-        layout.addWidget(self.list)
-        grid = QtGui.QGridLayout()
-        self.spacing = _spin(1.0, 0.0, 1e6, 4)
-        self.spacing.setToolTip(translate("SubdivWorkbench", "Knot spacing (0 = crease)"))
-        self.apply_spacing_button = QtGui.QPushButton(translate("SubdivWorkbench",
-                                                                "Set spacing"))
-        self.sharpness = _spin(0.0, 0.0, 10.0, 3)
-        self.sharpness.setToolTip(translate("SubdivWorkbench", "Crease sharpness"))
-        self.infinite = QtGui.QCheckBox(translate("SubdivWorkbench", "Sharp crease (inf)"))
-        self.apply_sharpness_button = QtGui.QPushButton(translate("SubdivWorkbench",
-                                                                  "Set sharpness"))
-        self.reset_button = QtGui.QPushButton(translate("SubdivWorkbench", "Reset to default"))
-        grid.addWidget(QtGui.QLabel(translate("SubdivWorkbench", "Knot spacing")), 0, 0)
-        grid.addWidget(self.spacing, 0, 1)
-        grid.addWidget(self.apply_spacing_button, 0, 2)
-        grid.addWidget(QtGui.QLabel(translate("SubdivWorkbench", "Sharpness")), 1, 0)
-        grid.addWidget(self.sharpness, 1, 1)
-        grid.addWidget(self.apply_sharpness_button, 1, 2)
-        grid.addWidget(self.infinite, 2, 1)
-        grid.addWidget(self.reset_button, 2, 2)
-        layout.addLayout(grid)
-        self.apply_spacing_button.clicked.connect(self.apply_spacing)
-        self.apply_sharpness_button.clicked.connect(self.apply_sharpness)
-        self.reset_button.clicked.connect(self.reset)
-        self.list.itemSelectionChanged.connect(self._highlight)
-        self.refresh()
-        FreeCADGui.Selection.addObserver(self)
-        ACTIVE = self
-
-    # ---- list -----------------------------------------------------------------------------------
-    def refresh(self):
-        keep = set(self.selected_rows())
-        self.edges = stored_edges(self.obj)
-        knots, sharp = dict(self.obj.KnotSpacings), dict(self.obj.Sharpness)
-        self.list.blockSignals(True)
-        self.list.clear()
-        for k, (i, j) in enumerate(self.edges.tolist()):
-            text = f"{k}: {i}-{j}"
-            d = [knots.get(f"{i}-{j}"), knots.get(f"{j}-{i}")]
-            if any(d):
-                text += "   " + translate("SubdivWorkbench", "spacing") + \
-                    f" {d[0] or '-'} / {d[1] or '-'}"
-            s = sharp.get(f"{i}-{j}")
-            if s:
-                text += "   " + translate("SubdivWorkbench", "sharpness") + f" {s}"
-            item = QtGui.QListWidgetItem(text)
-            self.list.addItem(item)
-            item.setSelected(k in keep)
-        self.list.blockSignals(False)
-
-    def selected_rows(self):
-        return sorted(self.list.row(item) for item in self.list.selectedItems())
-
-    def selected_edges(self):
-        return [tuple(self.edges[r].tolist()) for r in self.selected_rows()]
-
-    def select_edges(self, ids, add=False):
-        if not add:
-            self.list.clearSelection()
-        for k in ids:
-            if 0 <= k < self.list.count():
-                self.list.item(k).setSelected(True)
-
-    def _highlight(self):
-        vp = getattr(self.obj.ViewObject, "Proxy", None)
-        if vp is not None and hasattr(vp, "set_picked"):
-            vp.set_picked(self.selected_rows())
-
-    # ---- edits (one undo step each) --------------------------------------------------------------
-    def _edit(self, name, fn, *args):
-        edges = self.selected_edges()
-        if not edges:
-            FreeCAD.Console.PrintWarning(translate("SubdivWorkbench", "No cage edges selected")
-                                         + "\n")
-            return False
-        transaction(self.obj.Document, name, fn, self.obj, edges, *args)
-        self.refresh()
-        return True
-
-    def apply_spacing(self):
-        return self._edit(translate("SubdivWorkbench", "Set knot spacing"),
-                          api.set_knot_spacing, float(self.spacing.value()))
-
-    def apply_sharpness(self):
-        value = math.inf if self.infinite.isChecked() else float(self.sharpness.value())
-        return self._edit(translate("SubdivWorkbench", "Set sharpness"), api.set_sharpness,
-                          value if value > 0 else None)
-
-    def reset(self):
-        def both(obj, edges):
-            api.set_knot_spacing(obj, edges, None, recompute=False)
-            api.set_sharpness(obj, edges, None)
-        return self._edit(translate("SubdivWorkbench", "Reset cage edges"), both)
-
-    # ---- selection observer: CageEdge<n> picked in the 3D view -----------------------------------
-    def addSelection(self, doc, obj, sub, pnt):
-        if obj == self.obj.Name and str(sub).startswith("CageEdge"):
-            try:
-                self.select_edges([int(str(sub)[len("CageEdge"):])], add=True)
-            except ValueError:
-                pass
-
-    def clearSelection(self, doc):
-        pass
-
-    # ---- task dialog ------------------------------------------------------------------------------
-    def getStandardButtons(self):
-        return int(QtGui.QDialogButtonBox.Close)
-
-    def _close(self):
-        global ACTIVE
-        FreeCADGui.Selection.removeObserver(self)
-        ACTIVE = None
-        FreeCADGui.ActiveDocument.resetEdit()
-        FreeCADGui.Control.closeDialog()
-        return True
-
-    def accept(self):
-        return self._close()
-
-    def reject(self):
-        return self._close()
+def EdgePanel(obj):            # noqa: N802 - the old panel's name; the cage panel has its edges
+    """The *Edit cage* panel of ``obj`` (knot spacings and sharpness of its edges included)."""
+    from .cage_editor_panel import CageEditPanel
+    return CageEditPanel(obj)
 
 
 #: parameters per primitive: (name, label, default, minimum, maximum, is integer)

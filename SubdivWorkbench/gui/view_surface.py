@@ -4,9 +4,11 @@ The class and module names are stored in documents: keep
 ``SubdivWorkbench.gui.view_surface.ViewProviderSubdivSurface``.
 
 Cage edges are drawn in colour: creases (infinite sharpness or a zero knot spacing) red,
-semi-sharp edges orange, edges with their own knot spacing blue, edges picked in the edge panel
-yellow. Picking a cage line in the 3D view selects the sub-element ``CageEdge<n>`` (``n`` indexes
-:func:`stored_edges`).
+semi-sharp edges orange, edges with their own knot spacing blue. Picking a cage line in the 3D
+view selects the sub-element ``Edge<k>`` (row k-1 of :func:`stored_edges`: numbered from 1, as
+FreeCAD 1.0 drops an index 0). Double-click (or *Edit cage*) enters the cage edit mode of
+:mod:`.cage_editor`: vertices, edges and faces become pickable (``Vertex<k>``, ``Edge<k>``,
+``Face<k>``), with a dragger and the *Edit cage* task panel.
 """
 
 import math
@@ -131,9 +133,13 @@ class ViewProviderSubdivSurface:
         if prop in ("CagePoints", "CageFaceSizes", "CageFaceIndices", "Sharpness",
                     "KnotSpacings"):
             self.update_cage(obj)
+        editor = getattr(self, "editor", None)
+        if editor is not None:
+            editor.on_document(prop)
 
     def _show(self, vobj):
-        self.switch.whichChild = 0 if (vobj.ShowCage and vobj.Visibility) else -1
+        editing = getattr(self, "editor", None) is not None
+        self.switch.whichChild = 0 if (vobj.ShowCage and vobj.Visibility and not editing) else -1
 
     def onChanged(self, vobj, prop):
         if prop in ("ShowCage", "Visibility") and hasattr(self, "switch"):
@@ -142,12 +148,19 @@ class ViewProviderSubdivSurface:
             self.style.lineWidth = vobj.CageLineWidth
 
     def getElementPicked(self, pp):
-        """``CageEdge<n>`` for a click on a cage line."""
+        """``Vertex<k>`` / ``Edge<k>`` / ``Face<k>`` (from 1) for a click on the cage."""
         from pivy import coin
+        editor = getattr(self, "editor", None)
+        if editor is not None:
+            name = editor.element_picked(pp)
+            if name is not None:
+                return name
+            if pp.getPath().containsNode(editor.scene):
+                return None            # the dragger: not a selection
         detail = pp.getDetail()
         if detail is not None and detail.isOfType(coin.SoLineDetail.getClassTypeId()) \
                 and pp.getPath().containsNode(self.lines):
-            return f"CageEdge{coin.cast(detail, 'SoLineDetail').getLineIndex()}"
+            return f"Edge{coin.cast(detail, 'SoLineDetail').getLineIndex() + 1}"
         raise NotImplementedError     # let the mesh view provider handle its facets
 
     # ---- editing --------------------------------------------------------------------------------
@@ -165,7 +178,7 @@ class ViewProviderSubdivSurface:
 
     def setupContextMenu(self, vobj, menu):
         from PySide import QtGui
-        action = QtGui.QAction(compat.translate("SubdivWorkbench", "Edit cage edges"), menu)
+        action = QtGui.QAction(compat.translate("SubdivWorkbench", "Edit cage"), menu)
         action.triggered.connect(lambda: self.doubleClicked(vobj))
         menu.addAction(action)
 
@@ -173,17 +186,29 @@ class ViewProviderSubdivSurface:
         if mode != 0:
             return None
         import FreeCADGui
-        from .panels import EdgePanel
-        FreeCADGui.Control.showDialog(EdgePanel(vobj.Object))
+        from .cage_editor import CageEditor
+        from .cage_editor_panel import CageEditPanel
+        if getattr(self, "editor", None) is not None:
+            self.editor.close()
+        self.editor = CageEditor(vobj)
+        if hasattr(self, "switch"):
+            self._show(vobj)
+        panel = CageEditPanel(vobj.Object, self.editor)
+        self.editor.panel = panel
+        FreeCADGui.Control.showDialog(panel)
         return True
 
     def unsetEdit(self, vobj, mode=0):
         if mode != 0:
             return None
         import FreeCADGui
+        editor = getattr(self, "editor", None)
+        self.editor = None
+        if editor is not None:
+            editor.close()
+        if hasattr(self, "switch"):
+            self._show(vobj)
         FreeCADGui.Control.closeDialog()
-        if hasattr(self, "picked"):
-            self.set_picked([])
         return True
 
     # ---- state: nothing to store ----------------------------------------------------------------
