@@ -6,6 +6,8 @@ first use of one of its names:
 >>> import SubdivWorkbench as sw
 >>> surf = sw.make_subdiv_surface(source=box, levels=3)
 >>> sw.set_knot_spacing(surf, [(0, 1)], 0.5)
+>>> cube = sw.make_cage_primitive("cube")
+>>> sw.extrude_faces(cube, [0], 2.0)          # cage edits (app/cage_edit.py), one undo step
 """
 
 __version__ = "0.1.0"
@@ -16,6 +18,10 @@ _API = {name: "app.api" for name in (
     "set_knot_spacing", "set_sharpness", "set_corner_sharpness", "set_holes", "cage_edges",
     "to_mesh_feature", "export_mesh")}
 _API["make_subdiv_curve"] = "app.curve"
+_API.update({name: "app.cage_edit" for name in (
+    "move_cage_points", "transform_cage_points", "extrude_faces", "inset_faces", "loop_cut",
+    "split_edge", "delete_faces", "merge_vertices", "detach_source", "import_cage",
+    "export_cage")})
 _API.update({name: "app.shape_api" for name in (
     "make_subdiv_shape", "continuity_report", "export_shape")})
 
