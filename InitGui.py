@@ -24,7 +24,8 @@ class SubdivWorkbenchGui(Workbench):  # noqa: F821 - Workbench is given by FreeC
         groups = collect_commands()
         for module, names in groups:
             title = tr("Workbench", "Subdivision") if module == "commands" else \
-                tr("Workbench", "Subdivision " + module.replace("_commands", ""))
+                tr("Workbench", "Subdivision "
+                   + module.replace("_commands", "").replace("_", " "))
             self.appendToolbar(title, names)
             self.appendMenu(tr("Workbench", "&Subdivision"), names)
         FreeCAD.Console.PrintLog(f"SubdivWorkbench: {sum(len(n) for _, n in groups)} commands "

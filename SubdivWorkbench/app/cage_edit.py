@@ -39,7 +39,7 @@ CAGE_PROPERTIES = ("CagePoints", "CageFaceSizes", "CageFaceIndices", "HoleFaces"
 SURFACE_OPTIONS = ("scheme", "levels", "limit", "name")
 
 
-# ---- moving points (same topology: the cached stencils are reused) -----------------------------
+# ---- moving points (same topology: the cached stencils are reused) -------------------------------
 def move_cage_points(surf, indices, delta=None, positions=None):
     """Move cage points ``indices`` by ``delta`` (one vector for all, or one per point) or to
     ``positions`` (one per point, in the order of ``indices``). Vectors may be FreeCAD Vectors,
@@ -91,7 +91,7 @@ def transform_cage_points(surf, indices, scale=1.0, rotation=None, center=None):
     return _one_step(surf, "Transform cage points", run)
 
 
-# ---- topology operations ------------------------------------------------------------------------
+# ---- topology operations -------------------------------------------------------------------------
 def extrude_faces(surf, faces, distance):
     """Extrude cage ``faces`` by ``distance`` along their normals, adjacent ones as one region
     (see :func:`SubdivWorkbench.core.cage_ops.extrude_faces`)."""
@@ -141,7 +141,7 @@ def detach_source(surf):
     return _one_step(surf, "Detach cage from source", run)
 
 
-# ---- files -------------------------------------------------------------------------------------
+# ---- files ---------------------------------------------------------------------------------------
 def import_cage(path, doc=None, **options):
     """A new SubdivSurface with the cage of an OBJ (OpenSubdiv tags kept: creases, corners,
     holes, knots, boundary mode, crease method), OFF or PLY file, read by the workbench's own
@@ -188,7 +188,7 @@ def export_cage(surf, path):
     return path
 
 
-# ---- the one undo step -------------------------------------------------------------------------
+# ---- the one undo step ---------------------------------------------------------------------------
 def _open(doc, title):
     """Open a transaction named ``title`` unless one is open; whether this call opened it."""
     active = FreeCAD.getActiveTransaction() if hasattr(FreeCAD, "getActiveTransaction") \
@@ -242,7 +242,7 @@ def _restore(surf, saved):
             setattr(surf, name, value)
 
 
-# ---- helpers -----------------------------------------------------------------------------------
+# ---- helpers -------------------------------------------------------------------------------------
 def _require(surf):
     if not is_subdiv_surface(surf):
         raise TypeError(f"{getattr(surf, 'Label', surf)!r} is not a SubdivSurface")

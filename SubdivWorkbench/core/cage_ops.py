@@ -62,7 +62,7 @@ class Edit:
     new_edges: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=INDEX))
 
 
-# ---- selections --------------------------------------------------------------------------------
+# ---- selections ----------------------------------------------------------------------------------
 def _int_array(values, what):
     arr = np.asarray([values] if np.isscalar(values) else list(values))
     if arr.size == 0:
@@ -119,7 +119,7 @@ def _finite(value, what):
     return value
 
 
-# ---- geometry ---------------------------------------------------------------------------------
+# ---- geometry ------------------------------------------------------------------------------------
 def face_normals(cage):
     """(f, 3) unit normals (Newell's method; zero for a degenerate face)."""
     t = cage.topology
@@ -135,7 +135,7 @@ def _unit(v):
     return v / np.where(length > 1e-300, length, 1.0)
 
 
-# ---- building the result ----------------------------------------------------------------------
+# ---- building the result -------------------------------------------------------------------------
 def _finish(cage, what, points, offsets, indices, *, vertex_pre, edge_src, edge_dst,
             face_map, vertex_src=None, vertex_dst=None, hole_src=None, hole_dst=None,
             new_points=(), new_faces=(), new_edges=None):
@@ -219,7 +219,7 @@ def _offsets(sizes):
     return off
 
 
-# ---- moving points ----------------------------------------------------------------------------
+# ---- moving points -------------------------------------------------------------------------------
 def move_points(cage, vertices, delta=None, positions=None):
     """The cage with ``vertices`` moved by ``delta`` ((3,) or (k, 3)) or put at ``positions``
     ((k, 3), in the order of ``vertices``). Topology and values unchanged."""
@@ -268,7 +268,7 @@ def _same_topology(cage, pts):
     return Edit(out, np.arange(cage.n_vertices, dtype=INDEX), np.arange(cage.n_faces, dtype=INDEX))
 
 
-# ---- extrude and inset (region) ---------------------------------------------------------------
+# ---- extrude and inset (region) ------------------------------------------------------------------
 def _region(cage, faces, what):
     """Topology of a region extrude: ``(sel, bd_he, r, indices, side)``.
 
@@ -371,7 +371,7 @@ def inset_faces(cage, faces, amount):
     return _region_edit(cage, "inset", ids, sel, ring, r, indices, side, pts)
 
 
-# ---- splitting edges ----------------------------------------------------------------------------
+# ---- splitting edges -----------------------------------------------------------------------------
 def _insert_points(cage, he_after, new_ids):
     """Face arrays with point ``new_ids[k]`` inserted after half-edge ``he_after[k]``."""
     t = cage.topology
@@ -512,7 +512,7 @@ def loop_cut(cage, edge, t=0.5):
                    new_faces=np.concatenate([faces, added]), new_edges=np.stack([m0, m1], 1))
 
 
-# ---- removing -------------------------------------------------------------------------------------
+# ---- removing ------------------------------------------------------------------------------------
 def delete_faces(cage, faces):
     """The cage without ``faces``: their edges become boundary where a face remains on the other
     side, and points no face uses any more are dropped (``point_map`` -1)."""

@@ -50,7 +50,7 @@ def check_valid(cage):
     assert subdivide(cage, "catmull-clark", 1).n_faces == int(cage.face_sizes.sum())
 
 
-# ---- extrude ----------------------------------------------------------------------------------
+# ---- extrude -------------------------------------------------------------------------------------
 def test_extrude_one_face_of_the_cube():
     c = cube(sharpness={(0, 1): 2.0, (2, 3): INF}, corner_sharpness={0: 3.0})
     e = ops.extrude_faces(c, [0], 0.5)
@@ -100,7 +100,7 @@ def test_negative_extrude_goes_inwards():
     np.testing.assert_allclose(out.points[list(out.faces[1])][:, 0], 0.75)
 
 
-# ---- inset ------------------------------------------------------------------------------------
+# ---- inset ---------------------------------------------------------------------------------------
 def test_inset_one_face():
     c = cube(sharpness={(0, 1): 2.0})
     out = ops.inset_faces(c, [0], 0.2).cage
@@ -130,7 +130,7 @@ def test_inset_region_of_a_grid_keeps_inner_points():
     np.testing.assert_allclose([rim[:, 0].min(), rim[:, 0].max()], [1.1, 2.9])
 
 
-# ---- loop cut and split -------------------------------------------------------------------------
+# ---- loop cut and split --------------------------------------------------------------------------
 @pytest.mark.parametrize("t", [0.5, 0.25])
 def test_loop_cut_on_the_cube(t):
     c = cube(sharpness={(0, 1): 2.0}, holes=[2])
@@ -269,7 +269,7 @@ def test_merge_that_pinches_the_boundary_is_refused():
         ops.merge_vertices(Cage(P, F), 0, 8)     # opposite corners: two fans at one point
 
 
-# ---- refusals name the problem and change nothing -------------------------------------------------
+# ---- refusals name the problem and change nothing ------------------------------------------------
 @pytest.mark.parametrize("call, match", [
     (lambda c: ops.extrude_faces(c, range(6), 1.0), "no boundary"),
     (lambda c: ops.extrude_faces(c, [], 1.0), "no faces"),
@@ -302,7 +302,7 @@ def test_loop_cut_between_two_non_quads_is_refused():
         ops.loop_cut(c, (0, 6))                 # the diagonal between the two triangles
 
 
-# ---- moving ---------------------------------------------------------------------------------------
+# ---- moving --------------------------------------------------------------------------------------
 def test_move_and_transform_points():
     c = cube(sharpness={(0, 1): 2.0})
     out = ops.move_points(c, [0, 1], delta=[1, 0, 0]).cage
@@ -319,7 +319,7 @@ def test_move_and_transform_points():
     np.testing.assert_allclose(out.points[4], [1, 0.25, 0.25])
 
 
-# ---- properties -----------------------------------------------------------------------------------
+# ---- properties ----------------------------------------------------------------------------------
 TORUS = torus(6, 6)
 
 
