@@ -406,3 +406,37 @@ def test_loop_cut_counts_on_the_torus(edge_index, t):
     # each new point lies on its split edge at t from the i side
     pts = e.cage.points[e.new_points]
     assert np.isclose(np.linalg.norm(pts[0] - P[i]), t * np.linalg.norm(P[j] - P[i]))
+
+
+CAGES = {"mixed": mixed_cage(), "grid": open_grid(5, 4), "torus": torus(4, 6),
+         "cube": (CUBE_POINTS, CUBE_FACES)}
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.sampled_from(sorted(CAGES)), st.integers(0, 10 ** 6), st.floats(0.05, 0.95))
+def test_loop_cut_properties(name, pick, t):
+    P, F = CAGES[name]
+    c = Cage(P, F)
+    e = int(pick % c.n_edges)
+    i, j = (int(v) for v in c.edges[e])
+    sides = [f for f in range(c.n_faces) if {i, j} <= set(F[f])]
+    if all(len(F[f]) != 4 for f in sides):
+        with pytest.raises(CageError, match="no quad on either side"):
+            ops.loop_cut(c, (i, j), t)
+        return
+    edit = ops.loop_cut(c, (i, j), t)
+    out = edit.cage
+    k, q = len(edit.new_points), len(edit.new_edges)
+    assert counts(out) == (c.n_vertices + k, c.n_edges + k + q, c.n_faces + q)
+    assert out.euler_characteristic == c.euler_characteristic
+    assert out.n_boundary_loops == c.n_boundary_loops
+    np.testing.assert_array_equal(out.points[:c.n_vertices], c.points)
+    # every new point splits an old edge at t or 1 - t, and the given edge at t from i
+    for m in edit.new_points:
+        nb = [v for v in range(c.n_vertices) if frozenset((v, int(m))) in edge_set(out.faces)]
+        assert len(nb) == 2 and frozenset(nb) in edge_set(F)
+        a, b = P[nb[0]], P[nb[1]]
+        s = np.linalg.norm(out.points[m] - a) / np.linalg.norm(b - a)
+        assert min(abs(s - t), abs(s - (1 - t))) < 1e-9
+    assert any(np.allclose(out.points[m], P[i] + t * (P[j] - P[i])) for m in edit.new_points)
+    check_valid(out)
