@@ -31,6 +31,8 @@ FACE_TRANSPARENCY = 0.8
 DRAGGER_SIZE = 0.12
 #: dragger modes: name -> (dragger class, rotation of its local x (and y) axes)
 MODES = ("free", "x", "y", "z", "xy", "yz", "zx")
+#: how often a held dragger is read (ms): the live preview's update period at most
+POLL_MS = 30
 
 
 def element_name(kind, index):
@@ -53,12 +55,16 @@ def parse_element(name):
     return kind, int(digits) - 1
 
 
-def selected_elements(obj):
+def selected_elements(obj, drop_stale=False):
     """``{"Vertex": [...], "Edge": [...], "Face": [...]}`` (0-based, sorted) of ``obj`` in
-    FreeCAD's selection. Names that are cage names but out of range raise ValueError."""
+    FreeCAD's selection. A cage name out of range raises ValueError; with ``drop_stale`` (the
+    cage changed under the selection: an undo, a reshape) it is taken out of the selection and
+    reported as a warning instead."""
+    import FreeCAD
     import FreeCADGui
     out = {k: set() for k in KINDS}
     counts = element_counts(obj)
+    stale = []
     for sel in FreeCADGui.Selection.getSelectionEx(obj.Document.Name):
         if sel.ObjectName != obj.Name:
             continue
@@ -68,9 +74,17 @@ def selected_elements(obj):
                 continue
             kind, index = parsed
             if index >= counts[kind]:
-                raise ValueError(f"{obj.Label}: {sub} is not in the cage "
-                                 f"({counts[kind]} {kind.lower()}s)")
+                if not drop_stale:
+                    raise ValueError(f"{obj.Label}: {sub} is not in the cage "
+                                     f"({counts[kind]} {kind.lower()}s)")
+                stale.append(sub)
+                continue
             out[kind].add(index)
+    for sub in stale:
+        FreeCADGui.Selection.removeSelection(obj.Document.Name, obj.Name, sub)
+    if stale:
+        FreeCAD.Console.PrintWarning(f"{obj.Label}: {', '.join(stale)} no longer in the cage, "
+                                     f"taken out of the selection\n")
     return {k: sorted(v) for k, v in out.items()}
 
 
@@ -234,10 +248,13 @@ class CageOverlay:
 
 
 class MoveDragger:
-    """A Coin dragger at a point; calls ``on_start()``, ``on_motion(delta)``, ``on_finish(delta)``
-    with the world-space (local coordinates of the surface) displacement."""
+    """A Coin dragger at a point (free, along an axis or in a plane, see :data:`MODES`).
 
-    def __init__(self, on_start, on_motion, on_finish):
+    No pivy dragger callbacks are used: pivy calls them without taking Python's GIL (FreeCAD
+    keeps it released in its event loop), which crashes. The editor watches the dragger from
+    the view's event callbacks instead (:meth:`CageEditor._on_event`)."""
+
+    def __init__(self):
         from pivy import coin
         self.root = coin.SoSwitch()
         self.sep = coin.SoSeparator()
@@ -246,7 +263,7 @@ class MoveDragger:
         self.root.addChild(self.sep)
         self.dragger = None
         self.mode = None
-        self.callbacks = (on_start, on_motion, on_finish)
+        self.size = 1.0
         self.dragging = False
         self.root.whichChild = -1
 
@@ -264,9 +281,6 @@ class MoveDragger:
                 d = coin.SoTranslate1Dragger()
             else:
                 d = coin.SoTranslate2Dragger()
-            d.addStartCallback(lambda data, dr: self._start())
-            d.addMotionCallback(lambda data, dr: self._motion())
-            d.addFinishCallback(lambda data, dr: self._finish())
             self.sep.addChild(d)
             self.dragger, self.mode = d, mode
         # the dragger moves along its local x (1D) or in its local xy plane (2D)
@@ -280,7 +294,7 @@ class MoveDragger:
         self.transform.translation.setValue(*[float(c) for c in centre])
         self.transform.rotation.setValue(rot)
         self.transform.scaleFactor.setValue(self.size, self.size, self.size)
-        self._reset_translation()
+        self.dragger.translation.setValue(0, 0, 0)
         self.root.whichChild = 0
 
     def hide(self):
@@ -289,12 +303,10 @@ class MoveDragger:
     def visible(self):
         return self.root.whichChild.getValue() == 0
 
-    def _reset_translation(self):
-        self._ignore = True
-        try:
-            self.dragger.translation.setValue(0, 0, 0)
-        finally:
-            self._ignore = False
+    def active(self):
+        """Whether the user holds the dragger (Coin's ``isActive``)."""
+        return self.dragger is not None and self.visible() and \
+            bool(self.dragger.isActive.getValue())
 
     def delta(self):
         """The displacement the dragger shows, in the surface's local coordinates."""
@@ -302,21 +314,6 @@ class MoveDragger:
         t = self.dragger.translation.getValue()
         v = self.transform.rotation.getValue().multVec(coin.SbVec3f(t[0], t[1], t[2]))
         return np.array(v.getValue(), dtype=float) * self.size
-
-    def _start(self):
-        self.dragging = True
-        self.callbacks[0]()
-
-    def _motion(self):
-        if self.dragging and not getattr(self, "_ignore", False):
-            self.callbacks[1](self.delta())
-
-    def _finish(self):
-        if not self.dragging:
-            return
-        self.dragging = False
-        delta = self.delta()
-        self.callbacks[2](delta)
 
 
 class CageEditor:
@@ -336,22 +333,31 @@ class CageEditor:
         self.panel = None
         self.mode = "free"
         self.overlay = CageOverlay()
-        self.dragger = MoveDragger(self._drag_start, self._drag_motion, self._drag_finish)
+        self.dragger = MoveDragger()
         self.unpickable = coin.SoPickStyle()
         self.unpickable.style = coin.SoPickStyle.UNPICKABLE
-        self.scene = coin.SoSeparator()             # our own pick style inside
-        self.scene.addChild(self.overlay.root)
-        self.scene.addChild(self.dragger.root)
+        self.scene = coin.SoSeparator()
+        pickable = coin.SoPickStyle()                # the surface's UNPICKABLE stops here
+        pickable.style = coin.SoPickStyle.SHAPE
+        on_top = coin.SoAnnotation()                 # the dragger over the cage and surface
+        on_top.addChild(self.dragger.root)
+        for node in (pickable, self.overlay.root, on_top):
+            self.scene.addChild(node)
         root = vobj.RootNode
         root.insertChild(self.unpickable, 0)       # the limit surface does not steal the pick
         root.addChild(self.scene)
         self.elements = {k: [] for k in KINDS}
+        self._pending = set()
+        self.closed = False
         self.preview = None
         self.drags = 0
         self.live_updates = 0
         self.rebuild()
         import FreeCADGui
         FreeCADGui.Selection.addObserver(self)
+        self.view = FreeCADGui.ActiveDocument.ActiveView
+        self._events = [(t, self.view.addEventCallbackPivy(t, self._on_event)) for t in (
+            coin.SoLocation2Event.getClassTypeId(), coin.SoMouseButtonEvent.getClassTypeId())]
         self.sync_selection()
 
     # ---- scene -------------------------------------------------------------------------------
@@ -361,7 +367,14 @@ class CageEditor:
 
     def close(self):
         import FreeCADGui
+        self.closed = True
         self.end_box()
+        for kind, cb in getattr(self, "_events", []):
+            try:
+                self.view.removeEventCallbackPivy(kind, cb)
+            except Exception:
+                pass
+        self._events = []
         try:
             FreeCADGui.Selection.removeObserver(self)
         except Exception:
@@ -373,14 +386,29 @@ class CageEditor:
 
     def on_document(self, prop):
         """A property of the surface changed (an edit, an undo): redraw, tell the panel."""
-        if getattr(self.dragger, "dragging", False):
+        if self.dragger.dragging:
             return
         if prop in ("CagePoints", "CageFaceSizes", "CageFaceIndices", "Sharpness",
                     "KnotSpacings", "HoleFaces", "CornerSharpness", "Scheme"):
-            self.rebuild()
-            self.sync_selection()
-            if self.panel is not None:
-                self.panel.on_document(prop)
+            # an undo or an edit sets several properties one by one: redraw once, after them
+            if not self._pending:
+                from PySide import QtCore
+                QtCore.QTimer.singleShot(0, self._document_changed)
+            self._pending.add(prop)
+
+    def _document_changed(self):
+        props, self._pending = self._pending, set()
+        if self.closed:
+            return
+        self.rebuild()
+        self.sync_selection()
+        if self.panel is not None:
+            self.panel.on_document(",".join(sorted(props)))
+
+    def flush(self):
+        """Apply pending document changes now (tests, and before reading the panel)."""
+        if self._pending:
+            self._document_changed()
 
     def element_picked(self, pp):
         """The sub-element name of a pick on the overlay, or None (see :func:`pick_element`)."""
@@ -388,12 +416,11 @@ class CageEditor:
 
     # ---- selection (FreeCAD's; the overlay shows it) ----------------------------------------
     def sync_selection(self):
-        try:
-            self.elements = selected_elements(self.obj)
-        except ValueError as exc:
-            import FreeCAD
-            FreeCAD.Console.PrintError(f"SubdivWorkbench: {exc}\n")
-            raise
+        if self.closed:
+            return
+        if self._pending:                     # the cage is being changed: redrawn after
+            return
+        self.elements = selected_elements(self.obj, drop_stale=True)
         self.overlay.selected = {k: set(v) for k, v in self.elements.items()}
         self.overlay.recolour()
         self.place_dragger()
@@ -560,6 +587,36 @@ class CageEditor:
         return ids
 
     # ---- live drag ---------------------------------------------------------------------------
+    def _on_event(self, ecb):
+        """Mouse events of the view: a press may grab the dragger (Coin then sends it every
+        event until the release, so the drag is followed by polling it)."""
+        from pivy import coin
+        ev = ecb.getEvent()
+        if ev.isOfType(coin.SoMouseButtonEvent.getClassTypeId()) \
+                and ev.getState() == coin.SoButtonEvent.DOWN:
+            from PySide import QtCore
+            QtCore.QTimer.singleShot(0, self._poll_drag)     # after the dragger saw it
+
+    def _poll_drag(self):
+        d = self.dragger
+        if d.active():
+            if not d.dragging:
+                d.dragging = True
+                self._last = None
+                self._drag_start()
+                from PySide import QtCore
+                self._timer = QtCore.QTimer()
+                self._timer.setInterval(POLL_MS)
+                self._timer.timeout.connect(self._poll_drag)
+                self._timer.start()
+            delta = d.delta()
+            if self._last is None or not np.array_equal(delta, self._last):
+                self._last = delta
+                self._drag_motion(delta)
+        elif d.dragging:
+            self._timer.stop()
+            self._drag_finish()
+
     def _drag_start(self):
         from ..app.live import LivePreview
         self.drag_ids = self.vertices()
@@ -586,7 +643,12 @@ class CageEditor:
             self.obj.Mesh = mesh          # no transaction is open: not an undo step
             self.live_updates += 1
 
-    def _drag_finish(self, delta):
+    def _drag_finish(self):
+        d = self.dragger
+        if not d.dragging:
+            return
+        delta = d.delta()
+        d.dragging = False
         self.obj.Mesh = self.drag_mesh    # the undo step records the mesh from before the drag
         self.preview = None
         if np.linalg.norm(delta) > 0 and self.drag_ids:
@@ -597,7 +659,7 @@ class CageEditor:
         else:
             self.overlay.set_points(self.drag_base)
         self.rebuild()
-        self.place_dragger()
+        self.sync_selection()
 
 
 def pick_element(vobj, overlay, pp):

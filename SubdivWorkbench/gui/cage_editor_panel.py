@@ -328,6 +328,7 @@ class CageEditPanel:
 
     def elements(self):
         if self.editor is not None:
+            self.editor.flush()
             return self.editor.elements
         from .cage_editor import selected_elements
         return selected_elements(self.obj)

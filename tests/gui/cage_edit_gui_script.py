@@ -1,0 +1,428 @@
+"""Cage edit mode, as a person uses it: runs inside a real FreeCAD window (``freecad`` under xvfb-run).
+
+Every pick is a real mouse event (QMouseEvent sent to the 3D view's GL widget) at the screen
+position of a known cage element (``view.getPointOnScreen``); no ``Selection.addSelection``
+stands in for a click. Writes ``{check: [ok, detail]}`` to ``$SUBDIV_GUI_RESULT``; screenshots of
+each step go to ``$SUBDIV_GUI_SHOTS``.
+"""
+
+import json
+import math
+import os
+import time
+import traceback
+
+import FreeCAD
+import FreeCADGui
+from PySide import QtCore, QtGui
+
+RESULT = os.environ["SUBDIV_GUI_RESULT"]
+SHOTS = os.environ.get("SUBDIV_GUI_SHOTS")
+results = {}
+Qt = QtCore.Qt
+
+
+def check(name):
+    def wrap(fn):
+        try:
+            detail = fn()
+            results[name] = [True, detail if detail is not None else ""]
+        except Exception:
+            results[name] = [False, traceback.format_exc()]
+        return fn
+    return wrap
+
+
+def process(n=3):
+    for _ in range(n):
+        QtGui.QApplication.processEvents()
+        time.sleep(0.01)
+
+
+def shot(name):
+    if SHOTS:
+        FreeCADGui.ActiveDocument.ActiveView.saveImage(os.path.join(SHOTS, name + ".png"),
+                                                      800, 600, "White")
+
+
+def selection():
+    return sorted(n for s in FreeCADGui.Selection.getSelectionEx() for n in s.SubElementNames)
+
+
+def points(obj):
+    return [tuple(p) for p in obj.CagePoints]
+
+
+def mesh_points_of(obj):
+    return [(p.x, p.y, p.z) for p in obj.Mesh.Points]
+
+
+# ---- real mouse events on the 3D view -----------------------------------------------------------
+def gl():
+    return FreeCADGui.ActiveDocument.ActiveView.graphicsView().viewport()
+
+
+def qt_pos(xy):
+    """Coin pixel position (what getPointOnScreen gives: device pixels, y up) -> widget point."""
+    view = FreeCADGui.ActiveDocument.ActiveView
+    size = view.getSize()
+    w = gl()
+    return QtCore.QPoint(int(round(xy[0] * w.width() / size[0])),
+                         int(round((size[1] - 1 - xy[1]) * w.height() / size[1])))
+
+
+def on_screen(p):
+    return tuple(FreeCADGui.ActiveDocument.ActiveView.getPointOnScreen(FreeCAD.Vector(*p)))
+
+
+def mouse(kind, xy, mods=Qt.NoModifier, held=False):
+    types = {"move": QtCore.QEvent.MouseMove, "press": QtCore.QEvent.MouseButtonPress,
+             "release": QtCore.QEvent.MouseButtonRelease}
+    button = Qt.NoButton if kind == "move" else Qt.LeftButton
+    buttons = Qt.LeftButton if (kind == "press" or (kind == "move" and held)) else Qt.NoButton
+    w = gl()
+    q = qt_pos(xy)
+    QtGui.QApplication.sendEvent(w, QtGui.QMouseEvent(types[kind], q, w.mapToGlobal(q), button,
+                                                      buttons, mods))
+    process(2)
+
+
+def click(p, mods=Qt.NoModifier):
+    xy = on_screen(p)
+    mouse("move", xy, mods)
+    mouse("press", xy, mods)
+    mouse("release", xy, mods)
+
+
+def drag(a, b, steps=6, mods=Qt.NoModifier, during=None):
+    """Press at screen ``a``, move in steps to ``b``, release (Coin pixel positions)."""
+    mouse("move", a, mods)
+    mouse("press", a, mods)
+    for k in range(1, steps + 1):
+        t = k / steps
+        mouse("move", (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])), mods, held=True)
+        if during is not None and k == steps // 2:
+            during()
+    mouse("release", b, mods)
+
+
+def type_into(widget, text):
+    """Select all and type ``text`` + Enter as key events (what a person types)."""
+    widget.setFocus()
+    widget.selectAll()
+    for ch in text:
+        key = QtGui.QKeySequence(ch)[0] if ch.strip() else Qt.Key_Space
+        for t in (QtCore.QEvent.KeyPress, QtCore.QEvent.KeyRelease):
+            QtGui.QApplication.sendEvent(widget, QtGui.QKeyEvent(t, key, Qt.NoModifier, ch))
+    for t in (QtCore.QEvent.KeyPress, QtCore.QEvent.KeyRelease):
+        QtGui.QApplication.sendEvent(widget, QtGui.QKeyEvent(t, Qt.Key_Return, Qt.NoModifier))
+    process()
+
+
+try:
+    FreeCADGui.activateWorkbench("SubdivWorkbenchGui")
+    FreeCADGui.getMainWindow().showMaximized()
+    process(10)
+    import SubdivWorkbench as sw
+    from SubdivWorkbench.gui import cage_editor, panels, view_surface
+    doc = FreeCAD.newDocument("CageEdit")
+    doc.UndoMode = 1
+    surf = sw.make_cage_primitive("cube", doc=doc, levels=2)
+    doc.recompute()
+    view = FreeCADGui.ActiveDocument.ActiveView
+    view.viewIsometric()
+    FreeCADGui.SendMsgToActiveView("ViewFit")
+    process(5)
+    P = points(surf)
+    EDGES = view_surface.stored_edges(surf).tolist()
+    FACES = cage_editor.cage_faces(surf)
+
+    def mid(i, j, t=0.5):
+        return tuple(a + t * (b - a) for a, b in zip(P[i], P[j]))
+
+    def centre(f):
+        return tuple(sum(P[v][c] for v in f) / len(f) for c in range(3))
+
+    def visible_vertex():
+        """The cage vertex nearest the eye (drawn on top, not hidden by the surface)."""
+        d = view.getViewDirection()
+        return min(range(len(P)), key=lambda i: P[i][0] * d.x + P[i][1] * d.y + P[i][2] * d.z)
+
+    V = visible_vertex()
+    # an edge and a face at the front vertex
+    E = next(k for k, e in enumerate(EDGES) if V in e)
+    F = next(k for k, f in enumerate(FACES) if V in f)
+
+    @check("edit mode: cage overlay over the surface, panel open")
+    def _():
+        shot("cage_00_before_edit")
+        FreeCADGui.ActiveDocument.setEdit(surf.Name, 0)
+        process(5)
+        vp = surf.ViewObject.Proxy
+        assert vp.editor is not None and isinstance(panels.ACTIVE, type(vp.editor.panel))
+        assert vp.switch.whichChild.getValue() == -1          # the plain cage gives way
+        shot("cage_01_edit_mode")
+        return view.getSize()
+
+    editor = surf.ViewObject.Proxy.editor
+    panel = panels.ACTIVE
+
+    @check("click a vertex selects exactly Vertex<k> (numbered from 1)")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        click(P[V])
+        assert selection() == [f"Vertex{V + 1}"], selection()
+        assert editor.overlay.selected["Vertex"] == {V}
+        shot("cage_02_vertex_picked")
+        return selection()
+
+    @check("click an edge selects exactly Edge<k>")
+    def _():
+        i, j = EDGES[E]
+        click(mid(i, j, 0.4))
+        assert selection() == [f"Edge{E + 1}"], (selection(), E)
+        shot("cage_03_edge_picked")
+        return selection()
+
+    @check("click a face selects exactly Face<k>")
+    def _():
+        click(centre(FACES[F]))
+        assert selection() == [f"Face{F + 1}"], (selection(), F)
+        assert editor.overlay.marks["selected"].coordIndex.getNum() == len(FACES[F]) + 1
+        shot("cage_04_face_picked")
+        return selection()
+
+    @check("Ctrl-click adds and removes")
+    def _():
+        i, j = EDGES[E]
+        click(P[V], Qt.ControlModifier)
+        click(mid(i, j, 0.4), Qt.ControlModifier)
+        want = sorted([f"Face{F + 1}", f"Vertex{V + 1}", f"Edge{E + 1}"])
+        assert selection() == want, selection()
+        assert panel.selection_label.text().startswith("1 "), panel.selection_label.text()
+        click(P[V], Qt.ControlModifier)                 # again: removed
+        assert selection() == sorted([f"Face{F + 1}", f"Edge{E + 1}"]), selection()
+        assert panel.selected_rows() == [E], panel.selected_rows()      # the list follows
+        shot("cage_05_ctrl_click")
+        return selection()
+
+    @check("pre-selection highlight on hover")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        mouse("move", on_screen(P[V]))
+        pre = FreeCADGui.Selection.getPreselection()
+        assert pre.SubElementNames == (f"Vertex{V + 1}",) or \
+            list(pre.SubElementNames) == [f"Vertex{V + 1}"], pre.SubElementNames
+        assert editor.overlay.preselected == ("Vertex", V)
+        shot("cage_06_preselected")
+        mouse("move", (3, 3))
+        return list(pre.SubElementNames)
+
+    @check("box selection selects the vertices inside the rectangle")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        f = FACES[F]
+        scr = [on_screen(P[v]) for v in f]
+        xs, ys = [s[0] for s in scr], [s[1] for s in scr]
+        panel.box_button.click()
+        process()
+        a = (min(xs) - 8, min(ys) - 8)
+        b = (max(xs) + 8, max(ys) + 8)
+        drag(a, b)
+        inside = [i for i in range(len(P)) if a[0] <= on_screen(P[i])[0] <= b[0]
+                  and a[1] <= on_screen(P[i])[1] <= b[1]]
+        want = sorted(f"Vertex{i + 1}" for i in inside)
+        assert set(f) <= set(inside)
+        assert selection() == want, (selection(), want)
+        assert not panel.box_button.isChecked()
+        shot("cage_07_box_selected")
+        return selection()
+
+    @check("dragging a vertex moves exactly that point; surface follows live; undo restores")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        click(P[V])
+        assert selection() == [f"Vertex{V + 1}"], selection()
+        panel.mode.setCurrentIndex(panel.mode.findData("x"))
+        process()
+        d = editor.dragger
+        assert d.visible() and d.mode == "x"
+        size = d.size
+        before_mesh = mesh_points_of(surf)
+        undo = doc.UndoCount
+        grab = tuple(a + (0.5 * size if c == 0 else 0) for c, a in enumerate(P[V]))
+        want = 1.5
+        to = tuple(a + (want if c == 0 else 0) for c, a in enumerate(grab))
+        live = {}
+
+        def during():
+            live["mesh"] = mesh_points_of(surf)
+            live["updates"] = editor.live_updates
+            shot("cage_08_dragging")
+        drag(on_screen(grab), on_screen(to), steps=8, during=during)
+        after = points(surf)
+        moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+        assert moved == [V], (moved, d.dragging, list(d.delta()), editor.live_updates,
+                              bool(d.dragger.isActive.getValue()), d.size, on_screen(grab),
+                              on_screen(to), panel.message)
+        delta = [a - b for a, b in zip(after[V], P[V])]
+        assert abs(delta[0] - want) < 0.05 * want and abs(delta[1]) < 1e-9 \
+            and abs(delta[2]) < 1e-9, delta
+        assert live["updates"] > 0 and max(math.dist(a, b) for a, b in
+                                           zip(live["mesh"], before_mesh)) > 0.05, live["updates"]
+        assert surf.isValid(), surf.Status
+        now_mesh = mesh_points_of(surf)
+        assert len(now_mesh) == len(before_mesh)
+        assert max(math.dist(a, b) for a, b in zip(now_mesh, before_mesh)) > 0.1
+        assert doc.UndoCount == undo + 1, (undo, doc.UndoCount)
+        shot("cage_09_dragged")
+        doc.undo()
+        doc.recompute()
+        process()
+        assert points(surf) == P
+        back = mesh_points_of(surf)
+        assert max(math.dist(a, b) for a, b in zip(back, before_mesh)) < 1e-9
+        shot("cage_10_undone")
+        panel.mode.setCurrentIndex(panel.mode.findData("free"))
+        return delta
+
+    @check("typed move with units: one undo step")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        click(P[V])
+        undo = doc.UndoCount
+        type_into(panel.xyz[2], "2 cm")
+        panel.move_by_button.click()
+        process()
+        after = points(surf)
+        assert math.dist(after[V], (P[V][0], P[V][1], P[V][2] + 20.0)) < 1e-9, after[V]
+        assert doc.UndoCount == undo + 1
+        doc.undo()
+        doc.recompute()
+        type_into(panel.xyz[2], "0 mm")
+        assert points(surf) == P
+        return after[V]
+
+    def counts():
+        return len(surf.CagePoints), len(surf.CageFaceSizes)
+
+    def edge_values():
+        """Sharpness by the geometric edge (its two end points)."""
+        pts = points(surf)
+        out = {}
+        for k, v in dict(surf.Sharpness).items():
+            i, j = (int(x) for x in k.split("-"))
+            out[tuple(sorted((pts[i], pts[j])))] = v
+        return out
+
+    @check("extrude / loop cut / delete through the panel buttons: counts, edge values kept")
+    def _():
+        # a sharp edge away from the faces we extrude
+        far = next(k for k, e in enumerate(EDGES) if not set(e) & set(FACES[F]))
+        sw.set_sharpness(surf, [tuple(EDGES[far])], float("inf"))
+        values = edge_values()
+        assert len(values) == 1
+        out = {}
+        FreeCADGui.Selection.clearSelection()
+        click(centre(FACES[F]))
+        assert selection() == [f"Face{F + 1}"], selection()
+        undo = doc.UndoCount
+        panel.extrude_button.click()
+        process()
+        assert panel.message == "", panel.message
+        assert counts() == (12, 10), counts()            # 4 new points, 4 side faces
+        assert edge_values() == values
+        assert doc.UndoCount == undo + 1
+        out["extrude"] = counts()
+        shot("cage_11_extruded")
+        doc.undo()
+        doc.recompute()
+        process()
+        assert counts() == (8, 6)
+        # loop cut across the ring of a side edge
+        click(mid(*EDGES[E], 0.4))
+        assert selection() == [f"Edge{E + 1}"], selection()
+        panel.loop_cut_button.click()
+        process()
+        assert panel.message == "", panel.message
+        assert counts() == (12, 10), counts()            # a ring of 4 quads split in two
+        assert edge_values() == values
+        out["loop cut"] = counts()
+        shot("cage_12_loop_cut")
+        doc.undo()
+        doc.recompute()
+        process()
+        click(centre(FACES[F]))
+        panel.delete_button.click()
+        process()
+        assert counts() == (8, 5), counts()
+        assert edge_values() == values
+        out["delete"] = counts()
+        shot("cage_13_deleted")
+        doc.undo()
+        doc.recompute()
+        process()
+        assert counts() == (8, 6)
+        return out
+
+    @check("a refused operation says why and changes nothing")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        click(P[V])
+        undo = doc.UndoCount
+        assert panel.extrude() is False                  # no faces selected
+        assert "face" in panel.message.lower(), panel.message
+        assert doc.UndoCount == undo and points(surf) == P
+        return panel.message
+
+    @check("panel fits the default combo view (264 px) and keeps in step after undo")
+    def _():
+        hint = panel.body.minimumSizeHint().width()
+        from SubdivWorkbench.gui.cage_editor_panel import PANEL_WIDTH
+        assert hint <= PANEL_WIDTH, hint
+        form = panel.form
+        assert form.width() <= 270, form.width()
+        assert panel.scroll.horizontalScrollBar().maximum() == 0
+        FreeCADGui.Selection.clearSelection()
+        i, j = EDGES[E]
+        click(mid(i, j, 0.4))
+        panel.infinite.setChecked(True)
+        assert panel.apply_sharpness()
+        process()
+        row = panel.list.item(E).text()
+        assert "inf" in row, row
+        doc.undo()
+        process()
+        row = panel.list.item(E).text()
+        assert "inf" not in row, row
+        shot("cage_14_after_undo")
+        return {"min width": hint, "form width": form.width()}
+
+    @check("attributes follow the scheme")
+    def _():
+        shown = lambda w: not w.isHidden()    # noqa: E731
+        assert shown(panel.sharpness) and shown(panel.corner) and not shown(panel.spacing)
+        surf.Scheme = "nurss-cubic"
+        doc.recompute()
+        process()
+        assert not shown(panel.sharpness) and not shown(panel.corner) and shown(panel.spacing)
+        surf.Scheme = "catmull-clark"
+        doc.recompute()
+        process()
+        assert shown(panel.sharpness)
+
+    @check("close the panel: edit mode ends")
+    def _():
+        panel.accept()
+        process()
+        vp = surf.ViewObject.Proxy
+        assert vp.editor is None and panels.ACTIVE is None
+        assert surf.ViewObject.RootNode.findChild(editor.scene) < 0
+        assert vp.switch.whichChild.getValue() == 0
+        shot("cage_15_closed")
+except Exception:
+    results["script"] = [False, traceback.format_exc()]
+finally:
+    with open(RESULT, "w") as f:
+        json.dump(results, f, indent=1)
+    QtGui.QApplication.instance().quit()

@@ -1,0 +1,49 @@
+"""The cage edit mode in a real FreeCAD window under Xvfb, driven by real mouse events
+(cage_edit_gui_script.py). ``SUBDIV_GUI_SHOTS=<folder>`` keeps the screenshots of each step."""
+
+import os
+import shutil
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from test_gui import run_gui_script  # noqa: E402
+
+EXPECTED = [
+    "edit mode: cage overlay over the surface, panel open",
+    "click a vertex selects exactly Vertex<k> (numbered from 1)",
+    "click an edge selects exactly Edge<k>",
+    "click a face selects exactly Face<k>",
+    "Ctrl-click adds and removes",
+    "pre-selection highlight on hover",
+    "box selection selects the vertices inside the rectangle",
+    "dragging a vertex moves exactly that point; surface follows live; undo restores",
+    "typed move with units: one undo step",
+    "extrude / loop cut / delete through the panel buttons: counts, edge values kept",
+    "a refused operation says why and changes nothing",
+    "panel fits the default combo view (264 px) and keeps in step after undo",
+    "attributes follow the scheme",
+    "close the panel: edit mode ends",
+]
+
+
+class TestCageEditGui(unittest.TestCase):
+    def test_cage_edit_mode(self):
+        tmp = tempfile.mkdtemp(prefix="subdiv-cage-gui-")
+        shots = os.environ.get("SUBDIV_GUI_SHOTS") or tmp
+        os.makedirs(shots, exist_ok=True)
+        try:
+            results = run_gui_script(os.path.join(HERE, "cage_edit_gui_script.py"),
+                                     os.path.join(tmp, "result.json"), shots=shots, timeout=400)
+        finally:
+            shutil.rmtree(tmp, True)
+        failed = {k: v[1].strip().splitlines()[-6:] for k, v in results.items() if not v[0]}
+        self.maxDiff = None
+        self.assertEqual(failed, {})
+        self.assertEqual(sorted(results), sorted(EXPECTED))
+
+
+if __name__ == "__main__":
+    unittest.main()
