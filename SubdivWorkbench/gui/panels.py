@@ -11,6 +11,7 @@ from PySide import QtGui
 from ..app import api
 from ..app.compat import translate
 from . import icon_path
+from .cage_editor_panel import CageEditPanel as EdgePanel  # noqa: F401 - the old panel's name
 
 #: the panel currently shown, or None
 ACTIVE = None
@@ -36,12 +37,6 @@ def _spin(value, lo, hi, decimals=3, step=0.1):
     box.setSingleStep(step)
     box.setValue(value)
     return box
-
-
-def EdgePanel(obj):            # noqa: N802 - the old panel's name; the cage panel has its edges
-    """The *Edit cage* panel of ``obj`` (knot spacings and sharpness of its edges included)."""
-    from .cage_editor_panel import CageEditPanel
-    return CageEditPanel(obj)
 
 
 #: parameters per primitive: (name, label, default, minimum, maximum, is integer)

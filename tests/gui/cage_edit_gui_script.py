@@ -254,10 +254,15 @@ try:
         want = 1.5
         to = tuple(a + (want if c == 0 else 0) for c, a in enumerate(grab))
         live = {}
+        # the preview level cap (preference): level 1 while dragging, the full 2 on release
+        params = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Mod/SubdivWorkbench")
+        params.SetInt("PreviewLevel", 1)
+        full_facets = surf.Mesh.CountFacets
 
         def during():
             live["mesh"] = mesh_points_of(surf)
             live["updates"] = editor.live_updates
+            live["facets"] = surf.Mesh.CountFacets
             shot("cage_08_dragging")
         drag(on_screen(grab), on_screen(to), steps=8, during=during)
         after = points(surf)
@@ -268,8 +273,9 @@ try:
         delta = [a - b for a, b in zip(after[V], P[V])]
         assert abs(delta[0] - want) < 0.05 * want and abs(delta[1]) < 1e-9 \
             and abs(delta[2]) < 1e-9, delta
-        assert live["updates"] > 0 and max(math.dist(a, b) for a, b in
-                                           zip(live["mesh"], before_mesh)) > 0.05, live["updates"]
+        assert live["updates"] > 0, live
+        params.RemInt("PreviewLevel")
+        assert (live["facets"], full_facets) == (6 * 4 * 2, 6 * 16 * 2), (live, full_facets)
         assert surf.isValid(), surf.Status
         now_mesh = mesh_points_of(surf)
         assert len(now_mesh) == len(before_mesh)
@@ -302,6 +308,38 @@ try:
         type_into(panel.xyz[2], "0 mm")
         assert points(surf) == P
         return after[V]
+
+    @check("scale / rotate about the centroid from the panel: one undo step")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        click(centre(FACES[F]))
+        undo = doc.UndoCount
+        panel.scale.setValue(0.5)
+        panel.axis.setCurrentIndex(0)
+        type_into(panel.angle, "90 deg")
+        panel.transform_button.click()
+        process()
+        assert panel.message == "", panel.message
+        after = points(surf)
+        c = centre(FACES[F])
+        # independent reference: FreeCAD's own rotation about x, then the scale
+        rot = FreeCAD.Rotation(FreeCAD.Vector(1, 0, 0), 90)
+        for i in range(len(P)):
+            if i in FACES[F]:
+                r = rot.multVec(FreeCAD.Vector(*P[i]) - FreeCAD.Vector(*c)) * 0.5 + \
+                    FreeCAD.Vector(*c)
+                assert math.dist(after[i], tuple(r)) < 1e-9, (i, after[i], r)
+            else:
+                assert after[i] == P[i]
+        assert doc.UndoCount == undo + 1
+        shot("cage_10b_transformed")
+        doc.undo()
+        doc.recompute()
+        process()
+        panel.scale.setValue(1.0)
+        type_into(panel.angle, "0 deg")
+        assert points(surf) == P
+        return after[FACES[F][0]]
 
     def counts():
         return len(surf.CagePoints), len(surf.CageFaceSizes)

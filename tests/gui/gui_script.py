@@ -163,13 +163,16 @@ try:
         assert panel.list.count() == 12
         edges = view_surface.stored_edges(surf)
         corner = [k for k, e in enumerate(edges.tolist()) if 0 in e]
-        # picking in the 3D view arrives as CageEdge<n> selections
+        # rows picked in the panel's edge list become Edge<k> (from 1) in FreeCAD's selection
+        # (clicks in the 3D view: tests/gui/cage_edit_gui_script.py)
         FreeCADGui.Selection.clearSelection()
         for k in corner:
-            FreeCADGui.Selection.addSelection(surf, f"CageEdge{k}")
+            panel.list.item(k).setSelected(True)
         process()
         assert panel.selected_rows() == corner, panel.selected_rows()
-        assert surf.ViewObject.Proxy.picked == set(corner)
+        names = [n for s in FreeCADGui.Selection.getSelectionEx() for n in s.SubElementNames]
+        assert sorted(names) == sorted(f"Edge{k + 1}" for k in corner), names
+        assert surf.ViewObject.Proxy.editor.overlay.selected["Edge"] == set(corner)
         before_pts = [(p.x, p.y, p.z) for p in surf.Mesh.Points]
         undo = doc.UndoCount
         panel.infinite.setChecked(True)

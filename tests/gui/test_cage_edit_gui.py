@@ -21,6 +21,7 @@ EXPECTED = [
     "box selection selects the vertices inside the rectangle",
     "dragging a vertex moves exactly that point; surface follows live; undo restores",
     "typed move with units: one undo step",
+    "scale / rotate about the centroid from the panel: one undo step",
     "extrude / loop cut / delete through the panel buttons: counts, edge values kept",
     "a refused operation says why and changes nothing",
     "panel fits the default combo view (264 px) and keeps in step after undo",
