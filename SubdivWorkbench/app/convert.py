@@ -173,17 +173,23 @@ def _mesh_via_lists(pts, tri):
     return Mesh.Mesh(([vec(*p) for p in pts.tolist()], [tuple(f) for f in tri.tolist()]))
 
 
-def write_bms(path, pts, tri, neighbours):
-    """FreeCAD's binary mesh file (``MeshKernel::Write``): header, points, facets, bounding box."""
+def bms_facets(tri, neighbours):
+    """The facet block of a BMS file (corners and neighbours), for :func:`write_bms`."""
+    facets = np.empty((len(tri), 6), dtype="<u4")
+    facets[:, :3] = tri
+    facets[:, 3:] = neighbours
+    return facets.tobytes()
+
+
+def write_bms(path, pts, tri, neighbours, facets=None):
+    """FreeCAD's binary mesh file (``MeshKernel::Write``): header, points, facets, bounding box.
+    ``facets``: the facet block from :func:`bms_facets` when already made (a live drag)."""
     with open(path, "wb") as f:
         f.write(_BMS_MAGIC)
         f.write(b"SubdivWorkbench".ljust(256, b" "))
         f.write(struct.pack("<II", len(pts), len(tri)))
         f.write(pts.astype("<f4", copy=False).tobytes())
-        facets = np.empty((len(tri), 6), dtype="<u4")
-        facets[:, :3] = tri
-        facets[:, 3:] = neighbours
-        f.write(facets.tobytes())
+        f.write(facets if facets is not None else bms_facets(tri, neighbours))
         if len(pts):
             lo, hi = pts.min(axis=0), pts.max(axis=0)
         else:

@@ -81,6 +81,7 @@ class LivePreview:
         self.plan, self.matrix = plan, matrix
         self.triangles = np.ascontiguousarray(tri, dtype=np.int32)
         self.neighbours = nb
+        self._facets = None
 
     def positions(self, points):
         """(m, 3) surface points for the stored cage points ``points`` ((n, 3), local)."""
@@ -94,7 +95,22 @@ class LivePreview:
         return self.plan.positions(p)[0]
 
     def mesh(self, points):
-        """A ``Mesh.Mesh`` of the preview surface (the hand-over a recompute makes)."""
+        """A ``Mesh.Mesh`` of the preview surface: the BMS hand-over a recompute makes, with the
+        triangles checked and packed once per drag (only the points are written each time)."""
+        from ..core import CageError
         from . import convert
-        return convert.mesh_from_arrays(self.positions(points), self.triangles,
-                                        neighbours=self.neighbours)
+        pos = self.positions(points)
+        f32 = pos.astype("<f4")
+        if not np.isfinite(f32).all():
+            raise CageError("live preview: NaN, infinite or too large surface points")
+        if self._facets is None:
+            convert.check_mesh_arrays(pos, self.triangles)
+            nb = self.neighbours
+            if nb is None:
+                nb = convert.triangle_neighbours(self.triangles, len(pos))
+            self._facets = convert.bms_facets(self.triangles, nb)
+        mesh = convert._read_temp(".bms", lambda path: convert.write_bms(
+            path, f32, self.triangles, None, facets=self._facets))
+        if mesh.CountPoints != len(pos) or mesh.CountFacets != len(self.triangles):
+            mesh = convert.mesh_from_arrays(pos, self.triangles, neighbours=self.neighbours)
+        return mesh
