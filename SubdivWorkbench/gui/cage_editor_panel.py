@@ -348,6 +348,39 @@ class CageEditPanel:
                     item.setSelected(k in rows)
         finally:
             self._syncing = False
+        try:
+            self._show_values(el)
+        except CageError as exc:                 # a broken map in the document: say so
+            self.message = str(exc)
+            self.status.setText(self.message)
+
+    def _show_values(self, el):
+        """The fields show the selected elements' value where they all share one."""
+        from ..app.edgedata import parse_value
+
+        def common(mapping, keys, what):
+            values = {parse_value(mapping[k], what, k) if k in mapping else 0.0
+                      for k in keys}
+            return values.pop() if len(values) == 1 else None
+
+        edges = [tuple(self.edges[r].tolist()) for r in el["Edge"] if r < len(self.edges)]
+        if edges:
+            sharp = dict(self.obj.Sharpness)
+            keys = [f"{i}-{j}" if f"{i}-{j}" in sharp else f"{j}-{i}" for i, j in edges]
+            value = common(sharp, keys, "Sharpness")
+            if value is not None:
+                self.infinite.setChecked(math.isinf(value))
+                self.sharpness.setValue(0.0 if math.isinf(value) else value)
+            knots = dict(self.obj.KnotSpacings)
+            value = common(knots, [f"{i}-{j}" for i, j in edges], "KnotSpacings")
+            if value is not None and any(f"{i}-{j}" in knots for i, j in edges):
+                self.spacing.setValue(value)
+        if el["Vertex"]:
+            value = common(dict(self.obj.CornerSharpness), [str(v) for v in el["Vertex"]],
+                           "CornerSharpness")
+            if value is not None:
+                self.corner_infinite.setChecked(math.isinf(value))
+                self.corner.setValue(0.0 if math.isinf(value) else value)
 
     # ---- panel -> selection ----------------------------------------------------------------------
     def _rows_changed(self):

@@ -429,10 +429,15 @@ try:
         process()
         row = panel.list.item(E).text()
         assert "inf" in row, row
+        panel.infinite.setChecked(False)
+        FreeCADGui.Selection.clearSelection()
+        click(mid(i, j, 0.4))                    # picking the edge shows its value
+        assert panel.infinite.isChecked()
         doc.undo()
         process()
         row = panel.list.item(E).text()
         assert "inf" not in row, row
+        assert not panel.infinite.isChecked() and panel.sharpness.value() == 0.0
         shot("cage_14_after_undo")
         return {"min width": hint, "form width": form.width()}
 
