@@ -210,8 +210,8 @@ def _one_step(surf, title, fn):
     except Exception:
         if own:
             doc.abortTransaction()
-        _restore(surf, saved)
-        doc.recompute()
+        if _restore(surf, saved) or not surf.isValid() or "Touched" in surf.State:
+            doc.recompute()              # back to the previous mesh and a valid state
         raise
     if own:
         doc.commitTransaction()
@@ -232,6 +232,8 @@ def _copy(value):
 
 
 def _restore(surf, saved):
+    """Put the saved properties back where they differ; whether any did."""
+    changed = False
     for name, value in saved.items():
         now = getattr(surf, name)
         if name == "CagePoints":
@@ -240,6 +242,8 @@ def _restore(surf, saved):
             same = now == value
         if not same:
             setattr(surf, name, value)
+            changed = True
+    return changed
 
 
 # ---- helpers -------------------------------------------------------------------------------------
