@@ -440,3 +440,40 @@ def test_loop_cut_properties(name, pick, t):
         assert min(abs(s - t), abs(s - (1 - t))) < 1e-9
     assert any(np.allclose(out.points[m], P[i] + t * (P[j] - P[i])) for m in edit.new_points)
     check_valid(out)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.sets(st.integers(0, 35), min_size=1, max_size=34), st.floats(0.01, 0.2))
+def test_inset_counts_and_old_points_stay(selected, amount):
+    P, F = TORUS
+    c = Cage(P, F)
+    use = {}
+    for k in selected:
+        for ed in edge_set([F[k]]):
+            use[ed] = use.get(ed, 0) + 1
+    rim = [ed for ed, n in use.items() if n == 1]
+    rim_points = {v for ed in rim for v in ed}
+    if any(sum(v in ed for ed in rim) > 2 for v in rim_points):
+        with pytest.raises(CageError, match="non-manifold"):
+            ops.inset_faces(c, sorted(selected), amount)
+        return
+    out = ops.inset_faces(c, sorted(selected), amount).cage
+    assert counts(out) == (c.n_vertices + len(rim_points), c.n_edges + len(rim_points) + len(rim),
+                           c.n_faces + len(rim))
+    np.testing.assert_array_equal(out.points[:c.n_vertices], P)      # nothing old moves
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 71))
+def test_merging_the_ends_of_an_edge_of_the_torus(edge_index):
+    P, F = TORUS
+    c = Cage(P, F, corner_sharpness={v: 1.0 + v for v in range(36)})
+    i, j = (int(v) for v in c.edges[edge_index])
+    e = ops.merge_vertices(c, i, j)
+    assert counts(e.cage) == (35, 71, 36)                  # two quads become triangles
+    assert sorted(e.cage.face_sizes.tolist()) == [3, 3] + [4] * 34
+    assert e.cage.euler_characteristic == 0
+    np.testing.assert_allclose(e.cage.points[e.point_map[i]], (P[i] + P[j]) / 2)
+    assert e.cage.corner_sharpness[int(e.point_map[i])] == 1.0 + max(i, j)
+    others = [v for v in range(36) if v not in (i, j)]
+    np.testing.assert_array_equal(e.cage.points[e.point_map[others]], P[others])
