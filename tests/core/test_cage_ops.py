@@ -477,3 +477,14 @@ def test_merging_the_ends_of_an_edge_of_the_torus(edge_index):
     assert e.cage.corner_sharpness[int(e.point_map[i])] == 1.0 + max(i, j)
     others = [v for v in range(36) if v not in (i, j)]
     np.testing.assert_array_equal(e.cage.points[e.point_map[others]], P[others])
+
+
+def test_an_edge_inside_the_region_moves_with_its_values():
+    c = cube(sharpness={(0, 1): 1.5}, knots={(0, 1): 0.5, (1, 0): 2.0})
+    out = ops.extrude_faces(c, [0, 2], 1.0).cage        # edge 0-1 lies between faces 0 and 2
+    s = 1 / math.sqrt(2)
+    (a, b), = out.sharpness
+    ends = {tuple(np.round(out.points[v], 9)): v for v in (a, b)}
+    low, high = ends[(round(-s, 9), round(-s, 9), 0.0)], ends[(round(-s, 9), round(-s, 9), 1.0)]
+    assert out.sharpness[(a, b)] == 1.5
+    assert out.knots[(low, high)] == 0.5 and out.knots[(high, low)] == 2.0
