@@ -92,17 +92,21 @@ def transform_cage_points(surf, indices, scale=1.0, rotation=None, center=None):
 
 
 # ---- topology operations -------------------------------------------------------------------------
-def extrude_faces(surf, faces, distance):
+def extrude_faces(surf, faces, distance, individual=False):
     """Extrude cage ``faces`` by ``distance`` along their normals, adjacent ones as one region
-    (see :func:`SubdivWorkbench.core.cage_ops.extrude_faces`)."""
+    (``individual=True``: each face on its own; see
+    :func:`SubdivWorkbench.core.cage_ops.extrude_faces`)."""
     return _reshape(surf, "Extrude faces", cage_ops.extrude_faces, faces=faces,
-                    args=(_number(distance, "distance"),))
+                    args=(_number(distance, "distance"),),
+                    kwargs={"individual": bool(individual)})
 
 
-def inset_faces(surf, faces, amount):
-    """Inset cage ``faces`` by ``amount`` as one region (a ring of quads inside their rim)."""
+def inset_faces(surf, faces, amount, individual=False):
+    """Inset cage ``faces`` by ``amount`` as one region (a ring of quads inside their rim;
+    ``individual=True``: each face on its own)."""
     return _reshape(surf, "Inset faces", cage_ops.inset_faces, faces=faces,
-                    args=(_number(amount, "amount"),))
+                    args=(_number(amount, "amount"),),
+                    kwargs={"individual": bool(individual)})
 
 
 def loop_cut(surf, edge, t=0.5):

@@ -316,7 +316,39 @@ def _region_edit(cage, what, ids, sel, ring, r, indices, side, points):
                    new_faces=ids)
 
 
-def extrude_faces(cage, faces, distance):
+def _individual(cage, faces):
+    """Topology of an extrude / inset of each face on its own: every corner of a selected face
+    gets its own new point (``new[h]`` for half-edge ``h``), and a side quad
+    ``(a, b, new[next a], new[a])`` closes each of its edges. ``(ids, he, new, indices, side)``."""
+    ids = _face_selection(cage, faces)
+    t = cage.topology
+    sel = np.zeros(cage.n_faces, dtype=bool)
+    sel[ids] = True
+    he = np.flatnonzero(sel[t.he_face])
+    fi = t.face_indices.astype(INDEX)
+    new = np.full(t.n_halfedges, -1, dtype=INDEX)
+    new[he] = cage.n_vertices + np.arange(len(he), dtype=INDEX)
+    indices = fi.copy()
+    indices[he] = new[he]
+    nx = t.he_next[he]
+    side = np.stack([fi[he], fi[nx], new[nx], new[he]], axis=1)
+    return ids, he, new, indices, side
+
+
+def _individual_edit(cage, what, ids, he, indices, side, points):
+    """Every old edge and point stays at the base with its values; the copies are new."""
+    t = cage.topology
+    offsets = np.concatenate([t.face_offsets.astype(INDEX),
+                              t.face_offsets[-1] + 4 * np.arange(1, len(side) + 1, dtype=INDEX)])
+    src, dst = _identity_edges(cage)
+    return _finish(cage, what, points, np.asarray(offsets), np.concatenate([indices, side.ravel()]),
+                   vertex_pre=np.arange(cage.n_vertices), edge_src=src, edge_dst=dst,
+                   face_map=np.arange(cage.n_faces),
+                   new_points=np.arange(cage.n_vertices, cage.n_vertices + len(he)),
+                   new_faces=ids)
+
+
+def extrude_faces(cage, faces, distance, individual=False):
     """Extrude the selected faces by ``distance`` along their normals, as one region.
 
     Adjacent selected faces move as one block (Blender's *Extrude Region*): the points inside the
@@ -324,8 +356,16 @@ def extrude_faces(cage, faces, distance):
     moved copy. Each point moves ``distance`` along the average unit normal of the selected faces
     around it (a flat region moves exactly ``distance``; separate regions each along their own
     normal). A negative ``distance`` pushes inwards. ``new_faces``: the moved faces.
+    ``individual=True`` extrudes each face on its own along its own normal (Blender's *Extrude
+    Individual Faces*): every face gets its own side quads, the old edges stay at the base.
     """
     distance = _finite(distance, "distance")
+    if individual:
+        ids, he, new, indices, side = _individual(cage, faces)
+        t = cage.topology
+        lift = distance * face_normals(cage)[t.he_face[he]]
+        pts = np.vstack([cage.points, cage.points[t.face_indices[he]] + lift])
+        return _individual_edit(cage, "extrude", ids, he, indices, side, pts)
     ids, sel, bd_he, ring, r, indices, side = _region(cage, faces, "extrude")
     t = cage.topology
     normals = face_normals(cage)
@@ -343,12 +383,25 @@ def extrude_faces(cage, faces, distance):
     return _region_edit(cage, "extrude", ids, sel, ring, r, indices, side, pts)
 
 
-def inset_faces(cage, faces, amount):
+def inset_faces(cage, faces, amount, individual=False):
     """Inset the selected faces by ``amount``, as one region (Blender's *Inset Faces*, even
     offset): the rim of the region is copied ``amount`` inwards, in the plane of its faces, and
     a ring of quads joins the old rim to the new one. Points inside the region stay.
-    ``new_faces``: the inner faces (the selected ones, now smaller)."""
+    ``new_faces``: the inner faces (the selected ones, now smaller). ``individual=True`` insets
+    each face on its own (Blender's *Individual*)."""
     amount = _finite(amount, "amount")
+    if individual:
+        ids, he, new, indices, side = _individual(cage, faces)
+        t = cage.topology
+        p = cage.points
+        fi = t.face_indices
+        a, b, z = p[fi[he]], p[fi[t.he_next[he]]], p[fi[t.he_prev[he]]]
+        n = face_normals(cage)[t.he_face[he]]
+        d1, d2 = _unit(np.cross(n, a - z)), _unit(np.cross(n, b - a))   # inward, both edges
+        d = _unit(d1 + d2)
+        cos = np.einsum("ij,ij->i", d, d1)
+        pts = np.vstack([p, a + amount * d / np.maximum(cos, 0.25)[:, None]])
+        return _individual_edit(cage, "inset", ids, he, indices, side, pts)
     ids, sel, bd_he, ring, r, indices, side = _region(cage, faces, "inset")
     t = cage.topology
     fi = t.face_indices.astype(INDEX)

@@ -127,6 +127,11 @@ class TestReshape(EditCase):
                          {frozenset({(0.0, 0.0, 0.25), (0.0, 0.0, 1.0)}): 2.0})
         self.assertGreaterEqual(len(self.doc.UndoNames), 4)
 
+    def test_individual_extrude(self):
+        sw.extrude_faces(self.surf, [0, 2], 0.5, individual=True)
+        self.assertEqual(cage_counts(self.surf), (16, 28, 14))
+        self.check_mesh()
+
     def test_refusal_changes_nothing(self):
         before = snapshot(self.surf)
         steps = len(self.doc.UndoNames)

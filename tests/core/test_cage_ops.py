@@ -488,3 +488,22 @@ def test_an_edge_inside_the_region_moves_with_its_values():
     low, high = ends[(round(-s, 9), round(-s, 9), 0.0)], ends[(round(-s, 9), round(-s, 9), 1.0)]
     assert out.sharpness[(a, b)] == 1.5
     assert out.knots[(low, high)] == 0.5 and out.knots[(high, low)] == 2.0
+
+
+def test_individual_extrude_and_inset():
+    c = cube(sharpness={(0, 1): 2.0})
+    # faces 0 (x = 0) and 2 (y = 0) each on their own: 4 new points, 4 side quads each
+    out = ops.extrude_faces(c, [0, 2], 1.0, individual=True).cage
+    assert counts(out) == (16, 28, 14) and out.euler_characteristic == 2
+    check_valid(out)
+    np.testing.assert_allclose(out.points[list(out.faces[0])][:, 0], -1.0)
+    np.testing.assert_allclose(out.points[list(out.faces[2])][:, 1], -1.0)
+    assert values_by_points(out, out.sharpness) == values_by_points(c, c.sharpness)
+    every = ops.extrude_faces(c, range(6), 0.5, individual=True).cage    # a closed cage too
+    assert counts(every) == (32, 60, 30) and every.euler_characteristic == 2
+    out = ops.inset_faces(c, [0, 2], 0.2, individual=True).cage
+    assert counts(out) == (16, 28, 14)
+    inner = out.points[list(out.faces[2])]                  # face 2 lies in y = 0
+    np.testing.assert_allclose(inner[:, 1], 0.0)
+    np.testing.assert_allclose(np.sort(inner[:, 0]), [0.2, 0.2, 0.8, 0.8])
+    check_valid(out)
