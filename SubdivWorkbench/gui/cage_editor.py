@@ -477,15 +477,17 @@ class CageEditor:
             self.overlay.preselected = None
             self.overlay.recolour()
 
-    # ---- box selection ------------------------------------------------------------------------
-    def start_box(self, kind="Vertex", done=None):
+    # ---- box and lasso selection ------------------------------------------------------------
+    def start_box(self, kind="Vertex", done=None, lasso=False):
         """The next left-button drag in the 3D view selects the ``kind`` elements inside the
-        rectangle (all their vertices inside); with Ctrl they are added to the selection."""
+        rectangle (``lasso``: inside the path the mouse draws), all their vertices inside; with
+        Ctrl they are added to the selection."""
         import FreeCADGui
         from pivy import coin
         self.end_box()
         view = FreeCADGui.ActiveDocument.ActiveView
-        self._box = {"view": view, "kind": kind, "done": done, "start": None, "band": None}
+        self._box = {"view": view, "kind": kind, "done": done, "start": None, "band": None,
+                     "lasso": bool(lasso), "path": []}
         self._box["cbs"] = [
             (coin.SoMouseButtonEvent.getClassTypeId(),
              view.addEventCallbackPivy(coin.SoMouseButtonEvent.getClassTypeId(),
@@ -511,11 +513,10 @@ class CageEditor:
             box["done"]()
 
     def _gl_widget(self, view):
-        gv = view.graphicsView()
-        return gv.viewport()
+        return view.graphicsView().viewport()
 
     def _qt_point(self, view, pos):
-        """Coin pixel position (y up) -> Qt widget position (y down)."""
+        """Coin pixel position (device pixels, y up) -> Qt widget position (y down)."""
         w = self._gl_widget(view)
         size = view.getSize()
         sx, sy = w.width() / float(size[0]), w.height() / float(size[1])
@@ -532,13 +533,19 @@ class CageEditor:
         if ev.getState() == coin.SoButtonEvent.DOWN:
             from PySide import QtGui
             box["start"] = pos
-            band = QtGui.QRubberBand(QtGui.QRubberBand.Rectangle, self._gl_widget(box["view"]))
+            box["path"] = [pos]
+            parent = self._gl_widget(box["view"])
+            band = _LassoBand(parent) if box["lasso"] else \
+                QtGui.QRubberBand(QtGui.QRubberBand.Rectangle, parent)
             box["band"] = band
             self._box_show(pos)
             band.show()
         elif ev.getState() == coin.SoButtonEvent.UP and box["start"] is not None:
             add = bool(ev.wasCtrlDown())
-            self.box_select(box["kind"], box["start"], pos, add)
+            if box["lasso"]:
+                self.lasso_select(box["kind"], box["path"] + [pos], add)
+            else:
+                self.box_select(box["kind"], box["start"], pos, add)
             self.end_box()
 
     def _box_move(self, ecb):
@@ -546,28 +553,43 @@ class CageEditor:
         if box is None or box["start"] is None:
             return
         ecb.setHandled()
-        self._box_show(tuple(ecb.getEvent().getPosition().getValue()))
+        pos = tuple(ecb.getEvent().getPosition().getValue())
+        box["path"].append(pos)
+        self._box_show(pos)
 
     def _box_show(self, pos):
         from PySide import QtCore
         box = self._box
-        a = self._qt_point(box["view"], box["start"])
-        b = self._qt_point(box["view"], pos)
+        view = box["view"]
+        if box["lasso"]:
+            box["band"].set_path([self._qt_point(view, p) for p in box["path"]])
+            return
+        a = self._qt_point(view, box["start"])
+        b = self._qt_point(view, pos)
         box["band"].setGeometry(QtCore.QRect(QtCore.QPoint(*a), QtCore.QPoint(*b)).normalized())
+
+    def _screen_points(self):
+        import FreeCAD
+        import FreeCADGui
+        view = FreeCADGui.ActiveDocument.ActiveView
+        place = self.obj.Placement
+        return np.array([view.getPointOnScreen(place.multVec(FreeCAD.Vector(*p)))
+                         for p in cage_points(self.obj).tolist()], dtype=float).reshape(-1, 2)
 
     def box_select(self, kind, a, b, add=False):
         """Select the ``kind`` elements whose vertices all lie in the screen rectangle ``a``-``b``
         (Coin pixel positions, as ``view.getPointOnScreen`` gives)."""
-        import FreeCAD
+        scr = self._screen_points()
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
+        return self._select_inside(kind, ((scr >= lo) & (scr <= hi)).all(axis=1), add)
+
+    def lasso_select(self, kind, path, add=False):
+        """Select the ``kind`` elements whose vertices all lie inside the closed screen path."""
+        return self._select_inside(kind, inside_polygon(self._screen_points(), path), add)
+
+    def _select_inside(self, kind, inside, add):
         import FreeCADGui
         from .view_surface import stored_edges
-        view = FreeCADGui.ActiveDocument.ActiveView
-        place = self.obj.Placement
-        pts = cage_points(self.obj)
-        scr = np.array([view.getPointOnScreen(place.multVec(FreeCAD.Vector(*p)))
-                        for p in pts.tolist()], dtype=float).reshape(-1, 2)
-        lo, hi = np.minimum(a, b), np.maximum(a, b)
-        inside = ((scr >= lo) & (scr <= hi)).all(axis=1)
         if kind == "Vertex":
             ids = np.flatnonzero(inside).tolist()
         elif kind == "Edge":
@@ -660,6 +682,49 @@ class CageEditor:
             self.overlay.set_points(self.drag_base)
         self.rebuild()
         self.sync_selection()
+
+
+def inside_polygon(points, path):
+    """Boolean per 2D point: inside the closed polygon ``path`` (even-odd rule, vectorised)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    poly = np.asarray(path, dtype=float).reshape(-1, 2)
+    if len(poly) < 3:
+        return np.zeros(len(pts), dtype=bool)
+    a, b = poly, np.roll(poly, -1, axis=0)
+    x, y = pts[:, :1], pts[:, 1:]
+    crosses = (a[:, 1] > y) != (b[:, 1] > y)
+    dy = np.where(b[:, 1] == a[:, 1], 1.0, b[:, 1] - a[:, 1])
+    at = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / dy
+    return (crosses & (x < at)).sum(axis=1) % 2 == 1
+
+
+def _LassoBand(parent):                 # noqa: N802 - a widget class made on first use (Qt)
+    from PySide import QtCore, QtGui
+
+    class LassoBand(QtGui.QWidget):
+        """The lasso's path drawn over the 3D view."""
+
+        def __init__(self, parent):
+            super().__init__(parent)
+            self.setAttribute(QtCore.Qt.WA_TransparentForMouseEvents)
+            self.setAttribute(QtCore.Qt.WA_NoSystemBackground)
+            self.setGeometry(parent.rect())
+            self.path = []
+
+        def set_path(self, path):
+            self.path = path
+            self.update()
+
+        def paintEvent(self, event):      # noqa: N802 - Qt's name
+            if len(self.path) < 2:
+                return
+            p = QtGui.QPainter(self)
+            p.setPen(QtGui.QPen(QtGui.QColor(255, 140, 0), 2))
+            p.setBrush(QtGui.QColor(255, 140, 0, 40))
+            p.drawPolygon(QtGui.QPolygon([QtCore.QPoint(*q) for q in self.path]))
+            p.end()
+
+    return LassoBand(parent)
 
 
 def pick_element(vobj, overlay, pp):

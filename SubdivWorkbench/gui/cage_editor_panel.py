@@ -153,8 +153,8 @@ class CageEditPanel:
         grid = QtGui.QGridLayout(box)
         self.selection_label = _label("")
         grid.addWidget(self.selection_label, 0, 0, 1, 2)
-        grid.addWidget(_label("Click, Ctrl-click to add or remove; box: drag a rectangle"),
-                       1, 0, 1, 2)
+        grid.addWidget(_label("Click, Ctrl-click to add or remove; Box / Lasso, then drag "
+                              "in the 3D view"), 1, 0, 1, 2)
         self.box_kind = QtGui.QComboBox()
         for kind, label in zip(KINDS, ("Vertices", "Edges", "Faces")):
             self.box_kind.addItem(tr(label), kind)
@@ -162,10 +162,15 @@ class CageEditPanel:
                                   "elements of the chosen kind inside it are selected "
                                   "(Ctrl: added)", self.start_box)
         self.box_button.setCheckable(True)
-        grid.addWidget(self.box_button, 2, 0)
-        grid.addWidget(self.box_kind, 2, 1)
+        self.lasso_button = _button("Lasso", "Draw a closed path in the 3D view: the cage "
+                                    "elements of the chosen kind inside it are selected "
+                                    "(Ctrl: added)", self.start_lasso)
+        self.lasso_button.setCheckable(True)
+        grid.addWidget(self.box_kind, 2, 0, 1, 2)
+        grid.addWidget(self.box_button, 3, 0)
+        grid.addWidget(self.lasso_button, 3, 1)
         self.clear_button = _button("Clear", "Clear the selection", self.clear_selection)
-        grid.addWidget(self.clear_button, 3, 0, 1, 2)
+        grid.addWidget(self.clear_button, 4, 0, 1, 2)
         layout.addWidget(box)
 
     def _move_box(self, layout):
@@ -408,6 +413,11 @@ class CageEditPanel:
         if self.editor is not None:
             self.editor.start_box(self.box_kind.currentData(), done=lambda:
                                   self.box_button.setChecked(False))
+
+    def start_lasso(self):
+        if self.editor is not None:
+            self.editor.start_box(self.box_kind.currentData(), lasso=True, done=lambda:
+                                  self.lasso_button.setChecked(False))
 
     def _mode_changed(self, _index):
         if self.editor is not None:

@@ -238,6 +238,42 @@ try:
         shot("cage_07_box_selected")
         return selection()
 
+    @check("lasso selection selects the vertices inside the drawn path")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        f = FACES[F]
+        scr = [on_screen(P[v]) for v in f]
+        cx, cy = (sum(s[0] for s in scr) / len(scr), sum(s[1] for s in scr) / len(scr))
+        ring = [(cx + 1.25 * (x - cx), cy + 1.25 * (y - cy)) for x, y in scr]
+        panel.lasso_button.click()
+        process()
+        mouse("move", ring[0])
+        mouse("press", ring[0])
+        for a, b in zip(ring, ring[1:] + ring[:1]):
+            for t in (0.25, 0.5, 0.75, 1.0):
+                mouse("move", (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])), held=True)
+        if SHOTS:                       # the view's image with the lasso widget drawn over it
+            path = os.path.join(SHOTS, "cage_07b_lasso_drawn.png")
+            view.saveImage(path, gl().width(), gl().height(), "White")
+            img = QtGui.QImage(path)
+            band = editor._box["band"]
+            painter = QtGui.QPainter(img)
+            painter.drawPixmap(band.pos(), band.grab())
+            painter.end()
+            img.save(path)
+        mouse("release", ring[0])
+
+        def in_convex(q):               # the reference: same side of every edge
+            sides = [(b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])
+                     for a, b in zip(ring, ring[1:] + ring[:1])]
+            return all(s > 0 for s in sides) or all(s < 0 for s in sides)
+        want = sorted(f"Vertex{i + 1}" for i in range(len(P)) if in_convex(on_screen(P[i])))
+        assert {f"Vertex{v + 1}" for v in f} <= set(want)
+        assert selection() == want, (selection(), want)
+        assert not panel.lasso_button.isChecked()
+        shot("cage_07c_lasso_selected")
+        return selection()
+
     @check("dragging a vertex moves exactly that point; surface follows live; undo restores")
     def _():
         FreeCADGui.Selection.clearSelection()
