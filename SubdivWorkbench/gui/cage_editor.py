@@ -347,6 +347,7 @@ class CageEditor:
         root.insertChild(self.unpickable, 0)       # the limit surface does not steal the pick
         root.addChild(self.scene)
         self.elements = {k: [] for k in KINDS}
+        self.movable = self.obj.Source is None    # a Source-linked cage: detach first
         self._pending = set()
         self.closed = False
         self.preview = None
@@ -389,7 +390,7 @@ class CageEditor:
         if self.dragger.dragging:
             return
         if prop in ("CagePoints", "CageFaceSizes", "CageFaceIndices", "Sharpness",
-                    "KnotSpacings", "HoleFaces", "CornerSharpness", "Scheme"):
+                    "KnotSpacings", "HoleFaces", "CornerSharpness", "Scheme", "Source"):
             # an undo or an edit sets several properties one by one: redraw once, after them
             if not self._pending:
                 from PySide import QtCore
@@ -400,6 +401,7 @@ class CageEditor:
         props, self._pending = self._pending, set()
         if self.closed:
             return
+        self.movable = self.obj.Source is None
         self.rebuild()
         self.sync_selection()
         if self.panel is not None:
@@ -438,7 +440,7 @@ class CageEditor:
         if self.dragger.dragging:
             return
         c = self.centroid()
-        if c is None:
+        if c is None or not self.movable:        # nothing selected, or a Source-linked cage
             self.dragger.hide()
             return
         pts = cage_points(self.obj)

@@ -132,6 +132,7 @@ class CageEditPanel:
         self.body = body
         layout = QtGui.QVBoxLayout(body)
         layout.setContentsMargins(2, 2, 2, 2)
+        self._source_box(layout)
         self._selection_box(layout)
         self._move_box(layout)
         self._transform_box(layout)
@@ -148,6 +149,21 @@ class CageEditPanel:
         panels.ACTIVE = self
 
     # ---- layout --------------------------------------------------------------------------------
+    def _source_box(self, layout):
+        """Shown while the surface mirrors a Source: its cage is edited after detaching."""
+        self.source_box = QtGui.QGroupBox(tr("Linked to a source"))
+        v = QtGui.QVBoxLayout(self.source_box)
+        v.addWidget(_label("The cage follows the Source object. Detach it to edit the cage "
+                           "here (the link is removed, one undo step)."))
+        self.detach_button = _button("Detach from source", "Copy the Source's cage into the "
+                                     "surface and remove the link", self.detach)
+        v.addWidget(self.detach_button)
+        layout.addWidget(self.source_box)
+
+    def detach(self):
+        return self._report(run_op(self.obj, "Detach cage from source", "detach_source",
+                                   self.obj))
+
     def _selection_box(self, layout):
         box = QtGui.QGroupBox(tr("Selection"))
         grid = QtGui.QGridLayout(box)
@@ -174,7 +190,7 @@ class CageEditPanel:
         layout.addWidget(box)
 
     def _move_box(self, layout):
-        box = QtGui.QGroupBox(tr("Move"))
+        box = self.move_box = QtGui.QGroupBox(tr("Move"))
         grid = QtGui.QGridLayout(box)
         self.mode = QtGui.QComboBox()
         names = {"free": "Free (dragger)", "x": "Along X", "y": "Along Y", "z": "Along Z",
@@ -199,7 +215,7 @@ class CageEditPanel:
         layout.addWidget(box)
 
     def _transform_box(self, layout):
-        box = QtGui.QGroupBox(tr("Scale / rotate about the centroid"))
+        box = self.transform_box = QtGui.QGroupBox(tr("Scale / rotate about the centroid"))
         grid = QtGui.QGridLayout(box)
         self.scale = _spin(1.0, -1e3, 1e3, 4, 0.1)
         grid.addWidget(_label("Scale"), 0, 0)
@@ -219,7 +235,7 @@ class CageEditPanel:
         layout.addWidget(box)
 
     def _reshape_box(self, layout):
-        box = QtGui.QGroupBox(tr("Reshape"))
+        box = self.reshape_box = QtGui.QGroupBox(tr("Reshape"))
         grid = QtGui.QGridLayout(box)
         self.distance = _quantity(1.0)
         grid.addWidget(_label("Distance"), 0, 0)
@@ -301,6 +317,10 @@ class CageEditPanel:
     # ---- document -> panel -----------------------------------------------------------------------
     def on_document(self, prop):
         """The surface changed (an edit, an undo): re-read what the panel shows."""
+        linked = self.obj.Source is not None
+        self.source_box.setVisible(linked)
+        for w in (self.move_box, self.transform_box, self.reshape_box):
+            w.setEnabled(not linked)
         scheme = str(self.obj.Scheme)
         nurss = scheme.startswith("nurss")
         show = {"sharpness": not nurss, "corner": not nurss, "spacing": nurss}

@@ -341,7 +341,17 @@ try:
         assert doc.UndoCount == undo + 1
         doc.undo()
         doc.recompute()
-        type_into(panel.xyz[2], "0 mm")
+        # Move to: absolute coordinates of the selection's centroid (here the vertex)
+        for field, text in zip(panel.xyz, ("12 mm", "-3 mm", "0.5 cm")):
+            type_into(field, text)
+        panel.move_to_button.click()
+        process()
+        assert math.dist(points(surf)[V], (12.0, -3.0, 5.0)) < 1e-9, points(surf)[V]
+        assert doc.UndoCount == undo + 1
+        doc.undo()
+        doc.recompute()
+        for field in panel.xyz:
+            type_into(field, "0 mm")
         assert points(surf) == P
         return after[V]
 
@@ -477,6 +487,35 @@ try:
         shot("cage_14_after_undo")
         return {"min width": hint, "form width": form.width()}
 
+    @check("corner sharpness on a vertex and a hole on a face from the panel")
+    def _():
+        FreeCADGui.Selection.clearSelection()
+        click(P[V])
+        undo = doc.UndoCount
+        panel.corner_infinite.setChecked(True)
+        assert panel.apply_corner_button.isVisible()
+        panel.apply_corner_button.click()
+        process()
+        assert dict(surf.CornerSharpness) == {str(V): "inf"}, dict(surf.CornerSharpness)
+        facets = surf.Mesh.CountFacets
+        FreeCADGui.Selection.clearSelection()
+        click(centre(FACES[F]))
+        panel.hole_button.click()
+        process()
+        assert list(surf.HoleFaces) == [F] and surf.isValid(), surf.Status
+        assert surf.Mesh.CountFacets == facets * 5 // 6, (surf.Mesh.CountFacets, facets)
+        shot("cage_14b_corner_and_hole")
+        panel.hole_button.click()                 # again: shown again
+        process()
+        assert list(surf.HoleFaces) == [] and surf.Mesh.CountFacets == facets
+        assert doc.UndoCount == undo + 3
+        for _ in range(3):
+            doc.undo()
+        doc.recompute()
+        process()
+        assert dict(surf.CornerSharpness) == {}
+        panel.corner_infinite.setChecked(False)
+
     @check("attributes follow the scheme")
     def _():
         shown = lambda w: not w.isHidden()    # noqa: E731
@@ -499,6 +538,41 @@ try:
         assert surf.ViewObject.RootNode.findChild(editor.scene) < 0
         assert vp.switch.whichChild.getValue() == 0
         shot("cage_15_closed")
+
+    @check("a Source-linked surface: detach from the panel, then the cage moves")
+    def _():
+        box = doc.addObject("Part::Box", "Box")
+        doc.recompute()
+        linked = sw.make_subdiv_surface(source=box, levels=1, doc=doc)
+        assert linked.isValid(), linked.Status
+        surf.ViewObject.Visibility = False
+        FreeCADGui.SendMsgToActiveView("ViewFit")
+        process()
+        FreeCADGui.ActiveDocument.setEdit(linked.Name, 0)
+        process(5)
+        p2 = panels.ACTIVE
+        ed = linked.ViewObject.Proxy.editor
+        assert not p2.source_box.isHidden() and not p2.move_box.isEnabled()
+        pts = points(linked)
+        d = view.getViewDirection()
+        front = min(range(len(pts)), key=lambda i: pts[i][0] * d.x + pts[i][1] * d.y
+                    + pts[i][2] * d.z)
+        click(pts[front])
+        assert selection() == [f"Vertex{front + 1}"], selection()
+        assert not ed.dragger.visible()                 # not movable while linked
+        undo = doc.UndoCount
+        p2.detach_button.click()
+        process()
+        assert linked.Source is None and len(linked.CagePoints) == 8 and linked.isValid()
+        assert doc.UndoCount == undo + 1
+        assert p2.source_box.isHidden() and p2.move_box.isEnabled()
+        FreeCADGui.Selection.clearSelection()
+        click(pts[front])
+        assert ed.dragger.visible()
+        shot("cage_16_detached")
+        p2.accept()
+        process()
+        return linked.Status
 except Exception:
     results["script"] = [False, traceback.format_exc()]
 finally:

@@ -26,8 +26,10 @@ EXPECTED = [
     "extrude / loop cut / delete through the panel buttons: counts, edge values kept",
     "a refused operation says why and changes nothing",
     "panel fits the default combo view (264 px) and keeps in step after undo",
+    "corner sharpness on a vertex and a hole on a face from the panel",
     "attributes follow the scheme",
     "close the panel: edit mode ends",
+    "a Source-linked surface: detach from the panel, then the cage moves",
 ]
 
 
