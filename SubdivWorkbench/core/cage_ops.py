@@ -105,15 +105,22 @@ def _edge(cage, edge):
     return e, i, j
 
 
+def _float(value, what):
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise CageError(f"{what} must be a number, got {value!r}") from None
+
+
 def _parameter(t):
-    t = float(t)
+    t = _float(t, "the split parameter t")
     if not 0.0 < t < 1.0:
         raise CageError(f"the split parameter t must lie strictly between 0 and 1, got {t}")
     return t
 
 
 def _finite(value, what):
-    value = float(value)
+    value = _float(value, what)
     if not np.isfinite(value):
         raise CageError(f"{what} must be a finite number, got {value}")
     return value
