@@ -111,12 +111,12 @@ def inset_faces(surf, faces, amount, individual=False):
 
 def loop_cut(surf, edge, t=0.5):
     """Insert an edge loop across the quad ring through ``edge`` = (i, j), at ``t`` from i."""
-    return _reshape(surf, "Loop cut", cage_ops.loop_cut, edge=edge, args=(float(t),))
+    return _reshape(surf, "Loop cut", cage_ops.loop_cut, edge=edge, args=(t,))
 
 
 def split_edge(surf, edge, t=0.5):
     """Split cage ``edge`` = (i, j) by a new point at ``i + t (j - i)``."""
-    return _reshape(surf, "Split edge", cage_ops.split_edge, edge=edge, args=(float(t),))
+    return _reshape(surf, "Split edge", cage_ops.split_edge, edge=edge, args=(t,))
 
 
 def delete_faces(surf, faces):
