@@ -5,8 +5,9 @@
 One update = the moved cage points -> surface points through the cached plan
 (:class:`SubdivWorkbench.app.live.LivePreview`) + the hand-over to the view: the editor's route
 (coordinates into the Coin preview node) and, for comparison, a ``Mesh.Mesh`` built the way a
-recompute hands it over. Target (issue 10): >= 15 updates/s at level 3; level 5 with the preview cap
-off is reported.
+recompute hands it over; a point-edit recompute (``set_cage_points``) is timed in the same run as
+the reference. Target (issue 10): >= 15 updates/s at level 3; level 5 with the preview cap off is
+reported.
 """
 
 import argparse
@@ -61,11 +62,15 @@ def measure(levels, updates):
     def positions_only(k):
         preview.positions(points_at(k))
 
+    def recompute(k):                  # what an edit without the live path costs
+        api.set_cage_points(surf, points_at(k))
+
     out = {"levels": levels, "points": int(preview.plan.n_out),
            "triangles": int(len(preview.triangles)), "drag start s": round(t_start, 3),
            "positions/s": rate(positions_only, updates),
            "positions + Coin/s": rate(coin_update, updates),
-           "positions + Mesh.Mesh/s": rate(mesh_update, max(updates // 2, 3))}
+           "positions + Mesh.Mesh/s": rate(mesh_update, max(updates // 2, 3)),
+           "recompute/s": rate(recompute, 3)}
     FreeCAD.closeDocument(doc.Name)
     return out
 
@@ -81,7 +86,7 @@ def run(levels=(3, 5), updates=20):
               f"{r['triangles']:,} triangles; drag start {r['drag start s']} s; updates/s: "
               f"positions {r['positions/s']:.1f}, + Coin coordinates "
               f"{r['positions + Coin/s']:.1f}, + Mesh.Mesh {r['positions + Mesh.Mesh/s']:.1f}"
-              f"{flag}")
+              f"; a point-edit recompute {r['recompute/s']:.1f}/s{flag}")
     return rows
 
 
