@@ -261,6 +261,14 @@ class MoveDragger:
         self.transform = coin.SoTransform()
         self.sep.addChild(self.transform)
         self.root.addChild(self.sep)
+        # one dragger of each kind, made once and never removed: Coin (the event grabber,
+        # FreeCAD's highlight paths) may still point at a dragger that was dropped
+        self.choice = coin.SoSwitch()
+        self.kinds = {"free": coin.SoDragPointDragger(), "1d": coin.SoTranslate1Dragger(),
+                      "2d": coin.SoTranslate2Dragger()}
+        for d in self.kinds.values():
+            self.choice.addChild(d)
+        self.sep.addChild(self.choice)
         self.dragger = None
         self.mode = None
         self.size = 1.0
@@ -272,17 +280,9 @@ class MoveDragger:
         from pivy import coin
         if mode not in MODES:
             raise ValueError(f"unknown dragger mode {mode!r}; use one of {MODES}")
-        if mode != self.mode or self.dragger is None:
-            if self.dragger is not None:
-                self.sep.removeChild(self.dragger)
-            if mode == "free":
-                d = coin.SoDragPointDragger()
-            elif len(mode) == 1:
-                d = coin.SoTranslate1Dragger()
-            else:
-                d = coin.SoTranslate2Dragger()
-            self.sep.addChild(d)
-            self.dragger, self.mode = d, mode
+        kind = "free" if mode == "free" else ("1d" if len(mode) == 1 else "2d")
+        self.dragger, self.mode = self.kinds[kind], mode
+        self.choice.whichChild = list(self.kinds).index(kind)
         # the dragger moves along its local x (1D) or in its local xy plane (2D)
         rot = {"free": coin.SbRotation(), "x": coin.SbRotation(),
                "y": coin.SbRotation(coin.SbVec3f(1, 0, 0), coin.SbVec3f(0, 1, 0)),

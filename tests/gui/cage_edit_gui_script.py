@@ -325,8 +325,28 @@ try:
         back = mesh_points_of(surf)
         assert max(math.dist(a, b) for a, b in zip(back, before_mesh)) < 1e-9
         shot("cage_10_undone")
+        # in a plane: the XY dragger follows the mouse ray onto the plane z = const
+        FreeCADGui.Selection.clearSelection()          # (a click on the dragger deselects)
+        click(P[V])
+        panel.mode.setCurrentIndex(panel.mode.findData("xy"))
+        process()
+        assert d.visible() and d.mode == "xy", d.mode
+        off = 0.5 * d.size
+        grab = (P[V][0] + off, P[V][1], P[V][2])       # on the x arm of the cross
+        move = (-1.0, 2.0)
+        to = (grab[0] + move[0], grab[1] + move[1], grab[2])
+        drag(on_screen(grab), on_screen(to), steps=6)
+        after = points(surf)
+        moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+        plane = [a - b for a, b in zip(after[V], P[V])]
+        assert moved == [V], moved
+        assert abs(plane[2]) < 1e-9 and math.dist(plane[:2], move) < 0.1, plane
+        doc.undo()
+        doc.recompute()
+        process()
+        assert points(surf) == P
         panel.mode.setCurrentIndex(panel.mode.findData("free"))
-        return delta
+        return {"x": delta, "xy": plane}
 
     @check("typed move with units: one undo step")
     def _():
