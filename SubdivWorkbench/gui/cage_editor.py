@@ -1,4 +1,4 @@
-"""Cage edit mode of a ``SubdivSurface``: the cage drawn as pickable Coin nodes, a dragger, live drag.
+"""Cage edit mode of a ``SubdivSurface``: the cage as pickable Coin nodes, a dragger, live drag.
 
 While a surface is in edit mode its view provider shows a :class:`CageOverlay` (vertices as points,
 edges as lines, faces translucent, all drawn on top of the limit surface, which is made

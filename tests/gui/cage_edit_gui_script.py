@@ -1,4 +1,4 @@
-"""Cage edit mode, as a person uses it: runs inside a real FreeCAD window (``freecad`` under xvfb-run).
+"""Cage edit mode as a person uses it, inside a real FreeCAD window (``freecad`` under xvfb-run).
 
 Every pick is a real mouse event (QMouseEvent sent to the 3D view's GL widget) at the screen
 position of a known cage element (``view.getPointOnScreen``); no ``Selection.addSelection``
