@@ -177,6 +177,7 @@ class CageOverlay:
         self.edge_colours = []
         self.n_faces = 0
         self.face_list = []
+        self.pts = np.zeros((0, 3))
 
     def rebuild(self, obj, edge_colours):
         """Topology and points from ``obj``'s stored cage; ``edge_colours`` one per edge."""
@@ -190,7 +191,9 @@ class CageOverlay:
         idx = np.concatenate([edges, -np.ones((len(edges), 1), dtype=np.int64)], axis=1).ravel()
         self.lines.coordIndex.setValues(0, len(idx), idx.tolist())
         self.lines.coordIndex.setNum(len(idx))
-        faces = [f for f in cage_faces(obj) if max(f, default=-1) < len(pts)]
+        faces = cage_faces(obj)
+        if any(max(f, default=-1) >= len(pts) for f in faces):
+            faces = []                       # a broken stored cage: no faces to pick
         self.n_faces = len(faces)
         self.face_list = faces
         flat = [v for f in faces for v in f + [-1]]
@@ -202,6 +205,7 @@ class CageOverlay:
 
     def set_points(self, pts):
         pts = np.ascontiguousarray(pts, dtype=float)
+        self.pts = pts                               # what is drawn (picks read it)
         self.coords.point.setValues(0, len(pts), pts)
         self.coords.point.setNum(len(pts))
 
@@ -230,6 +234,13 @@ class CageOverlay:
             shape = self.marks[name]
             shape.coordIndex.setValues(0, len(flat), flat)
             shape.coordIndex.setNum(len(flat))
+
+    def edge_rows(self):
+        """``{(i, j): row}`` of the drawn edges (made once per topology)."""
+        if getattr(self, "_rows_for", None) is not self.edges:
+            self._rows = {tuple(e): k for k, e in enumerate(self.edges.tolist())}
+            self._rows_for = self.edges
+        return self._rows
 
     def element_at(self, pp):
         """``(kind, index)`` of the cage element a Coin picked point hit, or None."""
@@ -753,17 +764,16 @@ def _prefer_lower(vobj, overlay, kind, index, pp):
         radius = float(view.getViewer().getPickRadius())
     except Exception:
         pass
-    obj = vobj.Object
-    place = obj.Placement
+    place = vobj.Object.Placement
     p = pp.getPoint().getValue()
     import FreeCAD
     at = np.array(view.getPointOnScreen(FreeCAD.Vector(*p)), dtype=float)
-    pts = cage_points(obj)
+    pts = overlay.pts                  # FreeCAD asks for every point along the ray: no re-reads
     if kind == "Edge":
         verts = overlay.edges[index].tolist()
         edges = []
     else:
-        face = cage_faces(obj)[index]
+        face = overlay.face_list[index]
         verts = face
         edges = [tuple(sorted((a, b))) for a, b in zip(face, face[1:] + face[:1])]
 
@@ -776,7 +786,7 @@ def _prefer_lower(vobj, overlay, kind, index, pp):
     if best[0] <= radius:
         return "Vertex", best[1]
     if edges:
-        rows = {tuple(e): k for k, e in enumerate(overlay.edges.tolist())}
+        rows = overlay.edge_rows()
         dist = []
         for a, b in edges:
             u, v = scr[a], scr[b]
