@@ -104,6 +104,22 @@ def drag(a, b, steps=6, mods=Qt.NoModifier, during=None):
         if during is not None and k == steps // 2:
             during()
     mouse("release", b, mods)
+    settle()
+
+
+def settle(timeout=3.0):
+    """Let the editors see the release (a held dragger is read every POLL_MS) before checking."""
+    from SubdivWorkbench.gui import cage_editor
+    end = time.monotonic() + timeout
+    process(2)
+    while time.monotonic() < end:
+        editors = [getattr(getattr(o.ViewObject, "Proxy", None), "editor", None)
+                   for o in FreeCAD.ActiveDocument.Objects]
+        if not any(e is not None and e.dragger.dragging for e in editors):
+            break
+        time.sleep(cage_editor.POLL_MS / 1000.0)
+        process(1)
+    process(2)
 
 
 def type_into(widget, text):
