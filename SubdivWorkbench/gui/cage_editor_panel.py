@@ -23,6 +23,8 @@ from .view_surface import stored_edges
 
 #: the narrowest combo view the panel must work in (FreeCAD's default)
 PANEL_WIDTH = 264
+#: the scroll area's height (px) at most, before it scrolls
+SCROLL_HEIGHT = 560
 
 
 def tr(text):
@@ -102,6 +104,14 @@ def _button(text, tip, slot):
     return b
 
 
+def _pair(a, b):
+    """Two widgets side by side, sharing the width equally."""
+    row = QtGui.QHBoxLayout()
+    row.addWidget(a, 1)
+    row.addWidget(b, 1)
+    return row
+
+
 def _label(text):
     lab = QtGui.QLabel(tr(text))
     lab.setWordWrap(True)
@@ -144,6 +154,9 @@ class CageEditPanel:
         layout.addWidget(self.status)
         layout.addStretch(1)
         self.form.setMinimumWidth(0)
+        # a task box takes its panel's size hint, and a scroll area's is small: show as much of
+        # the panel as a default window has room for, and scroll the rest
+        self.scroll.setMinimumHeight(min(body.sizeHint().height(), SCROLL_HEIGHT))
         self.on_document("Scheme")
         self.on_selection()
         panels.ACTIVE = self
@@ -183,8 +196,7 @@ class CageEditPanel:
                                     "(Ctrl: added)", self.start_lasso)
         self.lasso_button.setCheckable(True)
         grid.addWidget(self.box_kind, 2, 0, 1, 2)
-        grid.addWidget(self.box_button, 3, 0)
-        grid.addWidget(self.lasso_button, 3, 1)
+        grid.addLayout(_pair(self.box_button, self.lasso_button), 3, 0, 1, 2)
         self.clear_button = _button("Clear", "Clear the selection", self.clear_selection)
         grid.addWidget(self.clear_button, 4, 0, 1, 2)
         layout.addWidget(box)
@@ -210,8 +222,7 @@ class CageEditPanel:
                                       self.move_by)
         self.move_to_button = _button("Move to", "Move the selection's centroid to X, Y, Z",
                                       self.move_to)
-        grid.addWidget(self.move_by_button, 4, 0)
-        grid.addWidget(self.move_to_button, 4, 1)
+        grid.addLayout(_pair(self.move_by_button, self.move_to_button), 4, 0, 1, 2)
         layout.addWidget(box)
 
     def _transform_box(self, layout):
@@ -252,13 +263,17 @@ class CageEditPanel:
                                        "of the selected edge", self.loop_cut)
         self.split_button = _button("Split edge", "Split the selected edge at At",
                                     self.split_edge)
-        self.delete_button = _button("Delete faces", "Delete the selected faces (they become "
+        self.delete_button = _button("Delete", "Delete the selected faces (they become "
                                      "boundary)", self.delete_faces)
         self.merge_button = _button("Merge", "Merge the two selected vertices",
                                     self.merge_vertices)
+        buttons = QtGui.QGridLayout()            # two equal columns, apart from the labels
+        buttons.setColumnStretch(0, 1)
+        buttons.setColumnStretch(1, 1)
         for k, b in enumerate((self.extrude_button, self.inset_button, self.loop_cut_button,
                                self.split_button, self.delete_button, self.merge_button)):
-            grid.addWidget(b, 2 + k // 2, k % 2)
+            buttons.addWidget(b, k // 2, k % 2)
+        grid.addLayout(buttons, 2, 0, 1, 2)
         layout.addWidget(box)
 
     def _attribute_box(self, layout):
@@ -297,8 +312,7 @@ class CageEditPanel:
                                    "them again)", self.toggle_holes)
         self.reset_button = _button("Reset edges", "Remove sharpness and knot spacing of the "
                                     "selected edges", self.reset)
-        grid.addWidget(self.hole_button, 8, 0)
-        grid.addWidget(self.reset_button, 8, 1)
+        grid.addLayout(_pair(self.hole_button, self.reset_button), 8, 0, 1, 2)
         self.scheme_note = _label("")
         grid.addWidget(self.scheme_note, 9, 0, 1, 2)
         layout.addWidget(box)

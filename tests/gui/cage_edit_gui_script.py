@@ -503,6 +503,9 @@ try:
         form = panel.form
         assert form.width() <= 270, form.width()
         assert panel.scroll.horizontalScrollBar().maximum() == 0
+        if SHOTS:
+            FreeCADGui.getMainWindow().grab().save(os.path.join(SHOTS, "cage_panel_window.png"))
+            panel.body.grab().save(os.path.join(SHOTS, "cage_panel_body.png"))
         FreeCADGui.Selection.clearSelection()
         i, j = EDGES[E]
         click(mid(i, j, 0.4))
