@@ -262,8 +262,8 @@ class MoveDragger:
     """A Coin dragger at a point (free, along an axis or in a plane, see :data:`MODES`).
 
     No pivy dragger callbacks are used: pivy calls them without taking Python's GIL (FreeCAD
-    keeps it released in its event loop), which crashes. The editor watches the dragger from
-    the view's event callbacks instead (:meth:`CageEditor._on_event`)."""
+    keeps it released in its event loop), which crashes. The editor reads the dragger between
+    a press and a release instead (:meth:`CageEditor._pressed`)."""
 
     def __init__(self):
         from pivy import coin
@@ -368,8 +368,13 @@ class CageEditor:
         import FreeCADGui
         FreeCADGui.Selection.addObserver(self)
         self.view = FreeCADGui.ActiveDocument.ActiveView
-        self._events = [(t, self.view.addEventCallbackPivy(t, self._on_event)) for t in (
-            coin.SoLocation2Event.getClassTypeId(), coin.SoMouseButtonEvent.getClassTypeId())]
+        from PySide import QtCore
+        self._timer = QtCore.QTimer()
+        self._timer.setInterval(POLL_MS)
+        self._timer.timeout.connect(self._poll_drag)
+        self._watch = _mouse_watch(self)
+        self._gl = self.view.graphicsView().viewport()
+        self._gl.installEventFilter(self._watch)
         self.sync_selection()
 
     # ---- scene -------------------------------------------------------------------------------
@@ -381,12 +386,11 @@ class CageEditor:
         import FreeCADGui
         self.closed = True
         self.end_box()
-        for kind, cb in getattr(self, "_events", []):
-            try:
-                self.view.removeEventCallbackPivy(kind, cb)
-            except Exception:
-                pass
-        self._events = []
+        self._timer.stop()
+        try:
+            self._gl.removeEventFilter(self._watch)
+        except RuntimeError:              # the view was closed first
+            pass
         try:
             FreeCADGui.Selection.removeObserver(self)
         except Exception:
@@ -622,34 +626,32 @@ class CageEditor:
         return ids
 
     # ---- live drag ---------------------------------------------------------------------------
-    def _on_event(self, ecb):
-        """Mouse events of the view: a press may grab the dragger (Coin then sends it every
-        event until the release, so the drag is followed by polling it)."""
-        from pivy import coin
-        ev = ecb.getEvent()
-        if ev.isOfType(coin.SoMouseButtonEvent.getClassTypeId()) \
-                and ev.getState() == coin.SoButtonEvent.DOWN:
-            from PySide import QtCore
-            QtCore.QTimer.singleShot(0, self._poll_drag)     # after the dragger saw it
+    def _pressed(self):
+        """Left button down in the view: it may grab the dragger. Coin then sends the dragger
+        every event until the release, so the drag is followed by reading the dragger from a
+        timer between the press and the release (seen here, at the Qt level)."""
+        self._last = None
+        self._timer.start()
+
+    def _released(self):
+        from PySide import QtCore
+        QtCore.QTimer.singleShot(0, self._after_release)   # after Coin handled the release
+
+    def _after_release(self):
+        self._timer.stop()
+        self._poll_drag()
 
     def _poll_drag(self):
         d = self.dragger
         if d.active():
             if not d.dragging:
                 d.dragging = True
-                self._last = None
                 self._drag_start()
-                from PySide import QtCore
-                self._timer = QtCore.QTimer()
-                self._timer.setInterval(POLL_MS)
-                self._timer.timeout.connect(self._poll_drag)
-                self._timer.start()
             delta = d.delta()
             if self._last is None or not np.array_equal(delta, self._last):
                 self._last = delta
                 self._drag_motion(delta)
         elif d.dragging:
-            self._timer.stop()
             self._drag_finish()
 
     def _drag_start(self):
@@ -695,6 +697,24 @@ class CageEditor:
             self.overlay.set_points(self.drag_base)
         self.rebuild()
         self.sync_selection()
+
+
+def _mouse_watch(editor):
+    """A Qt event filter telling ``editor`` of left-button presses and releases in the view."""
+    from PySide import QtCore
+
+    class MouseWatch(QtCore.QObject):
+        def eventFilter(self, obj, event):      # noqa: N802 - Qt's name
+            t = event.type()
+            if t in (QtCore.QEvent.MouseButtonPress, QtCore.QEvent.MouseButtonRelease) \
+                    and event.button() == QtCore.Qt.LeftButton:
+                if t == QtCore.QEvent.MouseButtonPress:
+                    editor._pressed()
+                else:
+                    editor._released()
+            return False
+
+    return MouseWatch()
 
 
 def inside_polygon(points, path):

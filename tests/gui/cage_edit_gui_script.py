@@ -503,6 +503,11 @@ try:
         form = panel.form
         assert form.width() <= 270, form.width()
         assert panel.scroll.horizontalScrollBar().maximum() == 0
+        # no button text cut off at this width (the old edge panel's fault)
+        cut = [(b.text(), b.width(), b.sizeHint().width())
+               for b in panel.body.findChildren(QtGui.QPushButton)
+               if b.isVisible() and b.width() < b.sizeHint().width()]
+        assert not cut, cut
         if SHOTS:
             FreeCADGui.getMainWindow().grab().save(os.path.join(SHOTS, "cage_panel_window.png"))
             panel.body.grab().save(os.path.join(SHOTS, "cage_panel_body.png"))
