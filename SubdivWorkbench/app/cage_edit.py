@@ -194,7 +194,14 @@ def export_cage(surf, path):
 
 # ---- the one undo step ---------------------------------------------------------------------------
 def _open(doc, title):
-    """Open a transaction named ``title`` unless one is open; whether this call opened it."""
+    """Open a transaction named ``title`` unless one is open; whether this call opened it.
+
+    A document that keeps no undo (``UndoMode`` 0, the headless default) gets none: there
+    ``openTransaction`` would leave an application-wide active transaction that its
+    ``commitTransaction`` does not close (FreeCAD 0.20 and 1.0), and the next document with undo
+    would record into it."""
+    if not getattr(doc, "UndoMode", 1):
+        return False
     active = FreeCAD.getActiveTransaction() if hasattr(FreeCAD, "getActiveTransaction") \
         else (doc.HasPendingTransaction or None)
     if active:

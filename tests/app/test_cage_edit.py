@@ -127,6 +127,29 @@ class TestReshape(EditCase):
                          {frozenset({(0.0, 0.0, 0.25), (0.0, 0.0, 1.0)}): 2.0})
         self.assertGreaterEqual(len(self.doc.UndoNames), 4)
 
+    def test_an_edited_cage_survives_save_and_reopen(self):
+        sw.extrude_faces(self.surf, [0], 0.5)
+        sw.loop_cut(self.surf, (0, 1), t=0.25)
+        before, mesh = snapshot(self.surf), mesh_points(self.surf.Mesh)
+        path = os.path.join(tempfile.mkdtemp(prefix="subdiv-cage-edit-"), "edited.FCStd")
+        self.doc.saveAs(path)
+        FreeCAD.closeDocument(self.doc.Name)
+        self.doc = FreeCAD.openDocument(path)
+        self.surf = self.doc.getObject("SubdivSurface")
+        self.doc.recompute()
+        self.assertTrue(self.surf.isValid(), self.surf.Status)
+        self.assertEqual(snapshot(self.surf), before)
+        np.testing.assert_allclose(mesh_points(self.surf.Mesh), mesh, atol=1e-5)
+        n = len(before[0])
+        sw.split_edge(self.surf, (0, 2))                      # still editable after reopening
+        self.assertEqual(cage_counts(self.surf)[0], n + 1)
+
+    def test_a_document_without_undo_is_left_without_an_open_transaction(self):
+        self.doc.UndoMode = 0
+        sw.extrude_faces(self.surf, [0], 0.5)
+        self.assertIsNone(FreeCAD.getActiveTransaction())
+        self.assertEqual(cage_counts(self.surf), (12, 20, 10))
+
     def test_individual_extrude(self):
         sw.extrude_faces(self.surf, [0, 2], 0.5, individual=True)
         self.assertEqual(cage_counts(self.surf), (16, 28, 14))
