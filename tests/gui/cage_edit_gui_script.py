@@ -169,11 +169,31 @@ try:
     E = next(k for k, e in enumerate(EDGES) if V in e)
     F = next(k for k, f in enumerate(FACES) if V in f)
 
-    @check("edit mode: cage overlay over the surface, panel open")
+    def tree_item(label):
+        """The model tree's widget and the item showing ``label``."""
+        for tree in FreeCADGui.getMainWindow().findChildren(QtGui.QTreeWidget):
+            hits = tree.findItems(label, Qt.MatchExactly | Qt.MatchRecursive)
+            if hits and tree.isVisible():
+                return tree, hits[0]
+        raise AssertionError(f"no visible tree item {label!r}")
+
+    @check("edit mode: double-click in the tree; cage overlay over the surface, panel open")
     def _():
         shot("cage_00_before_edit")
-        FreeCADGui.ActiveDocument.setEdit(surf.Name, 0)
+        tree, item = tree_item(surf.Label)
+        tree.scrollToItem(item)
+        process()
+        at = tree.visualItemRect(item).center()
+        w = tree.viewport()
+        for t in (QtCore.QEvent.MouseButtonPress, QtCore.QEvent.MouseButtonRelease,
+                  QtCore.QEvent.MouseButtonDblClick, QtCore.QEvent.MouseButtonRelease):
+            held = Qt.NoButton if t == QtCore.QEvent.MouseButtonRelease else Qt.LeftButton
+            QtGui.QApplication.sendEvent(w, QtGui.QMouseEvent(t, at, w.mapToGlobal(at),
+                                                              Qt.LeftButton, held,
+                                                              Qt.NoModifier))
+            process(2)
         process(5)
+        FreeCADGui.Selection.clearSelection()
         vp = surf.ViewObject.Proxy
         assert vp.editor is not None and isinstance(panels.ACTIVE, type(vp.editor.panel))
         assert vp.switch.whichChild.getValue() == -1          # the plain cage gives way

@@ -12,7 +12,7 @@ sys.path.insert(0, HERE)
 from test_gui import run_gui_script  # noqa: E402
 
 EXPECTED = [
-    "edit mode: cage overlay over the surface, panel open",
+    "edit mode: double-click in the tree; cage overlay over the surface, panel open",
     "click a vertex selects exactly Vertex<k> (numbered from 1)",
     "click an edge selects exactly Edge<k>",
     "click a face selects exactly Face<k>",
