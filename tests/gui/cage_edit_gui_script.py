@@ -335,7 +335,8 @@ try:
             live["mesh"] = mesh_points_of(surf)
             live["updates"] = editor.live_updates
             live["facets"] = surf.Mesh.CountFacets
-            shot("cage_08_dragging")
+            # no saveImage here: an offscreen render while the dragger is held gives the
+            # dragger that render's viewport, and it stops following the mouse
         drag(on_screen(grab), on_screen(to), steps=8, during=during)
         after = points(surf)
         moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
