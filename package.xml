@@ -17,6 +17,7 @@
       <freecadmin>0.20</freecadmin>
       <depend type="python">numpy</depend>
       <depend type="python">scipy</depend>
+      <depend type="python">numba</depend>
     </workbench>
   </content>
 </package>

@@ -13,6 +13,8 @@ steps of all levels and the limit masks and re-applies them to moved cage points
 import numpy as np
 import scipy.sparse as sp
 
+from ._jit import njit
+
 
 def coo(rows, cols, vals, shape):
     """CSR matrix from concatenated triplet lists (duplicates are summed)."""
@@ -43,9 +45,15 @@ class Step:
         return self.B.shape[0]
 
     def apply(self, points):
+        """``B @ [P ; A @ P]`` by :func:`csr_apply` (the face points written in place)."""
+        points = _as_columns(points)
         if self.A is None:
-            return self.B @ points
-        return self.B @ np.concatenate([points, self.A @ points])
+            return csr_apply(self.B, points)
+        n = len(points)
+        x = np.empty((n + self.A.shape[0], points.shape[1]))
+        x[:n] = points
+        csr_apply(self.A, points, out=x[n:])
+        return csr_apply(self.B, x)
 
     def matrix(self):
         if self.A is None:
@@ -72,21 +80,27 @@ class Plan:
     def n_out(self):
         return self.result.n_vertices
 
-    def positions(self, points):
-        """Refined (or limit) points, applied level by level."""
-        p = np.asarray(points, dtype=float)
+    def refined(self, points):
+        """The points of the last level (before any limit projection), level by level."""
+        p = _as_columns(points)
         for s in self.steps:
             p = s.apply(p)
+        return p
+
+    def positions(self, points):
+        """Refined (or limit) points, applied level by level; ``(positions, last level)``."""
+        p = self.refined(points)
         if self.limit is not None:
-            return self.limit[0] @ p, p
+            return csr_apply(self.limit[0], p), p
         return p, p
 
     def apply(self, points):
-        """(positions, normals or None) for these cage points."""
-        pos, last = self.positions(points)
+        """(positions, normals or None) for these cage points; with limit masks the positions,
+        tangents and normals come from one pass (:func:`limit_apply`)."""
+        p = self.refined(points)
         if self.limit is None:
-            return pos, None
-        return pos, unit_normals(self.limit[1] @ last, self.limit[2] @ last)
+            return p, None
+        return limit_apply(*self.limit, p)
 
     def matrix(self):
         """The composed stencil matrix (rows: output points, columns: cage points)."""
@@ -108,7 +122,110 @@ class Plan:
         return out
 
 
-def unit_normals(t1, t2):
-    n = np.cross(t1, t2)
-    length = np.linalg.norm(n, axis=1, keepdims=True)
-    return n / np.where(length > 0, length, 1.0)
+def _as_columns(points):
+    p = np.asarray(points, dtype=float)
+    return np.ascontiguousarray(p if p.ndim == 2 else p.reshape(len(p), -1))
+
+
+def _csr_parts(m):
+    m = m.tocsr() if not sp.isspmatrix_csr(m) else m
+    return m.indptr, m.indices, np.asarray(m.data, dtype=float)
+
+
+def csr_apply(m, x, out=None):
+    """``m @ x`` for a sparse matrix and an (n, c) float array, by a compiled kernel (numba):
+    the same sums as scipy's ``m @ x`` in the same order, without its per-column overhead."""
+    x = _as_columns(x)
+    if m.shape[1] != len(x):
+        raise ValueError(f"matrix has {m.shape[1]} columns, points {len(x)} rows")
+    if out is None:
+        out = np.empty((m.shape[0], x.shape[1]))
+    indptr, indices, data = _csr_parts(m)
+    _csr_apply_kernel(indptr, indices, data, x, out)
+    return out
+
+
+@njit
+def _csr_apply_kernel(indptr, indices, data, x, out):
+    c = x.shape[1]
+    for r in range(len(indptr) - 1):
+        if c == 3:
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            for k in range(indptr[r], indptr[r + 1]):
+                j = np.uintp(indices[k])
+                w = data[k]
+                a0 += w * x[j, 0]
+                a1 += w * x[j, 1]
+                a2 += w * x[j, 2]
+            out[r, 0] = a0
+            out[r, 1] = a1
+            out[r, 2] = a2
+        else:
+            for i in range(c):
+                out[r, i] = 0.0
+            for k in range(indptr[r], indptr[r + 1]):
+                j = np.uintp(indices[k])
+                w = data[k]
+                for i in range(c):
+                    out[r, i] += w * x[j, i]
+
+
+def limit_apply(L, T1, T2, points):
+    """``(L @ P, unit(T1 @ P x T2 @ P))`` in one pass over the rows (3 columns): the limit masks
+    of a plan applied without the tangent arrays."""
+    p = _as_columns(points)
+    if p.shape[1] != 3:
+        raise ValueError("limit_apply needs (n, 3) points")
+    n = L.shape[0]
+    pos = np.empty((n, 3))
+    nrm = np.empty((n, 3))
+    _limit_kernel(*_csr_parts(L), *_csr_parts(T1), *_csr_parts(T2), p, pos, nrm)
+    return pos, nrm
+
+
+@njit
+def _limit_kernel(lp, li, lx, ap, ai, ax, bp, bi, bx, x, pos, nrm):
+    for r in range(len(lp) - 1):
+        p0 = 0.0
+        p1 = 0.0
+        p2 = 0.0
+        for k in range(lp[r], lp[r + 1]):
+            j = np.uintp(li[k])
+            w = lx[k]
+            p0 += w * x[j, 0]
+            p1 += w * x[j, 1]
+            p2 += w * x[j, 2]
+        u0 = 0.0
+        u1 = 0.0
+        u2 = 0.0
+        for k in range(ap[r], ap[r + 1]):
+            j = np.uintp(ai[k])
+            w = ax[k]
+            u0 += w * x[j, 0]
+            u1 += w * x[j, 1]
+            u2 += w * x[j, 2]
+        v0 = 0.0
+        v1 = 0.0
+        v2 = 0.0
+        for k in range(bp[r], bp[r + 1]):
+            j = np.uintp(bi[k])
+            w = bx[k]
+            v0 += w * x[j, 0]
+            v1 += w * x[j, 1]
+            v2 += w * x[j, 2]
+        n0 = u1 * v2 - u2 * v1
+        n1 = u2 * v0 - u0 * v2
+        n2 = u0 * v1 - u1 * v0
+        length = np.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+        if length > 0:
+            n0 /= length
+            n1 /= length
+            n2 /= length
+        pos[r, 0] = p0
+        pos[r, 1] = p1
+        pos[r, 2] = p2
+        nrm[r, 0] = n0
+        nrm[r, 1] = n1
+        nrm[r, 2] = n2

@@ -6,14 +6,16 @@ columns ``[P; F]`` (``F`` the face points, see :mod:`..stencils`); the topology 
 """
 
 import numpy as np
+import scipy.sparse as sp
 
+from .._jit import njit
 from ..cage import Cage
 from ..stencils import Step, rows_matrix
 from ..topology import refine_primal
 from . import register
 from ._sharp import (CORNER, CREASE, SMOOTH, LevelSharpness, classify, effective_edge_sharpness,
                      effective_vertex_sharpness)
-from ._rings import RingRows, csr_from_blocks
+from ._rings import RingRows
 from .base import Subdivider
 
 
@@ -27,51 +29,102 @@ def face_point_matrix(t):
     return rows_matrix(t.face_offsets, t.face_indices, 1.0 / t.face_sizes[t.he_face], t.n_vertices)
 
 
-def edge_rows(t, w):
-    """Edge points (eq. 3.10), 4 slots a row ``[P_i, P_j, F_L, F_R]``: smooth
+def level_matrix(t, sh):
+    """The level's ``B`` on the columns ``[P; F]`` (SPEC §2, §6), rows
+    ``[vertex points; edge points; face points]``, filled by :func:`_level_rows`.
+
+    Vertex rows (eqs. 3.11-3.12 and the sharp rules) are laid out ``[V, spokes, faces]`` as
+    :class:`RingRows`; the parent and child rules blended by the weight ``w`` (SPEC §6): smooth
+    ``(n-2)/n V + 1/n^2 sum(neighbours) + 1/n^2 sum(F)``; crease ``3/4 V + 1/8 (P_a + P_b)`` over
+    the sharp spokes (those of the parent for the parent's rule, of the child for the child's);
+    corner ``V``. Edge rows (eq. 3.10) ``[P_i, P_j, F_L, F_R]``: smooth
     ``(P_i + P_j + F_L + F_R)/4``, sharp the midpoint, semi-sharp ``w * midpoint + (1 - w) *
-    smooth`` with ``w`` the midpoint's weight (``_sharp.LevelSharpness.edge_weight``).
-    Columns ``[P; F]``."""
-    nv, ne = t.n_vertices, t.n_edges
-    ev, ef = t.edge_vertices, t.edge_faces
-    w = np.asarray(w, dtype=float)
-    inner = ef[:, 1] >= 0
-    w = np.where(inner, w, 1.0)
-    idx = np.stack([ev[:, 0], ev[:, 1], nv + ef[:, 0], nv + np.where(inner, ef[:, 1], ef[:, 0])], 1)
-    vw = 0.5 * w + 0.25 * (1.0 - w)
-    fw = 0.25 * (1.0 - w)
-    val = np.stack([vw, vw, fw, fw], 1)
-    return 4 * np.arange(ne + 1), idx.ravel(), val.ravel()
-
-
-def vertex_rows(t, rule_p, rule_c, w, s_edge, s_child):
-    """Vertex points (eqs. 3.11-3.12 and the sharp rules), one row per vertex laid out by
-    :class:`RingRows`; the parent and child rules blended by ``w`` (SPEC §6).
-
-    smooth ``(n-2)/n V + 1/n^2 sum(neighbours) + 1/n^2 sum(F)``; crease ``3/4 V + 1/8 (P_a + P_b)``
-    over the sharp spokes (those of the parent for the parent's rule, of the child for the
-    child's); corner ``V``."""
-    rr = RingRows(t)
+    smooth`` with ``w`` the midpoint's weight (``LevelSharpness.edge_weight``). Face rows: ``F``.
+    """
+    nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
+    r_off, r_he = t.vertex_rings()
+    bd = t.boundary_vertex_mask
+    rule_p, rule_c, w = sh.rule_parent, sh.rule_child, sh.weight
     coef = {r: np.where(rule_p == r, w, 0.0) + np.where(rule_c == r, 1.0 - w, 0.0)
             for r in (SMOOTH, CREASE, CORNER)}
-    n = rr.n.astype(float)
+    n = (np.diff(r_off) + bd).astype(float)
     inv2 = coef[SMOOTH] / np.maximum(n, 1.0) ** 2
     self_w = coef[SMOOTH] * (n - 2.0) / np.maximum(n, 1.0) + 0.75 * coef[CREASE] + coef[CORNER]
-    o = rr.spoke_owner
-    spoke_w = inv2[o]
-    # the crease rule's sharp spokes, looked up only for the (few) vertices that use it
-    cs = np.flatnonzero(((rule_p == CREASE) | (rule_c == CREASE))[o])
-    if len(cs):
-        oc = o[cs]
-        e = rr.spoke_edge[cs]
-        end = (t.edge_vertices[e, 0] != oc).astype(np.int8)
-        sharp_p = (s_edge[e] > 0) & (rule_p[oc] == CREASE)
-        sharp_c = (s_child[e, end] > 0) & (rule_c[oc] == CREASE)
-        spoke_w[cs] += 0.125 * (np.where(sharp_p, w[oc], 0.0) + np.where(sharp_c, 1.0 - w[oc],
-                                                                          0.0))
-    face_w = inv2[rr.corner_owner]
-    idx, val = rr.fill(self_w, spoke_w, face_w, t.n_vertices)
-    return rr.start, idx, val
+    crease_p = np.where(rule_p == CREASE, 0.125 * w, 0.0)
+    crease_c = np.where(rule_c == CREASE, 0.125 * (1.0 - w), 0.0)
+    any_crease = bool((crease_p > 0).any() or (crease_c > 0).any())
+    nnz = int(r_off[-1]) * 2 + nv + int(bd.sum()) + 4 * ne + nf
+    I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
+    indptr = np.empty(nv + ne + nf + 1, dtype=I)
+    indices = np.empty(nnz, dtype=I)
+    data = np.empty(nnz)
+    ew = np.asarray(sh.edge_weight, dtype=float)
+    _level_rows(r_off, r_he, t.he_tip, t.he_prev, t.face_indices, t.he_face, bd, self_w, inv2,
+                any_crease, crease_p, crease_c, t.he_edge if any_crease else r_he,
+                t.edge_vertices, sh.edge > 0, sh.edge_child > 0, t.edge_faces, ew, nv, ne, nf,
+                indptr, indices, data)
+    B = sp.csr_matrix((data, indices, indptr), shape=(nv + ne + nf, nv + nf))
+    if (data == 0).any():
+        B.eliminate_zeros()
+    return B
+
+
+@njit
+def _level_rows(r_off, r_he, he_tip, he_prev, face_indices, he_face, bd, self_w, inv2,
+                any_crease, crease_p, crease_c, he_edge, ev, sharp, sharp_child, ef, ew,
+                nv, ne, nf, indptr, indices, data):
+    """Fill the CSR arrays of :func:`level_matrix` (its docstring has the rules)."""
+    k = 0
+    for v in range(nv):
+        indptr[v] = k
+        a, b = r_off[v], r_off[v + 1]
+        m = b - a
+        isb = bd[v]
+        indices[k] = v
+        data[k] = self_w[v]
+        s = k + 1                    # spokes
+        f = s + m + isb              # faces
+        for i in range(m):
+            h = r_he[a + i]
+            indices[s + i] = he_tip[h]
+            data[s + i] = inv2[v]
+            indices[f + i] = nv + he_face[h]
+            data[f + i] = inv2[v]
+        if isb:
+            incoming = he_prev[r_he[b - 1]]
+            indices[s + m] = face_indices[incoming]
+            data[s + m] = inv2[v]
+        if any_crease and (crease_p[v] > 0 or crease_c[v] > 0):
+            for i in range(m + isb):
+                h = r_he[a + i] if i < m else he_prev[r_he[b - 1]]
+                e = he_edge[h]
+                end = 1 if ev[e, 0] != v else 0
+                if sharp[e]:
+                    data[s + i] += crease_p[v]
+                if sharp_child[e, end]:
+                    data[s + i] += crease_c[v]
+        k = f + m
+    for e in range(ne):
+        indptr[nv + e] = k
+        inner = ef[e, 1] >= 0
+        w = ew[e] if inner else 1.0
+        vw = 0.5 * w + 0.25 * (1.0 - w)
+        fw = 0.25 * (1.0 - w)
+        indices[k] = ev[e, 0]
+        indices[k + 1] = ev[e, 1]
+        indices[k + 2] = nv + ef[e, 0]
+        indices[k + 3] = nv + (ef[e, 1] if inner else ef[e, 0])
+        data[k] = vw
+        data[k + 1] = vw
+        data[k + 2] = fw
+        data[k + 3] = fw
+        k += 4
+    for i in range(nf):
+        indptr[nv + ne + i] = k
+        indices[k] = nv + i
+        data[k] = 1.0
+        k += 1
+    indptr[nv + ne + nf] = k
 
 
 @register
@@ -92,12 +145,7 @@ class CatmullClark(Subdivider):
         t = cage.topology
         nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
         sh = LevelSharpness(cage)             # OpenSubdiv rules, weights, decay, holes (SPEC §6)
-        B = csr_from_blocks([vertex_rows(t, sh.rule_parent, sh.rule_child, sh.weight, sh.edge,
-                                         sh.edge_child),
-                             edge_rows(t, sh.edge_weight),
-                             (np.arange(nf + 1), nv + np.arange(nf, dtype=np.int32),
-                              np.ones(nf))],
-                            (nv + ne + nf, nv + nf))
+        B = level_matrix(t, sh)
         child_topo = refine_primal(t)
         edge_s = np.zeros(child_topo.n_edges)
         cs = sh.child_edge_values()

@@ -1,0 +1,100 @@
+"""Compiled kernels (numba) against the sparse matrices they apply: scipy's products, the composed
+stencil matrix, numpy's cross product; and the per-user kernel cache."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from SubdivWorkbench.core import Cage, CageError, available_schemes, make_subdivider
+from SubdivWorkbench.core.stencils import csr_apply, limit_apply
+
+from .shapes import CUBE_FACES, CUBE_POINTS, mixed_cage, open_grid, tri_grid
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+@pytest.mark.parametrize("index", [np.int32, np.int64])
+@pytest.mark.parametrize("cols", [1, 3, 5])
+def test_csr_apply_is_scipys_product(index, cols):
+    rng = np.random.default_rng(cols)
+    m = sp.random(300, 200, density=0.03, random_state=1, format="csr")
+    m.indices = m.indices.astype(index)
+    m.indptr = m.indptr.astype(index)
+    x = rng.standard_normal((200, cols))
+    np.testing.assert_allclose(csr_apply(m, x), m @ x, rtol=0, atol=1e-13)
+    assert csr_apply(m, x[:, 0]).shape == (300, 1)
+    with pytest.raises(ValueError):
+        csr_apply(m, x[:10])
+
+
+def _cages():
+    p, f = mixed_cage()
+    yield "mixed", Cage(p, f)
+    yield "grid", Cage(*open_grid())
+    yield "crease-cube", Cage(CUBE_POINTS, CUBE_FACES, sharpness={(0, 1): 1.5, (1, 3): np.inf},
+                              corner_sharpness={6: 2.0})
+    yield "tri", Cage(*tri_grid(4, 3))
+
+
+@pytest.mark.parametrize("scheme", available_schemes())
+@pytest.mark.parametrize("limit", [False, True])
+def test_plan_apply_is_the_composed_matrix(scheme, limit):
+    """Level by level through the kernels = the composed stencil matrix (scipy) at once."""
+    rng = np.random.default_rng(0)
+    for name, cage in _cages():
+        sub = make_subdivider(scheme)
+        try:
+            plan = sub.plan(cage, 2, limit=limit)
+        except CageError:                  # a scheme refusing a cage (Loop on quads)
+            continue
+        pts = cage.points + 0.1 * rng.standard_normal(cage.points.shape)
+        pos, normals = plan.apply(pts)
+        scale = np.abs(pts).max()
+        np.testing.assert_allclose(pos, plan.matrix() @ pts, rtol=0, atol=1e-12 * scale,
+                                   err_msg=f"{scheme} {name}")
+        if limit:
+            L, T1, T2 = plan.limit
+            last = pts
+            for s in plan.steps:
+                last = s.matrix() @ last
+            n = np.cross(T1 @ last, T2 @ last)
+            length = np.linalg.norm(n, axis=1, keepdims=True)
+            ok = length[:, 0] > 1e-9 * scale ** 2
+            np.testing.assert_allclose(normals[ok], (n / np.where(length > 0, length, 1))[ok],
+                                       rtol=0, atol=1e-10, err_msg=f"{scheme} {name}")
+            assert np.allclose(np.linalg.norm(normals[ok], axis=1), 1.0)
+
+
+def test_limit_apply_zero_tangents_give_zero_normals():
+    L = sp.identity(3, format="csr")
+    Z = sp.csr_matrix((3, 3))
+    pos, nrm = limit_apply(L, Z, Z, np.arange(9.0).reshape(3, 3))
+    assert (nrm == 0).all() and (pos == np.arange(9.0).reshape(3, 3)).all()
+
+
+def test_kernels_compile_once_into_a_per_user_cache(tmp_path):
+    """A fresh process with a warm cache loads the kernels instead of compiling them."""
+    code = ("import json, sys; sys.path.insert(0, %r)\n"
+            "from SubdivWorkbench.core import _jit, subdivide, Cage\n"
+            "from SubdivWorkbench.core.stencils import _csr_apply_kernel\n"
+            "import numpy as np\n"
+            "c = Cage(np.array(%r, float), %r)\n"
+            "subdivide(c, 'catmull-clark', 2, limit=True)\n"
+            "print(json.dumps([_jit.CACHE_DIR, sum(_csr_apply_kernel.stats.cache_hits.values()),"
+            " sum(_csr_apply_kernel.stats.cache_misses.values())]))"
+            % (ROOT, CUBE_POINTS.tolist(), CUBE_FACES))
+    env = dict(os.environ, SUBDIV_NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    runs = []
+    for _ in range(2):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                             check=True)
+        runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    assert runs[0][0] == str(tmp_path / "numba")
+    assert runs[0][2] >= 1                         # compiled (and written) the first time
+    assert runs[1][1] >= 1 and runs[1][2] == 0     # loaded from the cache the second time
+    assert any(name.endswith(".nbi") for _, _, files in os.walk(tmp_path) for name in files)
