@@ -72,13 +72,23 @@ class Plan:
     def __init__(self, steps, result, limit=None, n_in=None):
         self.steps = steps
         self.result = result              # output Cage with points None
-        self.limit = limit                # (L, T1, T2) sparse matrices or None
+        self._limit = limit               # (L, T1, T2), an operator (Subdivider.limit_operator)
+        self._limit_matrices = None
         self.n_in = n_in
         self._composed = None
 
     @property
     def n_out(self):
         return self.result.n_vertices
+
+    @property
+    def limit(self):
+        """The limit masks ``(L, T1, T2)`` as sparse matrices on the last level, or None."""
+        if self._limit is None or not hasattr(self._limit, "matrices"):
+            return self._limit
+        if self._limit_matrices is None:
+            self._limit_matrices = self._limit.matrices()
+        return self._limit_matrices
 
     def refined(self, points):
         """The points of the last level (before any limit projection), level by level."""
@@ -90,17 +100,22 @@ class Plan:
     def positions(self, points):
         """Refined (or limit) points, applied level by level; ``(positions, last level)``."""
         p = self.refined(points)
-        if self.limit is not None:
-            return csr_apply(self.limit[0], p), p
+        if self._limit is not None:
+            return self._apply_limit(p)[0], p
         return p, p
+
+    def _apply_limit(self, p):
+        if hasattr(self._limit, "apply"):
+            return self._limit.apply(p)
+        return limit_apply(*self._limit, p)
 
     def apply(self, points):
         """(positions, normals or None) for these cage points; with limit masks the positions,
         tangents and normals come from one pass (:func:`limit_apply`)."""
         p = self.refined(points)
-        if self.limit is None:
+        if self._limit is None:
             return p, None
-        return limit_apply(*self.limit, p)
+        return self._apply_limit(p)
 
     def matrix(self):
         """The composed stencil matrix (rows: output points, columns: cage points)."""

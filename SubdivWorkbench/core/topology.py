@@ -390,6 +390,12 @@ def refine_primal(t):
     child = Topology(nv + ne + t.n_faces, offsets, fi, None, None, n_edges=2 * ne + nh,
                      lazy=twins_and_edges)
     child._cache["quad"] = True
+    # boundaries by arithmetic too (old boundary vertices, points of boundary edges), so a last
+    # level with nothing sharp needs no twins
+    bd_e = t.boundary_edge_mask
+    child._cache["bd_vertices"] = np.concatenate([t.boundary_vertex_mask, bd_e,
+                                                  np.zeros(t.n_faces, dtype=bool)])
+    child._cache["bd_edges"] = np.concatenate([np.repeat(bd_e, 2), np.zeros(nh, dtype=bool)])
     if "rings" in t._cache:
         r_off, r_he, _ = t._cache["rings"]
         edge_he, sizes = t.edge_he, t.face_sizes

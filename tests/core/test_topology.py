@@ -33,6 +33,11 @@ def test_refined_topology_matches_a_rebuild(scheme, make):
         out = subdivide(cage, scheme, levels)
         t = out.topology
         fresh = Topology.from_faces(out.n_vertices, out.face_offsets, out.face_indices)
+        # boundaries (for Catmull-Clark by arithmetic from the parent) are those of the rebuild
+        assert np.array_equal(t.boundary_vertex_mask, fresh.boundary_vertex_mask)
+        bd_keys = np.sort(np.sort(t.edge_vertices[t.boundary_edge_mask], axis=1), axis=0)
+        bd_fresh = np.sort(np.sort(fresh.edge_vertices[fresh.boundary_edge_mask], axis=1), axis=0)
+        assert np.array_equal(np.unique(bd_keys, axis=0), np.unique(bd_fresh, axis=0))
         assert np.array_equal(t.he_twin, fresh.he_twin)
         assert t.n_edges == fresh.n_edges
         # the same set of edges, each once

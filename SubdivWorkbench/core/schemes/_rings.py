@@ -8,6 +8,8 @@ Rows are then contiguous and already in row order, so no sort is needed to make 
 import numpy as np
 import scipy.sparse as sp
 
+from .._jit import njit
+
 
 class RingRows:
     """Slots of every vertex row (see the module docstring) of topology ``t``."""
@@ -15,33 +17,31 @@ class RingRows:
     def __init__(self, t):
         nv = t.n_vertices
         r_off, r_he = t.vertex_rings()
-        m = np.diff(r_off).astype(np.int32)
         bd = t.boundary_vertex_mask
+        m = np.diff(r_off).astype(np.int32)
         n = m + bd
-        start = np.zeros(nv + 1, dtype=np.int64)
-        np.cumsum(1 + n + m, out=start[1:])
-        small = start[-1] < 2 ** 31 - 1
-        I = np.int32 if small else np.int64
-        start = start.astype(I)
-        owner = np.repeat(np.arange(nv, dtype=I), m)
-        k = np.arange(len(r_he), dtype=I) - r_off[owner].astype(I)
-        bdv = np.flatnonzero(bd).astype(I)
-        incoming = t.he_prev[r_he[r_off[bdv + 1] - 1]]
+        nb = int(bd.sum())
+        total = int(r_off[-1]) * 2 + nv + nb
+        I = np.int32 if total < 2 ** 31 - 1 else np.int64
+        nc = len(r_he)
+        self.start = np.empty(nv + 1, dtype=I)        # row offsets (length nv + 1)
+        self.corner_owner = np.empty(nc, dtype=I)
+        self.face_slot = np.empty(nc, dtype=I)
+        self.spoke_owner = np.empty(nc + nb, dtype=I)
+        self.spoke_slot = np.empty(nc + nb, dtype=I)
+        self.spoke_nb = np.empty(nc + nb, dtype=r_he.dtype)
+        self.spoke_pos = np.empty(nc + nb, dtype=I)   # ring position of each spoke
+        self._incoming = np.empty(nb, dtype=r_he.dtype)
+        _ring_rows(r_off, r_he, t.he_tip, t.he_prev, t.face_indices, bd, self.start,
+                   self.corner_owner, self.face_slot, self.spoke_owner, self.spoke_slot,
+                   self.spoke_nb, self.spoke_pos, self._incoming)
         self.n_vertices = nv
-        self.start = start                       # row offsets (length nv + 1)
         self.m = m
         self.n = n
         self.corner = r_he                       # corner half-edge of each face slot
-        self.corner_owner = owner
-        first = start[owner] + 1 + k
-        self.face_slot = first + n[owner]
-        self.spoke_owner = np.concatenate([owner, bdv])
-        self.spoke_slot = np.concatenate([first, start[bdv] + 1 + m[bdv]])
-        self.spoke_nb = np.concatenate([t.he_tip[r_he], t.face_indices[incoming]])
-        self._t, self._incoming = t, incoming
-        self.spoke_pos = np.concatenate([k, m[bdv]])   # ring position of each spoke
         self.face = t.he_face[r_he]
-        self.nnz = int(start[-1])
+        self._t = t
+        self.nnz = total
 
     @property
     def spoke_edge(self):
@@ -60,20 +60,6 @@ class RingRows:
         idx[self.face_slot] = face_col0 + self.face if face_cols is None else face_cols
         return idx
 
-    def slot_codes(self, nmax):
-        """Per slot ``n * (2K + 1) + role``, ``K = nmax + 1``: role 0 for V, ``1 + k`` for spoke
-        k, ``1 + K + k`` for corner k. Weights that depend only on the valence and the slot are
-        then ``table.take(codes)``."""
-        K = nmax + 1
-        W = 2 * K + 1
-        code = np.empty(self.nnz, dtype=np.int32)
-        code[self.start[:-1]] = self.n * W
-        base = self.n[self.spoke_owner] * W + 1
-        code[self.spoke_slot] = base + self.spoke_pos
-        m = len(self.face_slot)
-        code[self.face_slot] = base[:m] + K + self.spoke_pos[:m]
-        return code
-
     def values(self, self_w, spoke_w, face_w):
         """Weights of every slot from per-vertex, per-spoke and per-corner weights."""
         val = np.empty(self.nnz)
@@ -90,6 +76,40 @@ class RingRows:
         """CSR matrix of these rows (explicit zeros kept; ``idx`` may be shared)."""
         return sp.csr_matrix((val, idx, self.start.astype(idx.dtype, copy=False)),
                              shape=(self.n_vertices, n_cols))
+
+
+@njit
+def _ring_rows(r_off, r_he, he_tip, he_prev, face_indices, bd, start, corner_owner, face_slot,
+               spoke_owner, spoke_slot, spoke_nb, spoke_pos, incoming):
+    """Fill the slot arrays of :class:`RingRows` in one pass: corner spokes in ring order first,
+    then one incoming boundary spoke per boundary vertex (in vertex order)."""
+    nc = len(r_he)
+    k = 0
+    j = 0
+    for v in range(len(r_off) - 1):
+        a, b = r_off[v], r_off[v + 1]
+        m = b - a
+        start[v] = k
+        n = m + (1 if bd[v] else 0)
+        for i in range(m):
+            c = a + i
+            h = r_he[c]
+            corner_owner[c] = v
+            spoke_owner[c] = v
+            spoke_slot[c] = k + 1 + i
+            face_slot[c] = k + 1 + n + i
+            spoke_nb[c] = he_tip[h]
+            spoke_pos[c] = i
+        if bd[v]:
+            h = he_prev[r_he[b - 1]]
+            incoming[j] = h
+            spoke_owner[nc + j] = v
+            spoke_slot[nc + j] = k + 1 + m
+            spoke_nb[nc + j] = face_indices[h]
+            spoke_pos[nc + j] = m
+            j += 1
+        k += 1 + n + m
+    start[len(r_off) - 1] = k
 
 
 def csr_from_blocks(blocks, shape):

@@ -42,6 +42,13 @@ class Subdivider:
         """``(L, T1, T2)`` sparse matrices on this cage's points: limit positions, tangents."""
         raise NotImplementedError
 
+    def limit_operator(self, cage):
+        """What :class:`Plan` applies for the limit: the ``(L, T1, T2)`` of :meth:`limit_masks`,
+        or an object with ``apply(points) -> (positions, normals)`` and ``matrices()`` (the
+        same masks as sparse matrices), for a scheme that applies its masks without building
+        them."""
+        return self.limit_masks(cage)
+
     # ---- shared machinery -------------------------------------------------------------------
     def estimate(self, cage, levels):
         """Number of output points after ``levels`` levels, without refining."""
@@ -77,7 +84,7 @@ class Subdivider:
                 progress(k + 1, levels)
         masks = None
         if limit:
-            masks = self.limit_masks(current)
+            masks = self.limit_operator(current)
         return Plan(steps, current, masks, n_in=cage.n_vertices)
 
     def refine(self, cage, levels, limit=False, progress=None):

@@ -160,68 +160,226 @@ class CatmullClark(Subdivider):
         return Step(B, face_point_matrix(t)), child
 
     def limit_masks(self, cage):
+        return self.limit_operator(cage).matrices()
+
+    def limit_operator(self, cage):
+        """The limit masks of ``cage`` as a :class:`QuadLimit` (applied without building the
+        matrices; n-gon cages go through one step, and get plain matrices)."""
         t = cage.topology
         if not t.is_quad:
             # the limit of a vertex is that of its child: go through one step
             step, child = self.step(cage)
             m = step.matrix()
             return tuple((x[:cage.n_vertices] @ m).tocsr() for x in self.limit_masks(child))
-        return limit_masks_quads(cage, classify(cage, effective_edge_sharpness(cage),
-                                                effective_vertex_sharpness(cage)),
-                                 effective_edge_sharpness(cage))
+        if not (_set(cage._edge_sharpness) or _set(cage._vertex_sharpness)
+                or t.boundary_vertex_mask.any()):
+            return QuadLimit(cage, None, None)  # closed, nothing sharp: no edge arrays needed
+        s_edge = effective_edge_sharpness(cage)
+        return QuadLimit(cage, classify(cage, s_edge, effective_vertex_sharpness(cage)), s_edge)
 
 
-def limit_masks_quads(cage, rule, s_edge):
+def _set(values):
+    return values is not None and bool(np.any(values))
+
+
+class QuadLimit:
     """Limit positions and tangents on an all-quad mesh (SPEC §2).
 
     Smooth: ``(n^2 V + 4 sum e_k + sum f_k) / (n (n + 5))`` and the tangents
     ``sum A_n cos(2 pi k/n) e_k + (cos(2 pi k/n) + cos(2 pi (k+1)/n)) f_k`` (and shifted by one
-    spoke). These weights depend only on the valence and the slot, so each mask's values are one
-    gather from a small table (:func:`smooth_limit_tables`). The few feature vertices (darts,
-    creases, boundaries, corners) then get their weights from :func:`feature_masks`. All three
-    masks share one row layout (:class:`RingRows`, the face slots holding the vertex opposite in
-    each quad), so they are three CSR matrices on one index array.
+    spoke). These weights depend only on the valence and the slot: they are read from small
+    tables (:func:`smooth_limit_tables`) by :func:`_smooth_limit_rows`, which either writes them
+    or applies them to points straight away, over the columns of every row laid out once
+    (:func:`_limit_columns`: ``[V, spokes, opposite corners]`` as :class:`RingRows`). The few
+    feature vertices (darts, creases, boundaries, corners) get their rows from
+    :func:`feature_masks`, kept as small CSR matrices (``rows``: their vertices).
+    :meth:`matrices` gives the three masks as CSR matrices on one index array. ``rule`` None: a
+    closed mesh with nothing sharp.
     """
-    t = cage.topology
-    nv = t.n_vertices
-    rr = RingRows(t)
-    sharp = s_edge > 0
-    if (sharp & ~t.boundary_edge_mask).any():
-        n_sharp = np.bincount(t.edge_vertices.ravel(), weights=np.repeat(sharp, 2).astype(float),
-                              minlength=nv)
-    else:
-        n_sharp = 2.0 * t.boundary_vertex_mask
-    dart = (rule == SMOOTH) & (n_sharp == 1)
-    diag = t.face_indices[t.he_next[t.he_next[rr.corner]]]
-    idx = rr.columns(face_cols=diag)
-    nmax = int(rr.n.max()) if nv else 1
-    code = rr.slot_codes(nmax)
-    features = feature_masks(t, rr, rule, sharp, dart, diag)
-    out = []
-    for which, table in enumerate(smooth_limit_tables(nmax)):
-        val = table.take(code)
-        if features is not None:
-            special, sel, csel, parts = features
+
+    def __init__(self, cage, rule, s_edge):
+        t = cage.topology
+        nv = t.n_vertices
+        self.n_rows = nv
+        r_off, r_he = t.vertex_rings()
+        bd = t.boundary_vertex_mask
+        self.nmax = int((np.diff(r_off) + bd).max()) if nv else 1
+        self.tables = smooth_limit_tables(self.nmax)
+        self._ring = (r_off, r_he, t.he_tip, t.he_prev, t.he_next, t.face_indices, bd)
+        self.start, self.idx = self._columns(np.arange(nv))
+        self.rows = np.zeros(0, dtype=np.int64)
+        self.special = None
+        if rule is None:
+            return
+        sharp = s_edge > 0
+        if (sharp & ~t.boundary_edge_mask).any():
+            n_sharp = np.bincount(t.edge_vertices.ravel(),
+                                  weights=np.repeat(sharp, 2).astype(float), minlength=nv)
+        else:
+            n_sharp = 2.0 * bd
+        dart = (rule == SMOOTH) & (n_sharp == 1)
+        if not ((rule != SMOOTH) | dart).any():
+            return
+        rr = RingRows(t)
+        diag = t.face_indices[t.he_next[t.he_next[rr.corner]]]
+        special, sel, csel, parts = feature_masks(t, rr, rule, sharp, dart, diag)
+        rows = np.flatnonzero(special)
+        start, idx = self._columns(rows)
+        vals = self._weights(start, idx)
+        # full-layout slot -> slot in the compact rows of the feature vertices
+        q = np.full(nv, -1, dtype=np.int64)
+        q[rows] = np.arange(len(rows))
+        shift = start[:-1].astype(np.int64) - rr.start[rows]
+        mats = []
+        for which in range(3):
+            val = vals[which]
+            v, s_sel, c_sel = rows, sel, csel
+            part = parts[which]
             if which:                       # darts keep the smooth tangents
                 keep = ~dart
-                special = special & keep
-                sel = sel[keep[rr.spoke_owner[sel]]]
-                csel = csel[keep[rr.corner_owner[csel]]]
-                part = [parts[which][0], parts[which][1][keep[rr.spoke_owner[features[1]]]],
-                        parts[which][2][keep[rr.corner_owner[features[2]]]]]
+                v = rows[keep[rows]]
+                s_sel = sel[keep[rr.spoke_owner[sel]]]
+                c_sel = csel[keep[rr.corner_owner[csel]]]
+                part = [part[0], part[1][keep[rr.spoke_owner[sel]]],
+                        part[2][keep[rr.corner_owner[csel]]]]
+            val[start[q[v]]] = part[0][v]
+            so, co = rr.spoke_owner[s_sel], rr.corner_owner[c_sel]
+            val[rr.spoke_slot[s_sel] + shift[q[so]]] = part[1]
+            val[rr.face_slot[c_sel] + shift[q[co]]] = part[2]
+            mats.append(sp.csr_matrix((val, idx, start), shape=(len(rows), nv)))
+        self.rows = rows
+        self.special = tuple(mats)
+
+    def _columns(self, verts):
+        """CSR layout ``(start, idx)`` of the rows of ``verts``."""
+        r_off, bd = self._ring[0], self._ring[6]
+        sizes = 1 + 2 * np.diff(r_off)[verts] + bd[verts]
+        nnz = int(sizes.sum())
+        I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
+        start = np.empty(len(verts) + 1, dtype=I)
+        idx = np.empty(nnz, dtype=I)
+        _limit_columns(*self._ring, verts, start, idx)
+        return start, idx
+
+    def _weights(self, start, idx):
+        vals = np.empty((3, len(idx)))
+        _smooth_limit_rows(start, idx, self._ring[0], self._ring[6], self.nmax, *self.tables,
+                           True, vals, _NO_POINTS, _NO_POINTS, _NO_POINTS)
+        return vals
+
+    def matrices(self):
+        """``(L, T1, T2)``: CSR matrices (rows: these vertices, columns: the same)."""
+        nv = self.n_rows
+        vals = self._weights(self.start, self.idx)
+        if self.special is not None:
+            for which, m in enumerate(self.special):
+                vals[which][_row_slots(self.start, self.rows)] = m.data
+        return tuple(sp.csr_matrix((vals[w], self.idx, self.start), shape=(nv, nv))
+                     for w in range(3))
+
+    def apply(self, points):
+        """``(limit positions, unit normals)`` of these points in one pass (the smooth rows from
+        the tables, the feature rows from their matrices)."""
+        from ..stencils import limit_apply
+        p = np.ascontiguousarray(points, dtype=float)
+        n = self.n_rows
+        pos = np.empty((n, 3))
+        nrm = np.empty((n, 3))
+        _smooth_limit_rows(self.start, self.idx, self._ring[0], self._ring[6], self.nmax,
+                           *self.tables, False, _NO_VALS, p, pos, nrm)
+        if self.special is not None:
+            pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
+        return pos, nrm
+
+
+_NO_VALS = np.zeros((3, 0))
+_NO_POINTS = np.zeros((0, 3))
+
+
+def _row_slots(start, rows):
+    """Slots of rows ``rows`` of a CSR layout with row offsets ``start``, in order."""
+    lo, hi = start[rows].astype(np.int64), start[rows + 1].astype(np.int64)
+    size = hi - lo
+    first = np.repeat(lo - np.concatenate([[0], np.cumsum(size)[:-1]]), size)
+    return first + np.arange(int(size.sum()))
+
+
+@njit
+def _limit_columns(r_off, r_he, he_tip, he_prev, he_next, face_indices, bd, verts, start, idx):
+    """Columns of the limit rows of ``verts``: ``[V, spokes, the corner opposite V in each
+    quad]`` (the :class:`RingRows` layout; a boundary's last spoke is the incoming edge)."""
+    k = 0
+    for q in range(len(verts)):
+        v = verts[q]
+        a, b = r_off[v], r_off[v + 1]
+        m = b - a
+        n = m + (1 if bd[v] else 0)
+        start[q] = k
+        idx[k] = v
+        for i in range(m):
+            h = r_he[a + i]
+            idx[k + 1 + i] = he_tip[h]
+            idx[k + 1 + n + i] = face_indices[he_next[he_next[h]]]
+        if n > m:
+            idx[k + 1 + m] = face_indices[he_prev[r_he[b - 1]]]
+        k += 1 + n + m
+    start[len(verts)] = k
+
+
+@njit
+def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, vals, x, pos, nrm):
+    """The smooth limit weights on the rows ``start, idx`` of :func:`_limit_columns`, from
+    :func:`smooth_limit_tables` by valence and slot. ``write``: into ``vals`` (3, nnz); else
+    applied to the points ``x``: limit positions ``pos`` and unit normals ``nrm``."""
+    K = nmax + 1
+    W = 2 * K + 1
+    for q in range(len(start) - 1):
+        k = start[q]
+        v = idx[k]                       # a row's first column is its vertex
+        m = r_off[v + 1] - r_off[v]
+        n = m + (1 if bd[v] else 0)
+        base = n * W
+        p0 = p1 = p2 = u0 = u1 = u2 = t0 = t1 = t2 = 0.0
+        for o in range(1 + n + m):
+            e = base + o if o <= n else base + K + o - n
+            w0, w1, w2 = L[e], T1[e], T2[e]
+            if write:
+                vals[0, k + o] = w0
+                vals[1, k + o] = w1
+                vals[2, k + o] = w2
             else:
-                part = parts[which]
-            v = np.flatnonzero(special)
-            val[rr.start[v]] = part[0][v]
-            val[rr.spoke_slot[sel]] = part[1]
-            val[rr.face_slot[csel]] = part[2]
-        out.append(rr.matrix(idx, val, nv))
-    return tuple(out)
+                j = np.uintp(idx[k + o])
+                x0, x1, x2 = x[j, 0], x[j, 1], x[j, 2]
+                p0 += w0 * x0
+                p1 += w0 * x1
+                p2 += w0 * x2
+                u0 += w1 * x0
+                u1 += w1 * x1
+                u2 += w1 * x2
+                t0 += w2 * x0
+                t1 += w2 * x1
+                t2 += w2 * x2
+        if not write:
+            n0 = u1 * t2 - u2 * t1
+            n1 = u2 * t0 - u0 * t2
+            n2 = u0 * t1 - u1 * t0
+            length = np.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+            if length > 0:
+                n0 /= length
+                n1 /= length
+                n2 /= length
+            pos[q, 0] = p0
+            pos[q, 1] = p1
+            pos[q, 2] = p2
+            nrm[q, 0] = n0
+            nrm[q, 1] = n1
+            nrm[q, 2] = n2
 
 
 def smooth_limit_tables(nmax):
-    """Weights of the smooth limit masks L, T1, T2 by ``(valence n, slot)`` (see
-    :meth:`RingRows.slot_codes`): flattened tables to gather from."""
+    """Weights of the smooth limit masks L, T1, T2 by ``(valence n, slot)``: flattened tables,
+    entry ``n * (2K + 1) + role`` with ``K = nmax + 1``, role 0 for V, ``1 + k`` for spoke k,
+    ``1 + K + k`` for corner k (read by :func:`_smooth_limit_rows`)."""
     K = nmax + 1
     n = np.arange(nmax + 1, dtype=float)[:, None]
     k = np.arange(K, dtype=float)[None, :]
