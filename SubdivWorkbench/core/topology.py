@@ -12,6 +12,7 @@ and :func:`refine_dual` (Doo-Sabin).
 
 import numpy as np
 
+from ._jit import njit
 from .errors import fail
 
 INDEX = np.int32        # index arrays; keys of vertex pairs are made in int64 (see _key)
@@ -518,19 +519,50 @@ def _primal_child_rings(r_off, r_he, nxt, edge_he, face_sizes, child):
     ``a | b``: ``4a+1, 4 next(b)+3, 4b+1, 4 next(a)+3``; of a boundary edge
     ``4 next(a)+3, 4a+1`` (starting on the boundary). Face point: ``4h+2`` in face order.
     """
-    a, b = edge_he[:, 0], edge_he[:, 1]
-    inner = b >= 0
-    bb = np.maximum(b, 0)
-    e_ring = np.stack([np.where(inner, 4 * a + 1, 4 * nxt[a] + 3),
-                       np.where(inner, 4 * nxt[bb] + 3, 4 * a + 1),
-                       4 * bb + 1, 4 * nxt[a] + 3], axis=1)
-    e_count = np.where(inner, 4, 2)
-    keep = np.arange(4)[None, :] < e_count[:, None]
-    corners = np.concatenate([4 * r_he, e_ring[keep], 4 * np.arange(len(nxt), dtype=INDEX) + 2])
-    counts = np.concatenate([np.diff(r_off), e_count, face_sizes])
-    offsets = np.zeros(child.n_vertices + 1, dtype=INDEX)
-    np.cumsum(counts, out=offsets[1:])
+    offsets = np.empty(child.n_vertices + 1, dtype=INDEX)
+    corners = np.empty(child.n_halfedges, dtype=INDEX)
     pos = np.empty(child.n_halfedges, dtype=INDEX)
-    owner = np.repeat(np.arange(child.n_vertices, dtype=INDEX), counts)
-    pos[corners] = np.arange(len(corners), dtype=INDEX) - offsets[owner]
+    _primal_rings_kernel(r_off, r_he, nxt, edge_he, face_sizes, offsets, corners, pos)
     return offsets, corners, pos
+
+
+@njit
+def _primal_rings_kernel(r_off, r_he, nxt, edge_he, face_sizes, offsets, corners, pos):
+    k = 0
+    row = 0
+    for v in range(len(r_off) - 1):
+        offsets[row] = k
+        for i in range(r_off[v + 1] - r_off[v]):
+            c = 4 * r_he[r_off[v] + i]
+            corners[k] = c
+            pos[c] = i
+            k += 1
+        row += 1
+    for e in range(len(edge_he)):
+        offsets[row] = k
+        a, b = edge_he[e, 0], edge_he[e, 1]
+        if b >= 0:
+            ring = (4 * a + 1, 4 * nxt[b] + 3, 4 * b + 1, 4 * nxt[a] + 3)
+            for i in range(4):
+                corners[k] = ring[i]
+                pos[ring[i]] = i
+                k += 1
+        else:
+            c0, c1 = 4 * nxt[a] + 3, 4 * a + 1
+            corners[k] = c0
+            pos[c0] = 0
+            corners[k + 1] = c1
+            pos[c1] = 1
+            k += 2
+        row += 1
+    h = 0
+    for f in range(len(face_sizes)):
+        offsets[row] = k
+        for i in range(face_sizes[f]):
+            c = 4 * h + 2
+            corners[k] = c
+            pos[c] = i
+            k += 1
+            h += 1
+        row += 1
+    offsets[row] = k
