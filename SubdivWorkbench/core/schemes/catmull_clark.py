@@ -59,7 +59,9 @@ def level_matrix(t, sh):
     indices = np.empty(nnz, dtype=I)
     data = np.empty(nnz)
     ew = np.asarray(sh.edge_weight, dtype=float)
-    _level_rows(r_off, r_he, t.he_tip, t.he_prev, t.face_indices, t.he_face, bd, self_w, inv2,
+    quad = t.is_quad                 # next, previous and face of a half-edge by arithmetic
+    _level_rows(r_off, r_he, quad, r_he if quad else t.he_tip, r_he if quad else t.he_prev,
+                t.face_indices, r_he if quad else t.he_face, bd, self_w, inv2,
                 any_crease, crease_p, crease_c, t.he_edge if any_crease else r_he,
                 t.edge_vertices, sh.edge > 0, sh.edge_child > 0, t.edge_faces, ew, nv, ne, nf,
                 indptr, indices, data)
@@ -70,7 +72,7 @@ def level_matrix(t, sh):
 
 
 @njit
-def _level_rows(r_off, r_he, he_tip, he_prev, face_indices, he_face, bd, self_w, inv2,
+def _level_rows(r_off, r_he, quad, he_tip, he_prev, face_indices, he_face, bd, self_w, inv2,
                 any_crease, crease_p, crease_c, he_edge, ev, sharp, sharp_child, ef, ew,
                 nv, ne, nf, indptr, indices, data):
     """Fill the CSR arrays of :func:`level_matrix` (its docstring has the rules)."""
@@ -86,17 +88,23 @@ def _level_rows(r_off, r_he, he_tip, he_prev, face_indices, he_face, bd, self_w,
         f = s + m + isb              # faces
         for i in range(m):
             h = r_he[a + i]
-            indices[s + i] = he_tip[h]
+            if quad:
+                indices[s + i] = face_indices[(h & ~3) | ((h + 1) & 3)]
+                indices[f + i] = nv + (h >> 2)
+            else:
+                indices[s + i] = he_tip[h]
+                indices[f + i] = nv + he_face[h]
             data[s + i] = inv2[v]
-            indices[f + i] = nv + he_face[h]
             data[f + i] = inv2[v]
+        incoming = -1
         if isb:
-            incoming = he_prev[r_he[b - 1]]
+            h = r_he[b - 1]
+            incoming = ((h & ~3) | ((h + 3) & 3)) if quad else he_prev[h]
             indices[s + m] = face_indices[incoming]
             data[s + m] = inv2[v]
         if any_crease and (crease_p[v] > 0 or crease_c[v] > 0):
             for i in range(m + isb):
-                h = r_he[a + i] if i < m else he_prev[r_he[b - 1]]
+                h = r_he[a + i] if i < m else incoming
                 e = he_edge[h]
                 end = 1 if ev[e, 0] != v else 0
                 if sharp[e]:
@@ -205,7 +213,8 @@ class QuadLimit:
         bd = t.boundary_vertex_mask
         self.nmax = int((np.diff(r_off) + bd).max()) if nv else 1
         self.tables = smooth_limit_tables(self.nmax)
-        self._ring = (r_off, r_he, t.he_tip, t.he_prev, t.he_next, t.face_indices, bd)
+        self._r_off, self._bd = r_off, bd
+        self._ring = (r_off, r_he, t.face_indices, bd)
         self.start, self.idx = self._columns(np.arange(nv))
         self.rows = np.zeros(0, dtype=np.int64)
         self.special = None
@@ -252,7 +261,7 @@ class QuadLimit:
 
     def _columns(self, verts):
         """CSR layout ``(start, idx)`` of the rows of ``verts``."""
-        r_off, bd = self._ring[0], self._ring[6]
+        r_off, bd = self._r_off, self._bd
         sizes = 1 + 2 * np.diff(r_off)[verts] + bd[verts]
         nnz = int(sizes.sum())
         I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
@@ -263,7 +272,7 @@ class QuadLimit:
 
     def _weights(self, start, idx):
         vals = np.empty((3, len(idx)))
-        _smooth_limit_rows(start, idx, self._ring[0], self._ring[6], self.nmax, *self.tables,
+        _smooth_limit_rows(start, idx, self._r_off, self._bd, self.nmax, *self.tables,
                            True, vals, _NO_POINTS, _NO_POINTS, _NO_POINTS)
         return vals
 
@@ -285,7 +294,7 @@ class QuadLimit:
         n = self.n_rows
         pos = np.empty((n, 3))
         nrm = np.empty((n, 3))
-        _smooth_limit_rows(self.start, self.idx, self._ring[0], self._ring[6], self.nmax,
+        _smooth_limit_rows(self.start, self.idx, self._r_off, self._bd, self.nmax,
                            *self.tables, False, _NO_VALS, p, pos, nrm)
         if self.special is not None:
             pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
@@ -305,7 +314,7 @@ def _row_slots(start, rows):
 
 
 @njit
-def _limit_columns(r_off, r_he, he_tip, he_prev, he_next, face_indices, bd, verts, start, idx):
+def _limit_columns(r_off, r_he, face_indices, bd, verts, start, idx):
     """Columns of the limit rows of ``verts``: ``[V, spokes, the corner opposite V in each
     quad]`` (the :class:`RingRows` layout; a boundary's last spoke is the incoming edge)."""
     k = 0
@@ -318,10 +327,12 @@ def _limit_columns(r_off, r_he, he_tip, he_prev, he_next, face_indices, bd, vert
         idx[k] = v
         for i in range(m):
             h = r_he[a + i]
-            idx[k + 1 + i] = he_tip[h]
-            idx[k + 1 + n + i] = face_indices[he_next[he_next[h]]]
+            f = h & ~3                   # quads: next and previous by arithmetic
+            idx[k + 1 + i] = face_indices[f | ((h + 1) & 3)]
+            idx[k + 1 + n + i] = face_indices[f | ((h + 2) & 3)]
         if n > m:
-            idx[k + 1 + m] = face_indices[he_prev[r_he[b - 1]]]
+            h = r_he[b - 1]
+            idx[k + 1 + m] = face_indices[(h & ~3) | ((h + 3) & 3)]
         k += 1 + n + m
     start[len(verts)] = k
 
