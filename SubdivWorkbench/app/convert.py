@@ -34,28 +34,39 @@ def check_mesh_arrays(points, triangles):
 
     Raises :class:`CageError` on a wrong shape, NaN or infinite coordinates, or indices out of range.
     """
-    pts = np.asarray(points, dtype=float)
+    pts = _check_points(points)
+    return pts, _check_triangles(triangles, len(pts))
+
+
+def _check_triangles(triangles, n_points):
+    """(t, 3) uint32 triangles, or :class:`CageError` (shape, type, indices out of range)."""
     tri = np.asarray(triangles)
-    if pts.ndim != 2 or pts.shape[1] != 3:
-        raise CageError(f"mesh points must be an (n, 3) array, got shape {pts.shape}")
     if tri.size == 0:
         tri = tri.reshape(0, 3)
     if tri.ndim != 2 or tri.shape[1] != 3:
         raise CageError(f"mesh triangles must be a (t, 3) array, got shape {tri.shape}")
     if tri.size and not np.issubdtype(tri.dtype, np.integer):
         raise CageError(f"mesh triangles must be integers, got {tri.dtype}")
+    if tri.size:
+        out = np.flatnonzero(((tri < 0) | (tri >= n_points)).any(axis=1))
+        if len(out):
+            raise CageError(f"mesh triangles with indices out of range 0..{n_points - 1}: "
+                            f"{out[:8].tolist()}", out)
+    return np.ascontiguousarray(tri, dtype=np.uint32)
+
+
+def _check_points(points):
+    """(n, 3) float32 points, or :class:`CageError` (shape, NaN or infinite, too large)."""
+    pts = np.asarray(points, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 3:
+        raise CageError(f"mesh points must be an (n, 3) array, got shape {pts.shape}")
     bad = np.flatnonzero(~np.isfinite(pts).all(axis=1))
     if len(bad):
         raise CageError(f"NaN or infinite mesh points: {bad[:8].tolist()}", bad)
-    if tri.size:
-        out = np.flatnonzero(((tri < 0) | (tri >= len(pts))).any(axis=1))
-        if len(out):
-            raise CageError(f"mesh triangles with indices out of range 0..{len(pts) - 1}: "
-                            f"{out[:8].tolist()}", out)
     f32 = pts.astype(np.float32)
     if not np.isfinite(f32).all():
         raise CageError("mesh points too large for single precision")
-    return np.ascontiguousarray(f32), np.ascontiguousarray(tri, dtype=np.uint32)
+    return np.ascontiguousarray(f32)
 
 
 def triangle_neighbours(triangles, n_points=None):
@@ -150,20 +161,45 @@ def mesh_from_arrays(points, triangles, route=None, neighbours=None):
         return _mesh_via_lists(pts, tri)
     if route == "stl":
         return _mesh_via_stl(pts, tri)
-    if neighbours is None:
-        neighbours = triangle_neighbours(tri, len(pts))
-    else:
-        neighbours = np.asarray(neighbours)
-        if neighbours.shape != tri.shape:
-            raise CageError(f"neighbours shape {neighbours.shape} != triangles {tri.shape}")
-        neighbours = np.ascontiguousarray(neighbours, dtype=np.uint32)
-        bad = (neighbours != _OPEN) & (neighbours >= len(tri))
-        if bad.any():
-            raise CageError("facet neighbours out of range")
-    mesh = _mesh_via_bms(pts, tri, neighbours)
-    if mesh.CountPoints != len(pts) or mesh.CountFacets != len(tri):   # another BMS layout
-        mesh = _mesh_via_lists(pts, tri)
-    return mesh
+    return MeshHandover(tri, neighbours, len(pts)).mesh(pts)
+
+
+class MeshHandover:
+    """Triangles and facet neighbours of one output topology, checked and packed once into the
+    facet block of FreeCAD's binary mesh format (:func:`write_bms`), so a cage-point edit only
+    converts and writes the points: :meth:`mesh` gives the ``Mesh.Mesh`` for new points.
+
+    ``neighbours``: (t, 3) facet neighbours (e.g. :func:`fan_neighbours`), computed when None.
+    """
+
+    def __init__(self, triangles, neighbours, n_points):
+        tri = _check_triangles(triangles, n_points)
+        if neighbours is None:
+            neighbours = triangle_neighbours(tri, n_points)
+        else:
+            neighbours = np.asarray(neighbours)
+            if neighbours.shape != tri.shape:
+                raise CageError(f"neighbours shape {neighbours.shape} != triangles {tri.shape}")
+            neighbours = np.ascontiguousarray(neighbours, dtype=np.uint32)
+            bad = (neighbours != _OPEN) & (neighbours >= len(tri))
+            if bad.any():
+                raise CageError("facet neighbours out of range")
+        self.n_points = int(n_points)
+        self.triangles = tri
+        self.neighbours = neighbours
+        self.facets = np.empty((len(tri), 6), dtype="<u4")
+        self.facets[:, :3] = tri
+        self.facets[:, 3:] = neighbours
+
+    def mesh(self, points):
+        """The ``Mesh.Mesh`` of these points (checked: shape, finite, single precision)."""
+        pts = _check_points(points)
+        if len(pts) != self.n_points:
+            raise CageError(f"{len(pts)} mesh points for a topology of {self.n_points}")
+        mesh = _read_temp(".bms", lambda path: _write_bms_facets(path, pts, self.facets))
+        if mesh.CountPoints != len(pts) or mesh.CountFacets != len(self.facets):
+            mesh = _mesh_via_lists(pts, self.triangles)     # another BMS layout
+        return mesh
 
 
 def _mesh_via_lists(pts, tri):
@@ -175,15 +211,19 @@ def _mesh_via_lists(pts, tri):
 
 def write_bms(path, pts, tri, neighbours):
     """FreeCAD's binary mesh file (``MeshKernel::Write``): header, points, facets, bounding box."""
+    facets = np.empty((len(tri), 6), dtype="<u4")
+    facets[:, :3] = tri
+    facets[:, 3:] = neighbours
+    _write_bms_facets(path, np.asarray(pts, dtype="<f4"), facets)
+
+
+def _write_bms_facets(path, pts, facets):
     with open(path, "wb") as f:
         f.write(_BMS_MAGIC)
         f.write(b"SubdivWorkbench".ljust(256, b" "))
-        f.write(struct.pack("<II", len(pts), len(tri)))
-        f.write(pts.astype("<f4", copy=False).tobytes())
-        facets = np.empty((len(tri), 6), dtype="<u4")
-        facets[:, :3] = tri
-        facets[:, 3:] = neighbours
-        f.write(facets.tobytes())
+        f.write(struct.pack("<II", len(pts), len(facets)))
+        f.write(memoryview(np.ascontiguousarray(pts, dtype="<f4")))
+        f.write(memoryview(facets))
         if len(pts):
             lo, hi = pts.min(axis=0), pts.max(axis=0)
         else:
@@ -200,10 +240,6 @@ def _read_temp(suffix, writer):
         return Mesh.Mesh(path)
     finally:
         os.unlink(path)
-
-
-def _mesh_via_bms(pts, tri, neighbours):
-    return _read_temp(".bms", lambda path: write_bms(path, pts, tri, neighbours))
 
 
 def write_binary_stl(path, pts, tri):

@@ -120,8 +120,7 @@ class SubdivSurface(StoredState):
     def _reset(self):
         self._cache_key = None
         self._plan = None
-        self._triangles = None
-        self._neighbours = None
+        self._handover = None             # convert.MeshHandover of the cached plan's output
         self._hidden_faces = 0
         self._positions = None
         #: how many times a Plan was built (tests check that point edits reuse it)
@@ -154,7 +153,7 @@ class SubdivSurface(StoredState):
                 raise CageError(f"not recomputed: {self._state_error}; recreate the object")
             cage, notes = self.build_cage(obj)
             pos, reused = self._compute(obj, cage)
-            mesh = convert.mesh_from_arrays(pos, self._triangles, neighbours=self._neighbours)
+            mesh = self._handover.mesh(pos)
         except Exception as exc:
             reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
             set_if_changed(obj, "Status", f"Error: {reason}")
@@ -166,7 +165,7 @@ class SubdivSurface(StoredState):
         took = time.perf_counter() - start
         text = (f"{obj.Scheme}, {obj.Levels} levels{', limit' if obj.Limit else ''}: "
                 f"cage {cage.n_vertices} points / {cage.n_faces} faces -> {len(pos)} points, "
-                f"{len(self._triangles)} triangles in {took:.3f} s"
+                f"{len(self._handover.triangles)} triangles in {took:.3f} s"
                 f"{f' ({self._hidden_faces} hole faces left out)' if self._hidden_faces else ''}"
                 f"{' (stencils reused)' if reused else ''}")
         set_if_changed(obj, "Status", "; ".join([text] + notes))
@@ -251,9 +250,10 @@ class SubdivSurface(StoredState):
                 plan = sub.plan(cage, levels, limit=bool(obj.Limit), progress=progress)
                 result = plan.result
                 visible = visible_faces(result)           # holes and boundary mode "none"
-                self._triangles, self._neighbours = convert.drop_faces(
+                triangles, neighbours = convert.drop_faces(
                     result.topology, result.triangles(), convert.fan_neighbours(result.topology),
                     visible)
+                self._handover = convert.MeshHandover(triangles, neighbours, result.n_vertices)
                 self._hidden_faces = int(len(visible) - visible.sum())
             finally:
                 if bar is not None:
@@ -261,7 +261,7 @@ class SubdivSurface(StoredState):
             self._plan = plan
             self._cache_key = key
             self.plan_builds += 1
-        pos, _normals = self._plan.apply(cage.points)
+        pos = self._plan.positions(cage.points)[0]     # the mesh takes no normals
         return pos, reused
 
     # ---- for other features -------------------------------------------------------------------

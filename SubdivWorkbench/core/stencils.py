@@ -98,15 +98,18 @@ class Plan:
         return p
 
     def positions(self, points):
-        """Refined (or limit) points, applied level by level; ``(positions, last level)``."""
+        """Refined (or limit) points, applied level by level; ``(positions, last level)``. No
+        tangents or normals are computed."""
         p = self.refined(points)
         if self._limit is not None:
-            return self._apply_limit(p)[0], p
+            return self._apply_limit(p, normals=False)[0], p
         return p, p
 
-    def _apply_limit(self, p):
+    def _apply_limit(self, p, normals=True):
         if hasattr(self._limit, "apply"):
-            return self._limit.apply(p)
+            return self._limit.apply(p, normals=normals)
+        if not normals:
+            return csr_apply(self._limit[0], p), None
         return limit_apply(*self._limit, p)
 
     def apply(self, points):

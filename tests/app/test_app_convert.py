@@ -58,6 +58,27 @@ class TestHandover(unittest.TestCase):
         with self.assertRaises(ValueError):
             convert.mesh_from_arrays(pts, [[0, 1, 2]], route="nope")
 
+    def test_handover_packs_facets_once_for_any_points(self):
+        pos, result = self._refined("torus", 2)
+        tri = result.triangles()
+        handover = convert.MeshHandover(tri, convert.fan_neighbours(result.topology), len(pos))
+        for scale in (1.0, 2.5):
+            m = handover.mesh(pos * scale)
+            ref = convert.mesh_from_arrays(pos * scale, tri, route="lists")
+            np.testing.assert_allclose(mesh_points(m), mesh_points(ref))
+            self.assertEqual([f.PointIndices for f in m.Facets],
+                             [f.PointIndices for f in ref.Facets])
+            self.assertAlmostEqual(m.Volume, ref.Volume, places=3)
+            self.assertTrue(m.isSolid())
+        with self.assertRaises(CageError):
+            handover.mesh(pos[:-1])
+        bad = pos.copy()
+        bad[3, 1] = np.inf
+        with self.assertRaises(CageError):
+            handover.mesh(bad)
+        with self.assertRaises(CageError):
+            convert.MeshHandover(tri, convert.fan_neighbours(result.topology)[:-1], len(pos))
+
 
 class TestCagesFromObjects(DocCase):
     def test_box_gives_a_closed_outward_quad_cage(self):

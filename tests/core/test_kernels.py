@@ -57,6 +57,7 @@ def test_plan_apply_is_the_composed_matrix(scheme, limit):
         scale = np.abs(pts).max()
         np.testing.assert_allclose(pos, plan.matrix() @ pts, rtol=0, atol=1e-12 * scale,
                                    err_msg=f"{scheme} {name}")
+        np.testing.assert_array_equal(plan.positions(pts)[0], pos)      # without normals
         if limit:
             L, T1, T2 = plan.limit
             last = pts

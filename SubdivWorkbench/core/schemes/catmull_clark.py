@@ -273,7 +273,7 @@ class QuadLimit:
     def _weights(self, start, idx):
         vals = np.empty((3, len(idx)))
         _smooth_limit_rows(start, idx, self._r_off, self._bd, self.nmax, *self.tables,
-                           True, vals, _NO_POINTS, _NO_POINTS, _NO_POINTS)
+                           True, False, vals, _NO_POINTS, _NO_POINTS, _NO_POINTS)
         return vals
 
     def matrices(self):
@@ -286,19 +286,22 @@ class QuadLimit:
         return tuple(sp.csr_matrix((vals[w], self.idx, self.start), shape=(nv, nv))
                      for w in range(3))
 
-    def apply(self, points):
+    def apply(self, points, normals=True):
         """``(limit positions, unit normals)`` of these points in one pass (the smooth rows from
-        the tables, the feature rows from their matrices)."""
-        from ..stencils import limit_apply
+        the tables, the feature rows from their matrices); normals None without ``normals``."""
+        from ..stencils import csr_apply, limit_apply
         p = np.ascontiguousarray(points, dtype=float)
         n = self.n_rows
         pos = np.empty((n, 3))
-        nrm = np.empty((n, 3))
+        nrm = np.empty((n, 3)) if normals else _NO_POINTS
         _smooth_limit_rows(self.start, self.idx, self._r_off, self._bd, self.nmax,
-                           *self.tables, False, _NO_VALS, p, pos, nrm)
+                           *self.tables, False, normals, _NO_VALS, p, pos, nrm)
         if self.special is not None:
-            pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
-        return pos, nrm
+            if normals:
+                pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
+            else:
+                pos[self.rows] = csr_apply(self.special[0], p)
+        return pos, (nrm if normals else None)
 
 
 _NO_VALS = np.zeros((3, 0))
@@ -338,10 +341,12 @@ def _limit_columns(r_off, r_he, face_indices, bd, verts, start, idx):
 
 
 @njit
-def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, vals, x, pos, nrm):
+def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, normals, vals, x, pos,
+                       nrm):
     """The smooth limit weights on the rows ``start, idx`` of :func:`_limit_columns`, from
     :func:`smooth_limit_tables` by valence and slot. ``write``: into ``vals`` (3, nnz); else
-    applied to the points ``x``: limit positions ``pos`` and unit normals ``nrm``."""
+    applied to the points ``x``: limit positions ``pos`` and (``normals``) unit normals
+    ``nrm``."""
     K = nmax + 1
     W = 2 * K + 1
     for q in range(len(start) - 1):
@@ -364,13 +369,18 @@ def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, vals, x, p
                 p0 += w0 * x0
                 p1 += w0 * x1
                 p2 += w0 * x2
-                u0 += w1 * x0
-                u1 += w1 * x1
-                u2 += w1 * x2
-                t0 += w2 * x0
-                t1 += w2 * x1
-                t2 += w2 * x2
+                if normals:
+                    u0 += w1 * x0
+                    u1 += w1 * x1
+                    u2 += w1 * x2
+                    t0 += w2 * x0
+                    t1 += w2 * x1
+                    t2 += w2 * x2
         if not write:
+            pos[q, 0] = p0
+            pos[q, 1] = p1
+            pos[q, 2] = p2
+        if normals:
             n0 = u1 * t2 - u2 * t1
             n1 = u2 * t0 - u0 * t2
             n2 = u0 * t1 - u1 * t0
@@ -379,9 +389,6 @@ def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, vals, x, p
                 n0 /= length
                 n1 /= length
                 n2 /= length
-            pos[q, 0] = p0
-            pos[q, 1] = p1
-            pos[q, 2] = p2
             nrm[q, 0] = n0
             nrm[q, 1] = n1
             nrm[q, 2] = n2
