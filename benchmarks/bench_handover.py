@@ -31,8 +31,10 @@ def main():
     ap.add_argument("--skip-lists", action="store_true")
     args = ap.parse_args()
 
-    import FreeCAD
     import numpy as np
+
+    import SubdivWorkbench  # noqa: F401  (this checkout's, before FreeCAD puts its Mod folder first)
+    import FreeCAD
     from SubdivWorkbench.app import convert, primitives
     from SubdivWorkbench.core import Cage, make_subdivider
 
@@ -83,6 +85,17 @@ def main():
         assert obj.isValid(), obj.Status
     print(f"cage-point edit (plan cached): {min(edits):.3f} s (best of 3: "
           + ", ".join(f"{e:.3f}" for e in edits) + ")")
+    # FreeCAD's own read of the same mesh in its binary format, timed in this run
+    import tempfile
+
+    import Mesh
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "same.bms")
+        obj.Mesh.write(path)
+        t_read, _ = best(lambda: Mesh.Mesh(path), 3)
+    print(f"FreeCAD's read of the same mesh (.bms): {t_read:.3f} s; edit / read "
+          f"{min(edits) / t_read:.2f} (target <= 1.5); first execute {t_exec:.2f} s "
+          f"(target <= 1.0)")
     print("Status:", obj.Status)
     FreeCAD.closeDocument(doc.Name)
 

@@ -21,6 +21,7 @@ import tempfile
 import numpy as np
 
 from ..core import Cage, CageError
+from ..core._jit import njit
 
 ROUTES = ("bms", "stl", "lists")
 DEFAULT_ROUTE = "bms"
@@ -99,28 +100,34 @@ def fan_neighbours(topology):
     ``k`` of an n-gon lies in fan triangle ``max(0, min(k - 1, n - 3))``, and its neighbour is the
     triangle holding the twin half-edge; the diagonals join consecutive triangles of one fan.
     """
-    fo = np.asarray(topology.face_offsets, dtype=np.int64)
-    sizes = np.diff(fo)
-    n_tri = sizes - 2
-    first = np.zeros(len(sizes) + 1, dtype=np.int64)
-    np.cumsum(n_tri, out=first[1:])
-    t = int(first[-1])
-    he_face = np.repeat(np.arange(len(sizes), dtype=np.int64), sizes)
-    k = np.arange(len(he_face), dtype=np.int64) - fo[he_face]
-    n = sizes[he_face]
-    he_tri = first[he_face] + np.clip(k - 1, 0, n - 3)
-    he_slot = np.where(k == 0, 0, np.where(k == n - 1, 2, 1))
-    nb = np.full((t, 3), -1, dtype=np.int64)
-    twin = np.asarray(topology.he_twin, dtype=np.int64)
-    nb[he_tri, he_slot] = np.where(twin >= 0, he_tri[np.maximum(twin, 0)], -1)
-    # diagonals: slot 2 of triangle j and slot 0 of triangle j + 1 in the same fan
-    tri_face = np.repeat(np.arange(len(sizes), dtype=np.int64), n_tri)
-    j = np.arange(t, dtype=np.int64)
-    inner_next = j + 1 < first[tri_face + 1]
-    nb[j[inner_next], 2] = j[inner_next] + 1
-    inner_prev = j > first[tri_face]
-    nb[j[inner_prev], 0] = j[inner_prev] - 1
-    return np.where(nb < 0, _OPEN, nb).astype(np.uint32)
+    fo = np.asarray(topology.face_offsets)
+    n_tri = int(fo[-1]) - 2 * (len(fo) - 1)
+    out = np.empty((n_tri, 3), dtype=np.uint32)
+    _fan_neighbours(fo, np.asarray(topology.he_twin), np.empty(int(fo[-1]), dtype=np.int64), out)
+    return out
+
+
+@njit
+def _fan_neighbours(fo, twin, he_tri, out):
+    t = 0
+    for f in range(len(fo) - 1):              # the fan triangle of every face half-edge
+        a, n = fo[f], fo[f + 1] - fo[f]
+        for k in range(n):
+            he_tri[a + k] = t + min(max(k - 1, 0), n - 3)
+        t += n - 2
+    t = 0
+    for f in range(len(fo) - 1):
+        a, n = fo[f], fo[f + 1] - fo[f]
+        for k in range(n):
+            slot = 0 if k == 0 else (2 if k == n - 1 else 1)
+            tw = twin[a + k]
+            out[he_tri[a + k], slot] = he_tri[tw] if tw >= 0 else 0xFFFFFFFF
+        for j in range(t, t + n - 2):          # diagonals join consecutive triangles of a fan
+            if j + 1 < t + n - 2:
+                out[j, 2] = j + 1
+            if j > t:
+                out[j, 0] = j - 1
+        t += n - 2
 
 
 def drop_faces(topology, triangles, neighbours, keep):
