@@ -271,7 +271,7 @@ class QuadLimit:
         return start, idx
 
     def _weights(self, start, idx):
-        vals = np.empty((3, len(idx)))
+        vals = tuple(np.empty(len(idx)) for _ in range(3))  # scipy copies views
         _smooth_limit_rows(start, idx, self._r_off, self._bd, self.nmax, *self.tables,
                            True, False, vals, _NO_POINTS, _NO_POINTS, _NO_POINTS)
         return vals
@@ -304,7 +304,7 @@ class QuadLimit:
         return pos, (nrm if normals else None)
 
 
-_NO_VALS = np.zeros((3, 0))
+_NO_VALS = (np.zeros(0), np.zeros(0), np.zeros(0))
 _NO_POINTS = np.zeros((0, 3))
 
 
@@ -360,9 +360,9 @@ def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, normals, v
             e = base + o if o <= n else base + K + o - n
             w0, w1, w2 = L[e], T1[e], T2[e]
             if write:
-                vals[0, k + o] = w0
-                vals[1, k + o] = w1
-                vals[2, k + o] = w2
+                vals[0][k + o] = w0
+                vals[1][k + o] = w1
+                vals[2][k + o] = w2
             else:
                 j = np.uintp(idx[k + o])
                 x0, x1, x2 = x[j, 0], x[j, 1], x[j, 2]

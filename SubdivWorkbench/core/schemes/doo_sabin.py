@@ -12,11 +12,11 @@ limit boundary is the uniform quadratic B-spline of the cage's boundary polygon.
 import numpy as np
 import scipy.sparse as sp
 
+from .._jit import njit
 from ..cage import Cage
 from ..stencils import Step
 from ..topology import refine_dual
 from . import register
-from ._rings import RingRows
 from .base import Subdivider
 
 
@@ -111,72 +111,84 @@ def dual_limit_masks(cage, weights_of_size):
     """
     t = cage.topology
     nv = t.n_vertices
-    rr = RingRows(t)
+    r_off, r_he = t.vertex_rings()
     bd = t.boundary_vertex_mask
-    m = rr.m.astype(float)
-    co, pos = rr.corner_owner, rr.spoke_pos[:len(rr.corner_owner)]
-    size = t.face_sizes[rr.face]
-    extra = size - 3                                          # face vertices not next to v
-    per_v = np.bincount(co, weights=extra, minlength=nv).astype(np.int64)
-    start = np.zeros(nv + 1, dtype=np.int64)
-    np.cumsum(1 + rr.n + per_v, out=start[1:])
-    before = np.cumsum(extra) - extra                          # others of earlier corners
-    first_extra = before - before[np.searchsorted(co, co)]     # ... of this vertex only
-    nnz = int(start[-1])
-    idx = np.empty(nnz, dtype=np.int32)
-    idx[start[:-1]] = np.arange(nv)
-    spoke_slot = start[rr.spoke_owner] + 1 + rr.spoke_pos
-    idx[spoke_slot] = rr.spoke_nb
-    # the other vertices of each corner's face, d = 2 .. n - 2 steps round from the corner
-    other_slot, other_corner, other_d = [], [], []
-    for n in np.unique(size[size > 3]):
-        c = np.flatnonzero(size == n)
-        d = np.arange(2, n - 1)
-        f = rr.face[c]
-        i = rr.corner[c] - t.face_offsets[f]
-        he = t.face_offsets[f][:, None] + (i[:, None] + d[None, :]) % n
-        slot = (start[co[c]] + 1 + rr.n[co[c]] + first_extra[c])[:, None] + (d - 2)[None, :]
-        idx[slot] = t.face_indices[he]
-        other_slot.append(slot.ravel())
-        other_corner.append(np.repeat(c, len(d)))
-        other_d.append(np.tile(d, len(c)))
-    other_slot = np.concatenate(other_slot) if other_slot else np.zeros(0, dtype=np.int64)
-    other_corner = np.concatenate(other_corner) if other_corner else np.zeros(0, dtype=np.int64)
-    other_d = np.concatenate(other_d) if other_d else np.zeros(0, dtype=np.int64)
-    nmax = int(t.face_sizes.max())
+    sizes = t.face_sizes
+    nmax = int(sizes.max())
     alpha = np.zeros((nmax + 1, nmax + 1))                    # alpha[n, d]
-    for n in np.unique(t.face_sizes):
+    for n in np.unique(sizes):
         alpha[n, :n] = weights_of_size(int(n))[0]
-    a0, a1 = alpha[size, 0], alpha[size, 1]
-    # the corner before each spoke: spoke k lies between corners k - 1 and k
-    so, sp = rr.spoke_owner, rr.spoke_pos
-    ring_start = t.vertex_rings()[0]
-    k_after = np.where(sp < rr.m[so], ring_start[so] + sp, -1)                 # corner k
-    prev = sp - 1
-    prev = np.where(prev < 0, np.where(bd[so], -1, rr.m[so] - 1), prev)
-    k_before = np.where(prev >= 0, ring_start[so] + prev, -1)                  # corner k - 1
-    ang = 2.0 * np.pi * pos / np.maximum(m[co], 1.0)
-    inner = ~bd[co]
-    coefs = (np.where(inner, 1.0 / np.maximum(m[co], 1.0), 0.0), np.where(inner, np.cos(ang), 0.0),
-             np.where(inner, np.sin(ang), 0.0))
-    # boundary: L (P_a + 6V + P_b)/8, T1 P_b - P_a, T2 mean of the corners - L; b is spoke 0
-    bfirst = bd[so] & (sp == 0)
-    blast = bd[so] & (sp == rr.m[so])
-    extra_self = (np.where(bd, 0.75, 0.0), np.zeros(nv), np.where(bd, -0.75, 0.0))
-    extra_spoke = (np.where(bfirst | blast, 0.125, 0.0),
-                   np.where(bfirst, 1.0, 0.0) - np.where(blast, 1.0, 0.0),
-                   np.where(bfirst | blast, -0.125, 0.0))
-    coefs = (coefs[0], coefs[1], coefs[2] + np.where(~inner, 1.0 / np.maximum(m[co], 1.0), 0.0))
-    out = []
-    for c, es, ep in zip(coefs, extra_self, extra_spoke):
-        val = np.empty(nnz)
-        val[start[:-1]] = np.bincount(co, weights=c * a0, minlength=nv) + es
-        spoke_w = ep + np.where(k_after >= 0, (c * a1)[np.maximum(k_after, 0)], 0.0) \
-            + np.where(k_before >= 0, (c * a1)[np.maximum(k_before, 0)], 0.0)
-        val[spoke_slot] = spoke_w
-        val[other_slot] = c[other_corner] * alpha[size[other_corner], other_d]
-        out.append(sp_csr(val, idx, start, nv))
-    return tuple(out)
+    start = np.empty(nv + 1, dtype=np.int64)
+    _dual_limit_rows(r_off, r_he, t.face_offsets, t.he_face, t.he_tip, t.he_prev,
+                     t.face_indices, bd, alpha, True, start, _NO_I, _NO_V)
+    nnz = int(start[-1])
+    I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
+    idx = np.empty(nnz, dtype=I)
+    vals = tuple(np.empty(nnz) for _ in range(3))  # separate: scipy copies views
+    _dual_limit_rows(r_off, r_he, t.face_offsets, t.he_face, t.he_tip, t.he_prev,
+                     t.face_indices, bd, alpha, False, start, idx, vals)
+    start = start.astype(I)
+    return tuple(sp.csr_matrix((vals[w], idx, start), shape=(nv, nv)) for w in range(3))
+
+
+_NO_I = np.zeros(0, dtype=np.int32)
+_NO_V = (np.zeros(0), np.zeros(0), np.zeros(0))
+
+
+@njit
+def _dual_limit_rows(r_off, r_he, fo, he_face, he_tip, he_prev, face_indices, bd, alpha,
+                     count_only, start, idx, vals):
+    """Rows of :func:`dual_limit_masks` (its docstring has the rules): with ``count_only`` the
+    row offsets, else the columns and the three masks' weights."""
+    k = 0
+    for v in range(len(r_off) - 1):
+        a, b = r_off[v], r_off[v + 1]
+        m = b - a
+        isb = bd[v]
+        n = m + (1 if isb else 0)
+        others = 0
+        for r in range(m):
+            others += fo[he_face[r_he[a + r]] + 1] - fo[he_face[r_he[a + r]]] - 3
+        start[v] = k
+        if count_only:
+            k += 1 + n + others
+            continue
+        for w in range(3):
+            for o in range(1 + n + others):
+                vals[w][k + o] = 0.0
+        idx[k] = v
+        for i in range(n):
+            idx[k + 1 + i] = he_tip[r_he[a + i]] if i < m else face_indices[he_prev[r_he[b - 1]]]
+        o = k + 1 + n
+        for r in range(m):
+            h = r_he[a + r]
+            f = he_face[h]
+            size = fo[f + 1] - fo[f]
+            if isb:
+                c = (0.0, 0.0, 1.0 / m)          # only the mean of the corners, across
+            else:
+                ang = 2.0 * np.pi * r / m
+                c = (1.0 / m, np.cos(ang), np.sin(ang))
+            nxt = r + 1 if r + 1 < n else 0       # corner r lies between spokes r and r + 1
+            for w in range(3):
+                vals[w][k] += c[w] * alpha[size, 0]
+                vals[w][k + 1 + r] += c[w] * alpha[size, 1]
+                vals[w][k + 1 + nxt] += c[w] * alpha[size, 1]
+            i = h - fo[f]
+            for d in range(2, size - 1):
+                idx[o] = face_indices[fo[f] + (i + d) % size]
+                for w in range(3):
+                    vals[w][o] = c[w] * alpha[size, d]
+                o += 1
+        if isb:                                   # (P_a + 6V + P_b)/8, P_b - P_a, inwards
+            vals[0][k] += 0.75
+            vals[2][k] -= 0.75
+            for s, sign in ((0, 1.0), (m, -1.0)):
+                vals[0][k + 1 + s] += 0.125
+                vals[1][k + 1 + s] += sign
+                vals[2][k + 1 + s] -= 0.125
+        k = o
+    start[len(r_off) - 1] = k
 
 
 def sp_csr(val, idx, start, n):
