@@ -5,6 +5,8 @@ cage without points) and :meth:`Subdivider.limit_masks`; planning, refining, ste
 output-size guard live here once.
 """
 
+import numpy as np
+
 from ..cage import Cage
 from ..errors import CageError
 from ..stencils import Plan
@@ -88,9 +90,21 @@ class Subdivider:
         return Plan(steps, current, masks, n_in=cage.n_vertices)
 
     def refine(self, cage, levels, limit=False, progress=None):
-        """The cage after ``levels`` levels (points on the limit surface with ``limit``)."""
-        plan = self.plan(cage, levels, limit=limit, progress=progress)
-        return plan.output(cage.points)
+        """The cage after ``levels`` levels (points on the limit surface with ``limit``).
+
+        Each level's :class:`Step` is applied as soon as it is made and then dropped (a
+        :meth:`plan` keeps them all), so the memory in use is about one level's."""
+        levels = self._guard(cage, levels)
+        points = np.asarray(cage.points, dtype=float)
+        current = cage
+        for k in range(levels):
+            step, current = self.step(current)
+            points = step.apply(points)
+            del step
+            if progress is not None:
+                progress(k + 1, levels)
+        masks = self.limit_operator(current) if limit else None
+        return Plan([], current, masks, n_in=len(points)).output(points)
 
     def stencils(self, cage, levels, limit=False):
         """The composed sparse matrix of all levels (rows: output points, columns: cage points)."""

@@ -155,14 +155,19 @@ class CatmullClark(Subdivider):
         sh = LevelSharpness(cage)             # OpenSubdiv rules, weights, decay, holes (SPEC §6)
         B = level_matrix(t, sh)
         child_topo = refine_primal(t)
-        edge_s = np.zeros(child_topo.n_edges)
+        edge_s = vert_s = None
         cs = sh.child_edge_values()
-        edge_s[0:2 * ne:2] = cs[:, 0]
-        edge_s[1:2 * ne:2] = cs[:, 1]
-        vert_s = np.zeros(child_topo.n_vertices)
-        vert_s[:nv] = sh.child_vertex_values()
+        if cs.any():
+            edge_s = np.zeros(child_topo.n_edges)
+            edge_s[0:2 * ne:2] = cs[:, 0]
+            edge_s[1:2 * ne:2] = cs[:, 1]
+            edge_s = _or_none(edge_s)
+        cv = sh.child_vertex_values()
+        if cv.any():
+            vert_s = np.zeros(child_topo.n_vertices)
+            vert_s[:nv] = cv
         child = Cage.from_topology(
-            None, child_topo, edge_sharpness=_or_none(edge_s), vertex_sharpness=_or_none(vert_s),
+            None, child_topo, edge_sharpness=edge_s, vertex_sharpness=vert_s,
             boundary=cage.boundary, crease_method=cage.crease_method,
             default_knot=cage.default_knot, face_holes=_or_none(sh.holes[t.he_face]))
         return Step(B, face_point_matrix(t)), child
