@@ -33,7 +33,7 @@ def main():
 
     import numpy as np
 
-    import SubdivWorkbench  # noqa: F401  (this checkout's, before FreeCAD puts its Mod folder first)
+    import SubdivWorkbench  # noqa: F401  (this checkout, before FreeCAD puts its Mod first)
     import FreeCAD
     from SubdivWorkbench.app import convert, primitives
     from SubdivWorkbench.core import Cage, make_subdivider
