@@ -4,8 +4,8 @@
 
 Each case runs in a fresh child process so its peak memory (ru_maxrss after the first
 refinement: the process, the cage and one refinement) is its own. Figures are
-printed with the issue's targets (OpenSubdiv's C++ on this machine: 0.175 s refinement and 0.020 s
-stencil re-application for the rook to level 5). Other benchmark modules in this folder
+printed with the issue's targets; ``bench_opensubdiv.py`` compares with OpenSubdiv's own library in
+the same run. Other benchmark modules in this folder
 (``bench_*.py`` with a ``run()`` function) are run afterwards unless ``--core-only``.
 """
 
@@ -89,8 +89,7 @@ def core(args):
               f"{cc['time_s'] / TARGETS['refine']:.2f} of target; apply <= {TARGETS['apply']} s"
               f" -> {cc['apply_s'] / TARGETS['apply']:.2f}; peak <= {TARGETS['memory_mb']:.0f} MB"
               f" -> {cc['memory_mb'] / TARGETS['memory_mb']:.2f}")
-        print(f"vs OpenSubdiv C++ here (0.175 s / 0.020 s): refine x{cc['time_s'] / 0.175:.2f},"
-              f" apply x{cc['apply_s'] / 0.020:.2f}")
+        print("OpenSubdiv's own library, timed in the same run: bench_opensubdiv.py below")
     if cc and "doo-sabin" in results:
         print(f"Doo-Sabin / Catmull-Clark refine time: "
               f"{results['doo-sabin']['time_s'] / cc['time_s']:.2f} (target <= 1.2)")

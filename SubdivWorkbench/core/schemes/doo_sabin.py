@@ -36,33 +36,46 @@ def corner_matrix(t, weights_of_size, boundary, n_rows, boundary_weights=None):
     of a face are contiguous, ``n`` entries each."""
     sizes = t.face_sizes
     nh = t.n_halfedges
-    per_face = sizes * sizes
-    f_start = np.zeros(t.n_faces + 1, dtype=np.int64)
-    np.cumsum(per_face, out=f_start[1:])
-    nnz = int(f_start[-1]) + 4 * len(boundary)
+    nb = len(boundary)
+    nmax = int(sizes.max())
+    W = np.zeros((nmax + 1, nmax, nmax))                      # W[n] = weights_of_size(n)
+    for n in np.unique(sizes):
+        W[n, :n, :n] = weights_of_size(int(n))
+    nnz = int((sizes.astype(np.int64) ** 2).sum()) + 4 * nb
+    I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
+    indptr = np.empty(n_rows + 1, dtype=I)
     idx = np.empty(nnz, dtype=np.int32)
     val = np.empty(nnz)
-    for n in np.unique(sizes):
-        faces = np.flatnonzero(sizes == n)
-        base = t.face_offsets[faces]
-        W = weights_of_size(int(n))
-        slot = f_start[faces][:, None, None] + (np.arange(n)[:, None] * n + np.arange(n))[None]
-        idx[slot] = t.face_indices[base[:, None, None] + np.arange(n)[None, None, :]]
-        val[slot] = W
-    he_face = t.he_face
-    i = np.arange(nh) - t.face_offsets[he_face]
-    indptr = np.empty(n_rows + 1, dtype=np.int64)
-    indptr[:nh] = f_start[he_face] + i * sizes[he_face]
-    b0 = int(f_start[-1])
-    u, w = t.face_indices[boundary], t.he_tip[boundary]
     # per boundary half-edge u -> w: B0 = a u + b w, B1 = c w + d u (Chaikin: 3/4, 1/4)
-    bw = np.tile([0.75, 0.25, 0.75, 0.25], (len(boundary), 1)) if boundary_weights is None \
-        else np.asarray(boundary_weights, dtype=float).reshape(len(boundary), 4)
-    idx[b0:] = np.stack([u, w, w, u], axis=1).ravel()
-    val[b0:] = bw.ravel()
-    indptr[nh:nh + 2 * len(boundary)] = b0 + 2 * np.arange(2 * len(boundary))
-    indptr[-1] = nnz
-    return sp.csr_matrix((val, idx, indptr.astype(np.int32)), shape=(n_rows, t.n_vertices))
+    bw = np.tile([0.75, 0.25, 0.75, 0.25], (nb, 1)) if boundary_weights is None \
+        else np.asarray(boundary_weights, dtype=float).reshape(nb, 4)
+    _corner_rows(t.face_offsets, t.face_indices, W, boundary, t.he_tip, bw, indptr, idx, val)
+    return sp.csr_matrix((val, idx, indptr), shape=(n_rows, t.n_vertices))
+
+
+@njit
+def _corner_rows(fo, fi, W, boundary, he_tip, bw, indptr, idx, val):
+    """Rows of :func:`corner_matrix`: face after face, ``n`` entries per corner; then two rows
+    of two entries per boundary half-edge."""
+    k = 0
+    for f in range(len(fo) - 1):
+        a, n = fo[f], fo[f + 1] - fo[f]
+        for i in range(n):
+            indptr[a + i] = k
+            for j in range(n):
+                idx[k] = fi[a + j]
+                val[k] = W[n, i, j]
+                k += 1
+    r = fo[len(fo) - 1]
+    for q in range(len(boundary)):
+        u, w = fi[boundary[q]], he_tip[boundary[q]]
+        indptr[r] = k
+        idx[k], val[k], idx[k + 1], val[k + 1] = u, bw[q, 0], w, bw[q, 1]
+        indptr[r + 1] = k + 2
+        idx[k + 2], val[k + 2], idx[k + 3], val[k + 3] = w, bw[q, 2], u, bw[q, 3]
+        k += 4
+        r += 2
+    indptr[r] = k
 
 
 @register
