@@ -52,6 +52,7 @@ import warnings
 
 import numpy as np
 
+from .._jit import njit
 from ..cage import Cage
 from ..stencils import Step, coo, rows_matrix
 from ..topology import refine_primal
@@ -611,18 +612,53 @@ def _local_coefficients(h, a, b, vertex=None):
 
 def _left_apply(vec, co):
     """Row vectors ``vec`` (N, 2n+1), or (k, N, 2n+1), times the ring matrices given by the
-    coefficients ``co`` (of :func:`_local_coefficients`)."""
+    coefficients ``co`` (of :func:`_local_coefficients`), by :func:`_left_apply_kernel`."""
     fw, muV, muP, a_own, a_twin, vc, vP, vF = co
-    n = muV.shape[1]
-    lV, lE, lF = vec[..., 0], vec[..., 1:1 + n], vec[..., 1 + n:]
-    g = lV[..., None] * vF + lE * a_own + _ring_roll(lE * a_twin, 1) + lF
-    one = lE * (1.0 - a_own - a_twin)
-    out = np.empty_like(vec)
-    out[..., 0] = lV * vc + _rsum(one * muV) + _rsum(g * fw[..., 0])
-    out[..., 1:1 + n] = lV[..., None] * vP + one * muP + g * fw[..., 1] + _ring_roll(
-        g * fw[..., 3], -1)
-    out[..., 1 + n:] = g * fw[..., 2]
-    return out
+    N, n = np.shape(muV)
+    v = np.ascontiguousarray(vec, dtype=float)
+    v3 = v.reshape(-1, N, 2 * n + 1)
+    out = np.empty_like(v3)
+
+    def c(x, *shape):
+        return np.ascontiguousarray(np.broadcast_to(x, shape), dtype=float)
+
+    _left_apply_kernel(v3, c(fw, N, n, 4), c(muV, N, n), c(muP, N, n), c(a_own, N, n),
+                       c(a_twin, N, n), c(vc, N), c(vP, N, n), c(vF, N, n), out)
+    return out.reshape(v.shape)
+
+
+@njit
+def _left_apply_kernel(vec, fw, muV, muP, a_own, a_twin, vc, vP, vF, out):
+    """Per ring (rows V', E_j, F_j of its matrix over V, P_j, Q_j): with
+    ``g_j = l_V vF_j + l_Ej a_own_j + l_E(j+1) a_twin_(j+1) + l_Fj`` (face point j) and
+    ``o_j = l_Ej (1 - a_own_j - a_twin_j)`` (midpoint part of edge point j):
+    ``V: l_V vc + sum o_j muV_j + g_j fw_j0``, ``P_j: l_V vP_j + o_j muP_j + g_j fw_j1 +
+    g_(j-1) fw_(j-1)3``, ``Q_j: g_j fw_j2``."""
+    K, N, m = vec.shape
+    n = (m - 1) // 2
+    g = np.empty(n)
+    one = np.empty(n)
+    for k in range(K):
+        for r in range(N):
+            lV = vec[k, r, 0]
+            acc = lV * vc[r]
+            for j in range(n):
+                j1 = j + 1 if j + 1 < n else 0
+                lE = vec[k, r, 1 + j]
+                g[j] = (lV * vF[r, j] + lE * a_own[r, j] + vec[k, r, 1 + j1] * a_twin[r, j1]
+                        + vec[k, r, 1 + n + j])
+                one[j] = lE * (1.0 - a_own[r, j] - a_twin[r, j])
+            s1 = 0.0
+            s2 = 0.0
+            for j in range(n):
+                s1 += one[j] * muV[r, j]
+                s2 += g[j] * fw[r, j, 0]
+            out[k, r, 0] = acc + s1 + s2
+            for j in range(n):
+                jm = j - 1 if j > 0 else n - 1
+                out[k, r, 1 + j] = (lV * vP[r, j] + one[j] * muP[r, j] + g[j] * fw[r, j, 1]
+                                    + g[jm] * fw[r, jm, 3])
+                out[k, r, 1 + n + j] = g[j] * fw[r, j, 2]
 
 
 def _ring_matrix(co):
