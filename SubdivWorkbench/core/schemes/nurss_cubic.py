@@ -586,28 +586,65 @@ def _local_coefficients(h, a, b, vertex=None):
     (``c = h``, ``o_a = a``, ``o_b = b``: every level after the first), from the spokes ``h``,
     the 1-ring face sides ``a_j = |P_j Q_j|``, ``b_j = |Q_j P_{j+1}|``; (N, n) arrays.
     ``vertex``: :func:`_local_vertex` of ``h`` when known."""
-    R = _ring_roll
     sV, h1, hm1, muV, muP, vc, vP, vF = _local_vertex(h) if vertex is None else vertex
-    dd = (h, a, b, h1)                       # face j: V->P_j, P_j->Q_j, Q_j->P_{j+1}, P_{j+1}->V
-    so = (sV, 2.0 * R(b, -1), 2.0 * b, 2.0 * h1)
-    st = (2.0 * h, 2.0 * a, 2.0 * R(a, 1), R(sV, 1))
-    go = [dd[i] + so[i] for i in range(4)]
-    gt = [dd[i] + st[i] for i in range(4)]
-    w = np.empty(h.shape + (4,))
-    for i in range(4):
-        np.multiply(gt[i] + go[(i - 2) % 4], go[(i - 1) % 4] + gt[(i + 1) % 4], out=w[..., i])
-    W = _rsum(w)
-    flat = W <= 0
-    if flat.any():
-        A = np.stack([gt[i] + go[(i - 2) % 4] for i in range(4)], axis=-1)
-        B = np.stack([go[(i - 1) % 4] + gt[(i + 1) % 4] for i in range(4)], axis=-1)
-        w[flat] = _eps_face_weights(A[flat], B[flat])
-        W = _rsum(w)
-    fw = _div(w, W[..., None], 0.25)
-    s_own, s_twin = h1 + a, hm1 + R(b, -1)
-    S = 2.0 * (s_own + s_twin)
-    a_own, a_twin = _div(s_twin, S), _div(s_own, S)
+    N, n = h.shape
+    h, a, b, sV = (np.ascontiguousarray(x, dtype=float) for x in (h, a, b, sV))
+    fw = np.empty((N, n, 4))
+    a_own, a_twin = np.empty((N, n)), np.empty((N, n))
+    flat = np.zeros((N, n), dtype=np.bool_)
+    _ring_face_weights(h, a, b, sV, False, fw, _NO_AB, _NO_AB, a_own, a_twin, flat)
+    rows = np.flatnonzero(flat.any(axis=1))
+    if len(rows):                        # zero intervals: the eps-limit of the face weights
+        A, B = np.empty((len(rows), n, 4)), np.empty((len(rows), n, 4))
+        _ring_face_weights(h[rows], a[rows], b[rows], sV[rows], True, fw[rows], A, B,
+                           a_own[rows], a_twin[rows], flat[rows])
+        sub = flat[rows]
+        w = _eps_face_weights(A[sub], B[sub])
+        fw[rows[np.nonzero(sub)[0]], np.nonzero(sub)[1]] = _div(w, _rsum(w)[:, None], 0.25)
     return fw, muV, muP, a_own, a_twin, vc, vP, vF
+
+
+_NO_AB = np.zeros((0, 0, 4))
+
+
+@njit
+def _ring_face_weights(h, a, b, sV, sides, fw, A, B, a_own, a_twin, flat):
+    """Face-point weights ``A_i B_i / sum`` (eq. 3.18) of the ring's faces and the edge points'
+    ``a`` weights (eq. 3.21), from the spokes ``h``, the sides ``a, b`` and ``sigma_V = sV``
+    (face j: sides V->P_j, P_j->Q_j, Q_j->P_{j+1}, P_{j+1}->V; ``so`` / ``st`` the sigmas at
+    their origins / tips). Faces whose weights all vanish are marked in ``flat``; with
+    ``sides`` their ``A, B`` are written instead (for the eps-limit)."""
+    N, n = h.shape
+    for r in range(N):
+        for j in range(n):
+            j1 = j + 1 if j + 1 < n else 0
+            jm = j - 1 if j > 0 else n - 1
+            dd = (h[r, j], a[r, j], b[r, j], h[r, j1])
+            so = (sV[r, j], 2.0 * b[r, jm], 2.0 * b[r, j], 2.0 * h[r, j1])
+            st = (2.0 * h[r, j], 2.0 * a[r, j], 2.0 * a[r, j1], sV[r, j1])
+            go = (dd[0] + so[0], dd[1] + so[1], dd[2] + so[2], dd[3] + so[3])
+            gt = (dd[0] + st[0], dd[1] + st[1], dd[2] + st[2], dd[3] + st[3])
+            W = 0.0
+            for i in range(4):
+                Ai = gt[i] + go[(i + 2) % 4]
+                Bi = go[(i + 3) % 4] + gt[(i + 1) % 4]
+                if sides:
+                    A[r, j, i] = Ai
+                    B[r, j, i] = Bi
+                fw[r, j, i] = Ai * Bi
+                W += Ai * Bi
+            if W > 0:
+                for i in range(4):
+                    fw[r, j, i] /= W
+            else:
+                flat[r, j] = True
+                for i in range(4):
+                    fw[r, j, i] = 0.25
+            s_own = h[r, j1] + a[r, j]
+            s_twin = h[r, jm] + b[r, jm]
+            S = 2.0 * (s_own + s_twin)
+            a_own[r, j] = s_twin / S if S > 0 else 0.0
+            a_twin[r, j] = s_own / S if S > 0 else 0.0
 
 
 def _left_apply(vec, co):
