@@ -71,6 +71,20 @@ def test_plan_apply_is_the_composed_matrix(scheme, limit):
             assert np.allclose(np.linalg.norm(normals[ok], axis=1), 1.0)
 
 
+@pytest.mark.parametrize("scheme", available_schemes())
+def test_limit_masks_are_the_plans(scheme):
+    """``limit_masks`` of any cage (n-gons too) are the masks a plan applies."""
+    for name, cage in _cages():
+        sub = make_subdivider(scheme)
+        try:
+            plan = sub.plan(cage, 0, limit=True)
+        except CageError:
+            continue
+        masks = sub.limit_masks(cage)
+        for a, b in zip(masks, plan.limit):
+            assert abs(a - b).max() == 0, (scheme, name)
+
+
 def test_limit_apply_zero_tangents_give_zero_normals():
     L = sp.identity(3, format="csr")
     Z = sp.csr_matrix((3, 3))

@@ -173,7 +173,8 @@ class CatmullClark(Subdivider):
         return Step(B, face_point_matrix(t)), child
 
     def limit_masks(self, cage):
-        return self.limit_operator(cage).matrices()
+        op = self.limit_operator(cage)
+        return op.matrices() if isinstance(op, QuadLimit) else op
 
     def limit_operator(self, cage):
         """The limit masks of ``cage`` as a :class:`QuadLimit` (applied without building the
