@@ -20,10 +20,14 @@ def facets(mesh):
 
 
 def neighbours(mesh):
-    """FreeCAD's facet neighbours, 0xFFFFFFFF where none (as :mod:`convert` writes them)."""
+    """FreeCAD's facet neighbours, 0xFFFFFFFF where none (as :mod:`convert` writes them).
+
+    "None" reads back as 2**64 - 1 on FreeCAD 0.20.2 and as -1 on 1.0: anything outside
+    ``0 .. CountFacets - 1`` is no neighbour."""
     nb = np.array([[int(v) for v in f.NeighbourIndices] for f in mesh.Facets],
                   dtype=object).reshape(-1, 3)
-    return np.where(nb >= mesh.CountFacets, 0xFFFFFFFF, nb).astype(np.int64)
+    none = (nb < 0) | (nb >= mesh.CountFacets)
+    return np.where(none, 0xFFFFFFFF, nb).astype(np.int64)
 
 
 def quad_grid(m, n):

@@ -189,7 +189,7 @@ def test_off_with_comments_colours_and_counts_on_the_header_line(tmp_path):
 
 
 def test_off_mixed_face_sizes(tmp_path):
-    lines = [f"{x!r} {y!r} {z!r}" for x, y, z in PRISM_POINTS]
+    lines = [f"{float(x)!r} {float(y)!r} {float(z)!r}" for x, y, z in PRISM_POINTS.tolist()]
     text = f"OFF\n{len(PRISM_POINTS)} {len(PRISM_FACES)} 0\n" + "\n".join(lines) + "\n" + \
         "\n".join(f"{len(f)} " + " ".join(map(str, f)) for f in PRISM_FACES) + "\n"
     cage = io.read(write_text(tmp_path, "prism.off", text))
