@@ -1,7 +1,7 @@
 """A runnable macro: subdivision surfaces from a Part::Box and from a cage primitive.
 
     freecadcmd examples/macro_example.py            (or Macro > Macros... in FreeCAD)
-    /usr/bin/python3 examples/macro_example.py      (with FreeCAD on sys.path, see below)
+    /usr/bin/python3 examples/macro_example.py      (SubdivWorkbench.headless sets FreeCAD up)
 
 Saves ``macro_example.FCStd`` and ``macro_example.stl`` in the current folder.
 """
@@ -9,9 +9,10 @@ Saves ``macro_example.FCStd`` and ``macro_example.stl`` in the current folder.
 import os
 import sys
 
-if "FreeCAD" not in sys.modules:                    # plain /usr/bin/python3
-    sys.path.append("/usr/lib/freecad-python3/lib")
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+if "FreeCAD" not in sys.modules:                    # plain /usr/bin/python3: FreeCAD's paths
+    from SubdivWorkbench.headless import start_freecad
+    start_freecad()
 
 import FreeCAD  # noqa: E402
 

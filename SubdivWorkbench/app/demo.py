@@ -38,10 +38,8 @@ def _user_home():
 def _start_freecad():
     if "FreeCAD" not in sys.modules:
         os.environ.setdefault("FREECAD_USER_HOME", _user_home())
-        if FREECAD_LIB not in sys.path:
-            sys.path.append(FREECAD_LIB)
-    import FreeCAD
-    return FreeCAD
+    from ..headless import start_freecad
+    return start_freecad(FREECAD_LIB)
 
 
 def variants(cage, schemes):

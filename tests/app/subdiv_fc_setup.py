@@ -26,20 +26,12 @@ def make_user_home(with_workbench=True):
 
 
 def start():
+    """FreeCAD imported with a private user folder, and the package's own headless start-up
+    (:func:`SubdivWorkbench.headless.start_freecad`, the README's route) for the paths."""
     if "FreeCAD" in sys.modules:
         return sys.modules["FreeCAD"]
     os.environ["FREECAD_USER_HOME"] = make_user_home()
-    if FREECAD_LIB not in sys.path:
-        sys.path.append(FREECAD_LIB)
     if ROOT not in sys.path:
         sys.path.insert(0, ROOT)
-    import FreeCAD
-    res = FreeCAD.getResourceDir()
-    mod = os.path.join(res, "Mod")
-    if os.path.isdir(mod):                 # what freecadcmd puts on sys.path (Draft, PartDesign)
-        for name in sorted(os.listdir(mod)):
-            path = os.path.join(mod, name)
-            if os.path.isdir(path) and path not in sys.path:
-                sys.path.append(path)
-        sys.path += [p for p in (mod, os.path.join(res, "Ext")) if p not in sys.path]
-    return FreeCAD
+    from SubdivWorkbench.headless import start_freecad
+    return start_freecad(FREECAD_LIB)
