@@ -292,6 +292,12 @@ def cage_data_from_shape(shape, tolerance=None):
     Each face's outer wire gives one polygon, ordered counter-clockwise seen from the face's
     outward normal (face orientation respected). Raises :class:`CageError` naming the faces that
     have curved edges, holes or are not planar.
+
+    Numbering (what per-edge and per-vertex values are keyed by) does not depend on the FreeCAD
+    version: cage points follow the shape's own ``shape.Vertexes`` order (the order FreeCAD
+    stores; vertices closer than the tolerance become the first of them, vertices on no face
+    are left out), faces follow ``shape.Faces`` and each polygon starts at its lowest point
+    number. (``OuterWire.OrderedVertexes`` starts at another corner on 1.0 than on 0.20.2.)
     """
     import Part
 
@@ -335,8 +341,32 @@ def cage_data_from_shape(shape, tolerance=None):
         raise CageError("the shape is not a polygon cage; " + "; ".join(problems),
                         curved + holes + nonplanar)
     tol = default_tolerance(corners) if tolerance is None else float(tolerance)
-    points, index = weld(corners, tol)
-    return points, _faces_after_weld(corner_faces, index)
+    vertexes = np.array([tuple(v.Point) for v in shape.Vertexes], dtype=float).reshape(-1, 3)
+    offset = len(vertexes)
+    points, index = weld(np.concatenate([vertexes, np.asarray(corners, dtype=float)
+                                         .reshape(-1, 3)]), tol)
+    faces = _faces_after_weld([range(r.start + offset, r.stop + offset) for r in corner_faces],
+                              index)
+    return _start_at_lowest(*_drop_unused(points, faces))
+
+
+def _drop_unused(points, faces):
+    """Points no face uses removed, the others renumbered in order."""
+    used = np.zeros(len(points), dtype=bool)
+    used[[v for f in faces for v in f]] = True
+    if used.all():
+        return points, faces
+    new = np.cumsum(used) - 1
+    return points[used], [tuple(int(new[v]) for v in f) for f in faces]
+
+
+def _start_at_lowest(points, faces):
+    """Each face rotated (order kept) to start at its lowest point number."""
+    out = []
+    for f in faces:
+        k = f.index(min(f))
+        out.append(tuple(f[k:]) + tuple(f[:k]))
+    return points, out
 
 
 def _names(ids):
@@ -358,6 +388,20 @@ def cage_data_from_mesh(mesh, tolerance=None):
     tol = default_tolerance(pts) if tolerance is None else float(tolerance)
     points, index = weld(pts, tol)
     return points, _faces_after_weld(tri.tolist(), index)
+
+
+def source_kind(obj):
+    """What :func:`cage_data_from_object` reads from ``obj``: ``"surface"`` (a SubdivSurface's
+    output), ``"mesh"``, ``"shape"`` (a Part shape) or None."""
+    proxy = getattr(obj, "Proxy", None)
+    if proxy is not None and hasattr(proxy, "output_cage"):
+        return "surface"
+    if obj.isDerivedFrom("Mesh::Feature"):
+        return "mesh"
+    shape = getattr(obj, "Shape", None)
+    if shape is not None and not shape.isNull():
+        return "shape"
+    return None
 
 
 def cage_data_from_object(obj, tolerance=None):

@@ -158,3 +158,66 @@ def resolve_vertices(mapping, cage, what):
         else:
             stale.append(k)
     return values, stale
+
+
+# ---- following values across a renumbering: by geometry ------------------------------------------
+def _match_points(old_points, new_points, tolerance):
+    """For each old point the new point within ``tolerance`` (nearest), or -1."""
+    from scipy.spatial import cKDTree
+    old = np.asarray(old_points, dtype=float).reshape(-1, 3)
+    new = np.asarray(new_points, dtype=float).reshape(-1, 3)
+    if len(old) == 0 or len(new) == 0:
+        return np.full(len(old), -1, dtype=np.int64)
+    dist, idx = cKDTree(new).query(old, distance_upper_bound=float(tolerance))
+    return np.where(np.isfinite(dist), idx, -1).astype(np.int64)
+
+
+def remap(old_points, old_faces, new_points, new_faces, values, tolerance):
+    """Per-edge, per-vertex and per-face values moved from one cage numbering to another by
+    geometry: a key follows the cage element that lies at the same place (within
+    ``tolerance``) in the new cage. Nothing is guessed: a value whose element has no match
+    (moved, split, removed) is returned as lost, never put on another element.
+
+    ``values``: ``{name: (kind, mapping)}`` with kind ``"edge"`` (``{"i-j": v}``, directed or not:
+    the direction is kept), ``"vertex"`` (``{"i": v}``) or ``"face"`` (a list of face numbers).
+    Returns ``({name: new mapping or list}, {name: [lost keys]})``.
+    """
+    old_points = np.asarray(old_points, dtype=float).reshape(-1, 3)
+    to_new = _match_points(old_points, new_points, tolerance)
+    new_edges = {(a, b) for f in new_faces for a, b in zip(f, tuple(f[1:]) + tuple(f[:1]))}
+    new_edges |= {(b, a) for a, b in new_edges}
+    face_of = {frozenset(int(v) for v in f): k for k, f in enumerate(new_faces)}
+    out, lost = {}, {}
+    for name, (kind, mapping) in values.items():
+        moved, gone = ({} if kind != "face" else []), []
+        items = list(mapping) if kind == "face" else list(dict(mapping).items())
+        for item in items:
+            if kind == "edge":
+                k, v = item
+                i, j = parse_key(k)
+                a = int(to_new[i]) if i < len(to_new) else -1
+                b = int(to_new[j]) if j < len(to_new) else -1
+                if a >= 0 and b >= 0 and (a, b) in new_edges:
+                    moved[key(a, b)] = v
+                else:
+                    gone.append(k)
+            elif kind == "vertex":
+                k, v = item
+                i = parse_vertex_key(k)
+                a = int(to_new[i]) if i < len(to_new) else -1
+                if a >= 0:
+                    moved[str(a)] = v
+                else:
+                    gone.append(k)
+            else:
+                f = int(item)
+                ids = [int(to_new[v]) if 0 <= v < len(to_new) else -1
+                       for v in (old_faces[f] if 0 <= f < len(old_faces) else [-1])]
+                target = face_of.get(frozenset(ids), -1) if min(ids) >= 0 else -1
+                if target >= 0:
+                    moved.append(target)
+                else:
+                    gone.append(str(f))
+        out[name] = sorted(moved) if kind == "face" else moved
+        lost[name] = gone
+    return out, lost

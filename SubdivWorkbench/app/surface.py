@@ -76,7 +76,13 @@ PROPERTIES = (
      _T("App::Property", "Corner sharpness by cage vertex 'i' (inf = sharp corner)")),
     ("App::PropertyString", "Status", "Status",
      _T("App::Property", "Counts, time and the last error of the recompute")),
+    ("App::PropertyString", "CageNumbering", "Cage",
+     _T("App::Property", "How the cage from a Source is numbered (empty: before 'vertexes')")),
 )
+
+#: how cages from Part sources are numbered now (:func:`convert.cage_data_from_shape`): by the
+#: shape's own vertex order. Objects saved before it have no ``CageNumbering`` (read as "").
+CAGE_NUMBERING = "vertexes"
 
 
 def setup_properties(obj, defaults=None):
@@ -100,6 +106,7 @@ def setup_properties(obj, defaults=None):
     level = int(obj.Levels)
     obj.Levels = (min(max(level, 0), MAX_LEVELS), 0, MAX_LEVELS, 1)
     obj.setEditorMode("Status", 1)          # read-only
+    obj.setEditorMode("CageNumbering", 2)   # hidden
     for name, value in defaults.items():
         setattr(obj, name, value)
 
@@ -115,6 +122,7 @@ class SubdivSurface(StoredState):
         self._state_error = None
         obj.Proxy = self
         setup_properties(obj, defaults)
+        obj.CageNumbering = CAGE_NUMBERING
         self._reset()
 
     def _reset(self):
@@ -135,8 +143,14 @@ class SubdivSurface(StoredState):
         self._reset()
         self._state_error = error
         level = int(obj.Levels) if "Levels" in obj.PropertiesList else 0
+        old_numbering = "CageNumbering" not in obj.PropertiesList
         setup_properties(obj)
         problems = [error] if error else []
+        notes = self._renumber_restored(obj) if old_numbering and not error else []
+        problems += [n for n in notes if n.startswith("the cage could not")]
+        notes = [n for n in notes if n not in problems]
+        if notes and not problems:
+            set_if_changed(obj, "Status", "; ".join(notes))
         if not 0 <= level <= MAX_LEVELS:
             problems.append(f"Levels {level} in the file is outside 0..{MAX_LEVELS}; "
                             f"set to {obj.Levels}")
@@ -145,6 +159,25 @@ class SubdivSurface(StoredState):
             set_if_changed(obj, "Status", text)
             FreeCAD.Console.PrintError(f"{obj.Label}: {text}\n")
         attach_view_provider(obj)
+
+    def _renumber_restored(self, obj):
+        """A document saved before Part sources were numbered by their vertex order: renumber
+        the stored cage now, while it still matches the restored Source, so that the
+        per-edge values follow their edges by position (:func:`follow_renumbering`). Returns
+        notes (values that could not be placed are among them: :func:`follow_renumbering`
+        warns about them too) or the reason the Source could not be read."""
+        if obj.Source is None or convert.source_kind(obj.Source) != "shape":
+            obj.CageNumbering = CAGE_NUMBERING
+            return []
+        try:
+            tol = obj.WeldTolerance if obj.WeldTolerance > 0 else None
+            points, faces = convert.cage_data_from_object(obj.Source, tol)
+            points = convert.to_local(points, obj.Placement)
+            notes = follow_renumbering(obj, points, faces)
+            self._store_cage(obj, points, faces)
+        except Exception as exc:         # reported; the next recompute tries again
+            return [f"the cage could not be renumbered on opening: {exc}"]
+        return notes
 
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
@@ -178,6 +211,7 @@ class SubdivSurface(StoredState):
             tol = obj.WeldTolerance if obj.WeldTolerance > 0 else None
             points, faces = convert.cage_data_from_object(obj.Source, tol)
             points = convert.to_local(points, obj.Placement)
+            notes += follow_renumbering(obj, points, faces)
             self._store_cage(obj, points, faces)
         else:
             points, faces = stored_cage(obj)
@@ -323,6 +357,66 @@ def stored_cage(obj):
     offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
     np.cumsum(sizes, out=offsets[1:])
     return points, (offsets, np.array(flat, dtype=np.int64))
+
+
+def _canonical(faces):
+    """Faces as tuples, each rotated to start at its lowest point number."""
+    out = []
+    for f in faces:
+        f = tuple(int(v) for v in f)
+        k = f.index(min(f))
+        out.append(f[k:] + f[:k])
+    return out
+
+
+def follow_renumbering(obj, points, faces):
+    """Keep per-edge, per-vertex and per-face values on the same cage elements when the cage
+    from the Source is numbered differently from the stored one; returns notes.
+
+    The numbering counts as changed when the faces (as point numbers) differ from the stored
+    cage's, or when the object was saved before Part sources were numbered by their own vertex
+    order (no ``CageNumbering``). Then each key follows the element found at the same place in
+    the stored cage (:func:`edgedata.remap`); a value whose element is not found is removed and
+    reported, never moved to another element. Otherwise (the same faces: points moved, the
+    source was edited or rotated) the keys stay."""
+    notes = []
+    old_numbering = obj.CageNumbering
+    if old_numbering != CAGE_NUMBERING:
+        obj.CageNumbering = CAGE_NUMBERING
+    values = {"Sharpness": ("edge", dict(obj.Sharpness)),
+              "KnotSpacings": ("edge", dict(obj.KnotSpacings)),
+              "CornerSharpness": ("vertex", dict(obj.CornerSharpness)),
+              "HoleFaces": ("face", [int(f) for f in obj.HoleFaces])}
+    if not any(mapping for _, mapping in values.values()):
+        return notes
+    try:
+        old_points, (offsets, flat) = stored_cage(obj)
+    except CageError:
+        return notes                        # nothing stored yet: the keys use the new numbers
+    old_faces = [tuple(flat[a:b].tolist()) for a, b in zip(offsets[:-1], offsets[1:])]
+    part_source = convert.source_kind(obj.Source) == "shape"
+    if _canonical(old_faces) == _canonical(faces) and             (old_numbering == CAGE_NUMBERING or not part_source):
+        return notes
+    pts = np.asarray(points, dtype=float)
+    size = float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) if len(pts) else 0.0
+    tol = max(float(obj.WeldTolerance), 1e-6 * size, 1e-9)
+    moved, lost = edgedata.remap(old_points, old_faces, pts, faces, values, tol)
+    changed = 0
+    for name, (kind, mapping) in values.items():
+        new = moved[name]
+        if (list(mapping) if kind == "face" else dict(mapping)) != new:
+            setattr(obj, name, new)
+            changed += 1
+        if lost[name]:
+            note = (f"{len(lost[name])} {name} values whose cage element is no longer found "
+                    f"where it was were removed ({', '.join(sorted(lost[name])[:6])}"
+                    f"{' ...' if len(lost[name]) > 6 else ''})")
+            notes.append(note)
+            FreeCAD.Console.PrintWarning(f"{obj.Label}: {note}\n")
+    if changed:
+        notes.append("cage renumbered: per-edge, vertex and face values followed their "
+                     "elements by position")
+    return notes
 
 
 def topology_key(obj, cage):
