@@ -1,40 +1,32 @@
-"""Every FreeCAD version switch in one place (0.20.2 and 1.x).
+"""FreeCAD's App-level helpers the workbench calls, the same on 0.20.2 and 1.x, in one place.
 
-What differs, and how this module hides it:
+Only what a test runs on both versions is here (``tests/app/test_app_compat.py``); version
+differences handled elsewhere, each with its test:
 
 - Proxy state: 0.20.2 on Python 3.11 calls only ``__getstate__``/``__setstate__``; 1.x prefers
-  ``dumps``/``loads``. Proxies define ``dumps``/``loads`` and alias the dunders (no switch needed).
-- Translation: ``FreeCAD.Qt.translate`` / ``QT_TRANSLATE_NOOP`` exist from 0.20 on; a plain
-  fallback keeps the App layer importable where they do not.
-- Mesh hand-over: the BMS reader (``MeshKernel::Read``) is the fast route; the counts are checked
-  after reading and :mod:`.convert` falls back to the Python-list route if a version reads it
-  differently (see ``BMS_VERSIONS``).
-- Qt: ``from PySide import QtCore, QtGui`` is FreeCAD's own shim in every version (QtWidgets
-  classes are reachable through ``QtGui``).
+  ``dumps``/``loads``. :class:`.proxy.StoredState` defines both names for the same methods.
+- Sub-element names: 1.0 drops an index 0 (``CageEdge0`` -> ``CageEdge``): the GUI numbers its
+  sub-elements from 1.
+- ``Facet.NeighbourIndices``: "no neighbour" reads back as 2**64 - 1 on 0.20.2 and -1 on 1.0
+  (:mod:`.convert` writes 0xFFFFFFFF; readers treat anything out of range as none).
+- Part sources: ``OuterWire.OrderedVertexes`` starts at another corner on 1.0; cages are numbered
+  by ``shape.Vertexes`` instead (:func:`.convert.cage_data_from_shape`).
+- Plain Python start-up: 1.0's Part needs ``Mod/Part`` on ``sys.path``
+  (:func:`SubdivWorkbench.headless.start_freecad`).
+- Qt: ``from PySide import QtCore, QtGui`` is FreeCAD's own shim in every version.
 """
 
 import FreeCAD
 
-VERSION = tuple(int(x) if x.isdigit() else 0 for x in FreeCAD.Version()[:3])
-
-#: FreeCAD versions whose BMS layout was checked (magic 0xA0B0C0D0, version 0x010000).
-BMS_VERSIONS = ((0, 20), (0, 21), (0, 22), (1, 0), (1, 1))
-
 
 def gui_up():
-    return bool(getattr(FreeCAD, "GuiUp", False))
-
-
-def _qt():
-    return getattr(FreeCAD, "Qt", None)
+    """Whether FreeCAD's GUI is running (False in ``freecadcmd`` and plain Python)."""
+    return bool(FreeCAD.GuiUp)
 
 
 def translate(context, text):
     """``text`` translated in ``context`` (the text itself where no translator is loaded)."""
-    qt = _qt()
-    if qt is not None and hasattr(qt, "translate"):
-        return qt.translate(context, text)
-    return text
+    return FreeCAD.Qt.translate(context, text)
 
 
 def QT_TRANSLATE_NOOP(context, text):   # noqa: N802 - Qt's name
@@ -43,19 +35,5 @@ def QT_TRANSLATE_NOOP(context, text):   # noqa: N802 - Qt's name
 
 
 def progress_indicator():
-    """A ``Base.ProgressIndicator`` or a stand-in with the same three methods."""
-    base = getattr(FreeCAD, "Base", None)
-    if base is not None and hasattr(base, "ProgressIndicator"):
-        return base.ProgressIndicator()
-    return _NoProgress()
-
-
-class _NoProgress:
-    def start(self, text, steps):
-        pass
-
-    def next(self, *args):
-        pass
-
-    def stop(self):
-        pass
+    """FreeCAD's progress bar (``start(text, steps)``, ``next()``, ``stop()``); a no-op headless."""
+    return FreeCAD.Base.ProgressIndicator()
