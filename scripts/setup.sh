@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set up a Debian 12 machine for SubdivWorkbench: system packages, openmesh, the FreeCAD Mod link.
-# Idempotent and quick when everything is there already. Run as root (or with sudo available).
+# Set up a Debian 12 (FreeCAD 0.20.2) or Debian 13 (FreeCAD 1.0) machine for SubdivWorkbench: system
+# packages, openmesh, the FreeCAD Mod link. Idempotent and quick when everything is there already.
+# Run as root (or with sudo available). `make test-freecad1` runs it inside a Debian 13 chroot.
 #   bash scripts/setup.sh
 set -euo pipefail
 
@@ -31,7 +32,7 @@ else
     say "Debian packages present"
 fi
 
-# 2. openmesh (PyPI builds it from source for Python 3.11: cmake + g++, about 2 minutes)
+# 2. openmesh (PyPI has no wheel for Python 3.11 or 3.13: pip builds it, cmake + g++, 2-5 minutes)
 if "$PYTHON" -c "import openmesh" >/dev/null 2>&1; then
     say "openmesh present"
 else
