@@ -41,9 +41,29 @@ unmount_all() {
         umount "$m" 2>/dev/null || umount -l "$m" || say "WARNING: could not unmount $m"
     done
 }
+# Long steps run as a process group of their own (setsid) that a signal to this script ends too:
+# bash runs a trap only once its foreground child has finished, so the child runs in the
+# background and is waited for.
+CHILD=""
+run() {
+    setsid "$@" &
+    CHILD=$!
+    local rc=0
+    wait "$CHILD" || rc=$?
+    CHILD=""
+    return "$rc"
+}
+stop_child() {
+    if [ -n "$CHILD" ]; then
+        kill -TERM -- "-$CHILD" 2>/dev/null || true
+        for _ in 1 2 3 4 5 6 7 8 9 10; do kill -0 -- "-$CHILD" 2>/dev/null || break; sleep 1; done
+        kill -KILL -- "-$CHILD" 2>/dev/null || true
+        wait "$CHILD" 2>/dev/null || true
+    fi
+}
 trap unmount_all EXIT
-trap 'exit 130' INT
-trap 'exit 143' TERM
+trap 'say "interrupted"; stop_child; exit 130' INT
+trap 'say "terminated"; stop_child; exit 143' TERM
 
 # ---- 1. the base system (debootstrap), rebuilt when a previous build did not finish -------------
 mirror() { # the host's Debian mirror: first URIs of a deb822 source that lists a Debian suite
@@ -72,7 +92,7 @@ if [ ! -f "$STAMP" ]; then
     fi
     MIRROR="$(mirror)"
     say "debootstrap $SUITE from $MIRROR into $ROOTFS (about a minute)"
-    debootstrap --variant=minbase "$SUITE" "$ROOTFS" "$MIRROR"
+    run debootstrap --variant=minbase "$SUITE" "$ROOTFS" "$MIRROR"
     echo "$SUITE $MIRROR $(date -u +%FT%TZ)" >"$STAMP"
 fi
 
@@ -88,11 +108,11 @@ if [ -f "$HOST_CA" ]; then cp -L "$HOST_CA" "$ROOTFS$CA_IN"; fi
 mkdir -p "$ROOTFS/etc"
 printf '[global]\ncert = %s\n' "$CA_IN" >"$ROOTFS/etc/pip.conf"
 
-in_root() {
-    chroot "$ROOTFS" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-        LANG=C.UTF-8 DEBIAN_FRONTEND=noninteractive PIP_CERT="$CA_IN" REQUESTS_CA_BUNDLE="$CA_IN" \
-        SSL_CERT_FILE="$CA_IN" CI="${CI:-}" "$@"
-}
+IN_ROOT=(chroot "$ROOTFS" /usr/bin/env -i HOME=/root
+         PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
+         LANG=C.UTF-8 DEBIAN_FRONTEND=noninteractive PIP_CERT="$CA_IN" REQUESTS_CA_BUNDLE="$CA_IN"
+         SSL_CERT_FILE="$CA_IN" CI="${CI:-}")
+in_root() { "${IN_ROOT[@]}" "$@"; }
 
 # ---- 3. packages: install whichever of the list are missing ------------------------------------
 mapfile -t PACKAGES < <(sed -e 's/#.*//' -e '/^[[:space:]]*$/d' "$PKGLIST" | tr -s ' \t' '\n' | sed '/^$/d')
@@ -103,10 +123,10 @@ for p in "${PACKAGES[@]}"; do
 done
 if [ "${#missing[@]}" -gt 0 ]; then
     say "installing in the chroot: ${missing[*]}"
-    in_root dpkg --configure -a         # finishes an install that was interrupted
-    in_root apt-get update
-    in_root apt-get install -y --no-install-recommends "${missing[@]}"
-    in_root apt-get clean
+    run "${IN_ROOT[@]}" dpkg --configure -a     # finishes an install that was interrupted
+    run "${IN_ROOT[@]}" apt-get update
+    run "${IN_ROOT[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+    run "${IN_ROOT[@]}" apt-get clean
 fi
 
 # ---- 4. the checkout, as CI sees it --------------------------------------------------------------
@@ -121,9 +141,7 @@ mkdir -p "$ROOTFS$WORK"
 # ---- 5. the command ------------------------------------------------------------------------------
 [ "$#" -gt 0 ] || set -- make test
 say "running in FreeCAD $(in_root dpkg-query -W -f='${Version}' freecad-python3 2>/dev/null || echo '?'): $*"
-set +e
-in_root /bin/sh -c 'cd "$0" && exec "$@"' "$WORK" "$@"
-rc=$?
-set -e
+rc=0
+run "${IN_ROOT[@]}" /bin/sh -c 'cd "$0" && exec "$@"' "$WORK" "$@" || rc=$?
 say "exit $rc"
 exit "$rc"
