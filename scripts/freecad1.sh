@@ -133,9 +133,13 @@ fi
 say "copying the checkout into $WORK"
 rm -rf --one-file-system "$ROOTFS$WORK"
 mkdir -p "$ROOTFS$WORK"
-(cd "$SRC" && git ls-files -z --cached --others --exclude-standard \
-    | while IFS= read -r -d '' f; do [ -e "$f" ] || [ -L "$f" ] && printf '%s\0' "$f"; done \
-    | tar --null -T - -cf -) | tar -xf - -C "$ROOTFS$WORK"
+if git -C "$SRC" rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+    (cd "$SRC" && git ls-files -z --cached --others --exclude-standard \
+        | while IFS= read -r -d '' f; do if [ -e "$f" ] || [ -L "$f" ]; then printf '%s\0' "$f"; fi; done \
+        | tar --null -T - -cf -) | tar -xf - -C "$ROOTFS$WORK"
+else                                # not a git checkout (an unpacked archive): all of it
+    (cd "$SRC" && tar --exclude=./.git -cf - .) | tar -xf - -C "$ROOTFS$WORK"
+fi
 (cd "$ROOTFS$WORK" && git -C "$SRC" rev-parse HEAD >.freecad1-head 2>/dev/null || true)
 
 # ---- 5. the command ------------------------------------------------------------------------------
