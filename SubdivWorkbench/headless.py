@@ -17,7 +17,8 @@ import os
 import sys
 
 #: where Debian (and Ubuntu) put FreeCAD's Python modules (FreeCAD.so, Part.so, ...)
-FREECAD_LIBS = ("/usr/lib/freecad-python3/lib", "/usr/lib/freecad/lib", "/usr/local/lib/freecad/lib")
+FREECAD_LIBS = ("/usr/lib/freecad-python3/lib", "/usr/lib/freecad/lib",
+                "/usr/local/lib/freecad/lib")
 
 
 def freecad_lib():

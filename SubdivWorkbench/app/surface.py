@@ -359,26 +359,16 @@ def stored_cage(obj):
     return points, (offsets, np.array(flat, dtype=np.int64))
 
 
-def _canonical(faces):
-    """Faces as tuples, each rotated to start at its lowest point number."""
-    out = []
-    for f in faces:
-        f = tuple(int(v) for v in f)
-        k = f.index(min(f))
-        out.append(f[k:] + f[:k])
-    return out
-
-
 def follow_renumbering(obj, points, faces):
     """Keep per-edge, per-vertex and per-face values on the same cage elements when the cage
     from the Source is numbered differently from the stored one; returns notes.
 
-    The numbering counts as changed when the faces (as point numbers) differ from the stored
-    cage's, or when the object was saved before Part sources were numbered by their own vertex
-    order (no ``CageNumbering``). Then each key follows the element found at the same place in
-    the stored cage (:func:`edgedata.remap`); a value whose element is not found is removed and
-    reported, never moved to another element. Otherwise (the same faces: points moved, the
-    source was edited or rotated) the keys stay."""
+    The numbering counts as changed when the faces (as point numbers, in order) differ from the
+    stored cage's, or when the object was saved before Part sources were numbered by their own
+    vertex order (no ``CageNumbering``). Then each key follows the element found at the same
+    place in the stored cage (:func:`edgedata.remap`); a value whose element is not found is
+    removed and reported, never moved to another element. Otherwise (the same faces: points
+    moved, the source was edited or rotated) the keys stay."""
     notes = []
     old_numbering = obj.CageNumbering
     if old_numbering != CAGE_NUMBERING:
@@ -393,10 +383,14 @@ def follow_renumbering(obj, points, faces):
         old_points, (offsets, flat) = stored_cage(obj)
     except CageError:
         return notes                        # nothing stored yet: the keys use the new numbers
-    old_faces = [tuple(flat[a:b].tolist()) for a, b in zip(offsets[:-1], offsets[1:])]
+    new_sizes = np.array([len(f) for f in faces], dtype=np.int64)
+    same_faces = np.array_equal(np.diff(offsets), new_sizes) and \
+        np.array_equal(flat, np.fromiter((v for f in faces for v in f), np.int64,
+                                         int(new_sizes.sum())))
     part_source = convert.source_kind(obj.Source) == "shape"
-    if _canonical(old_faces) == _canonical(faces) and             (old_numbering == CAGE_NUMBERING or not part_source):
+    if same_faces and (old_numbering == CAGE_NUMBERING or not part_source):
         return notes
+    old_faces = [tuple(flat[a:b].tolist()) for a, b in zip(offsets[:-1], offsets[1:])]
     pts = np.asarray(points, dtype=float)
     size = float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) if len(pts) else 0.0
     tol = max(float(obj.WeldTolerance), 1e-6 * size, 1e-9)

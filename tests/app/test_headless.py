@@ -29,7 +29,8 @@ def test_start_freecad_gives_part_compounds_and_draft():
         from SubdivWorkbench.headless import start_freecad
         FreeCAD = start_freecad()
         import Part, Draft
-        c = Part.makeCompound([Part.makeBox(1, 1, 1), Part.makeBox(1, 1, 1, FreeCAD.Vector(2, 0, 0))])
+        boxes = [Part.makeBox(1, 1, 1), Part.makeBox(1, 1, 1, FreeCAD.Vector(2, 0, 0))]
+        c = Part.makeCompound(boxes)
         print("RESULT", len(c.Solids), hasattr(Draft, "make_wire"))
         """)
     assert run.returncode == 0, run.stdout + run.stderr
