@@ -9,9 +9,9 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
-FREECAD_LIB = "/usr/lib/freecad-python3/lib"
-if FREECAD_LIB not in sys.path:
-    sys.path.append(FREECAD_LIB)
+from SubdivWorkbench.headless import start_freecad  # noqa: E402
+
+start_freecad()             # FreeCAD and its Mod/* (FreeCAD 1.0's Part.makeCompound needs Mod/Part)
 
 
 def run(names=("rook", "bracket"), depth=3, schemes=("catmull-clark", "doo-sabin")):

@@ -11,8 +11,10 @@ import os
 import sys
 import time
 
-sys.path.append("/usr/lib/freecad-python3/lib")
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from SubdivWorkbench.headless import start_freecad  # noqa: E402
+
+start_freecad()
 
 
 def best(fn, repeat):
