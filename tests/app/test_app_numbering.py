@@ -110,24 +110,22 @@ class TestStableNumbering(DocCase):
         self.assertEqual(max(max(f) for f in faces), 11)
 
     def test_edit_that_keeps_the_topology_keeps_the_keys(self):
+        """Length doubled and the box turned 90 degrees about z: every point of the edge moves,
+        the faces stay the same point numbers, so the key stays on its (moved) edge."""
         box = self.make_box()
         surf = sw.make_subdiv_surface(source=box, levels=1, doc=self.doc)
         pts = cage_points(surf)
-        i, j = at(pts, (0, 0, 0)), at(pts, (0, 0, H))          # an edge on the x = 0 side
+        i, j = at(pts, (L, 0, 0)), at(pts, (L, 0, H))
         sw.set_sharpness(surf, [(i, j)], float("inf"))
         before = dict(surf.Sharpness)
-        box.Length = 2 * L                                       # moves the x = L corners
+        box.Length = 2 * L
         box.Placement.Rotation = FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), 90)
         self.doc.recompute()
         self.assertTrue(surf.isValid(), surf.Status)
         self.assertEqual(dict(surf.Sharpness), before)
         self.assertNotIn("renumbered", surf.Status)
-        rot = FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), 90)
-        pts = cage_points(surf)
-        np.testing.assert_allclose(pts[j], tuple(rot.multVec(FreeCAD.Vector(0, 0, H))),
-                                   atol=1e-9)
-        np.testing.assert_allclose(pts[at(pts, tuple(rot.multVec(FreeCAD.Vector(2 * L, 0, 0))))],
-                                   tuple(rot.multVec(FreeCAD.Vector(2 * L, 0, 0))), atol=1e-9)
+        pts = cage_points(surf)                # (x, y, z) -> (-y, x, z); x = L became 2 L
+        np.testing.assert_allclose(pts[[i, j]], [(0, 2 * L, 0), (0, 2 * L, H)], atol=1e-9)
 
     def test_renumbered_source_values_follow_by_position(self):
         box = self.make_box()
