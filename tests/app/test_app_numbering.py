@@ -254,3 +254,24 @@ class TestDocumentsSavedBeforeTheChange(DocCase):
                 self.check_reopened(*self.old_document(permute=seed))
                 FreeCAD.closeDocument(self.doc.Name)
                 self.doc = FreeCAD.newDocument(f"SubdivOld{seed}")
+
+
+class TestRemap(DocCase):
+    def test_directed_keys_keep_their_direction_and_unmatched_are_lost(self):
+        from SubdivWorkbench.app import edgedata
+        old = np.array([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)], dtype=float)
+        perm = [2, 0, 3, 1]                          # new number of old point k
+        new = np.empty_like(old)
+        new[perm] = old
+        new[perm[3]] = (0, 1.5, 0)                   # old point 3 moved: nothing is there now
+        old_faces = [(0, 1, 2, 3)]
+        new_faces = [tuple(perm[v] for v in f) for f in old_faces]
+        values = {"KnotSpacings": ("edge", {"0-1": "0.5", "1-0": "2.0", "2-3": "1.5"}),
+                  "CornerSharpness": ("vertex", {"1": "inf", "3": "1.0"}),
+                  "HoleFaces": ("face", [0])}
+        moved, lost = edgedata.remap(old, old_faces, new, new_faces, values, 1e-9)
+        self.assertEqual(moved["KnotSpacings"], {"2-0": "0.5", "0-2": "2.0"})
+        self.assertEqual(lost["KnotSpacings"], ["2-3"])
+        self.assertEqual(moved["CornerSharpness"], {"0": "inf"})
+        self.assertEqual(lost["CornerSharpness"], ["3"])
+        self.assertEqual((moved["HoleFaces"], lost["HoleFaces"]), ([], ["0"]))
