@@ -1,11 +1,14 @@
 """B-rep of a subdivision limit surface: B-spline faces (``Part.BSplineSurface``), sewn into a
-shell, a ``Part.Solid`` for closed cages (App layer, no GUI).
+shell per connected piece, a ``Part.Solid`` for each closed piece, a compound of them when the cage
+has several pieces (App layer, no GUI).
 
 The patches come from :mod:`SubdivWorkbench.core.bspline_patches` (exact where the surface is a
 spline, a small approximated corner cell at each irregular vertex). Surfaces are made with
 ``buildFromPolesMultsKnots`` (the constructor ignores the periodic flags, which must be bool);
 the faces are sewn by OCCT (``sewShape``: shared edges become one edge, T-junctions of packed
-rectangles are cut), and the shell of a closed cage becomes a solid with outward orientation.
+rectangles are cut), every closed shell becomes a solid with outward orientation (a point beyond
+its bounding box must classify outside), and the face count and area are checked against the
+patches, so no patch is dropped silently.
 """
 
 import time
@@ -20,6 +23,8 @@ from ..core import bspline_patches as bp
 
 #: sewing tolerance relative to the cage size (patch boundaries agree to ~1e-14 of it)
 SEW_TOLERANCE = 1e-7
+#: relative difference allowed between the areas of the patch faces and of the sewn shape
+AREA_TOLERANCE = 1e-3
 
 
 def surface_of(patch):
@@ -37,8 +42,32 @@ def faces_of(patchset):
     return [Part.Face(surface_of(p)) for p in patchset.patches]
 
 
+def _outward(solid):
+    """``solid`` oriented outward: a point beyond its bounding box must classify as outside
+    (``isInside`` is ~10x cheaper than the sign of ``Volume`` on many-span faces)."""
+    bb = solid.BoundBox
+    far = FreeCAD.Vector(bb.XMax + max(bb.DiagonalLength, 1e-300), bb.YMax, bb.ZMax)
+    if solid.isInside(far, 0.0, True):
+        solid.reverse()
+    return solid
+
+
+def _pieces(sewn, faces):
+    """Shells of the sewn shape, and a one-face shell for every face sewing left in no shell (a
+    piece of one patch, or a face that touches nothing)."""
+    shells = [sewn] if sewn.ShapeType == "Shell" else list(sewn.Shells)
+    if sewn.ShapeType == "Face":
+        return [Part.Shell([sewn])]
+    in_shell = {f.hashCode() for s in shells for f in s.Faces}
+    loose = [f for f in sewn.Faces if f.hashCode() not in in_shell]
+    return shells + [Part.Shell([f]) for f in loose]
+
+
 def shape_from_patches(patchset, tolerance=None, solid=True):
-    """``(shape, info)``: the sewn shell (or solid when closed and ``solid``) of the patches."""
+    """``(shape, info)``: the sewn B-rep of the patches: one shell per connected piece (a solid
+    when it is closed and ``solid``), a compound when there are several pieces. Every patch must
+    end up in the result: the face count and the total area are checked against the patches'
+    faces (a ``CageError`` names the difference)."""
     size = max(patchset.base.bounding_size(), 1e-300)
     tol = SEW_TOLERANCE * size if tolerance is None else float(tolerance)
     t0 = time.perf_counter()
@@ -49,24 +78,32 @@ def shape_from_patches(patchset, tolerance=None, solid=True):
     else:
         sewn = Part.makeCompound(faces)
         sewn.sewShape(tol)
-    shells = sewn.Shells if sewn.ShapeType != "Shell" else [sewn]
+    shells = _pieces(sewn, faces)
     if not shells:
         raise CageError("B-rep: sewing gave no shell")
+    parts = []
+    for s in shells:
+        if solid and s.isClosed():
+            parts.append(_outward(Part.Solid(s)))
+        else:
+            parts.append(s)
+    shape = parts[0] if len(parts) == 1 else Part.makeCompound(parts)
     closed = all(s.isClosed() for s in shells)
-    if closed and solid:
-        solids = []
-        for s in shells:
-            so = Part.Solid(s)
-            if so.Volume < 0:
-                so.reverse()
-            solids.append(so)
-        shape = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
-    else:
-        shape = shells[0] if len(shells) == 1 else Part.makeCompound(shells)
+    areas = [f.Area for f in faces]
+    area = float(sum(areas))
+    got = float(shape.Area)
+    # OCCT's Area is one Gauss rule per face (1e-5..1e-4 off on faces with many knot spans, and
+    # recomputed on the sewn edges): the face count catches a lost face, the area a badly trimmed
+    # one (half the smallest face, at most AREA_TOLERANCE of the whole)
+    tol_area = min(AREA_TOLERANCE * area, 0.5 * min(areas))
+    if len(shape.Faces) != len(faces) or abs(got - area) > tol_area:
+        raise CageError(f"B-rep: the sewn shape has {len(shape.Faces)} faces of area {got:.9g}, "
+                        f"the patches {len(faces)} of area {area:.9g}: sewing lost faces")
     t2 = time.perf_counter()
     info = dict(patches=len(faces), faces=len(shape.Faces), edges=len(shape.Edges),
                 shells=len(shells), closed=bool(closed), type=shape.ShapeType,
-                valid=bool(shape.isValid()), surfaces_s=t1 - t0, sew_s=t2 - t1,
+                pieces=len(parts), solids=sum(1 for p in parts if p.ShapeType == "Solid"),
+                area=got, valid=bool(shape.isValid()), surfaces_s=t1 - t0, sew_s=t2 - t1,
                 tolerance=tol)
     return shape, info
 

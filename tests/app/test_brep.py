@@ -303,3 +303,69 @@ def test_non_uniform_cubic_nurss_box_solid_and_volume(tmp_path):
     back = Part.read(path)
     assert len(back.Faces) == len(shape.Faces)
     assert abs(back.Volume - shape.Volume) / shape.Volume < 1e-6
+
+
+# ---- cages of several pieces (issue 15, item 1) ----------------------------------------------------
+def limit_area(cage, scheme="catmull-clark"):
+    """Area of the limit surface from fine limit meshes (levels 5 and 6, Richardson)."""
+    sub = make_subdivider(scheme)
+    a = []
+    for k in (5, 6):
+        r = sub.refine(cage, k, limit=True)
+        p, t = r.points, np.asarray(r.triangles())
+        a.append(0.5 * np.linalg.norm(np.cross(p[t[:, 1]] - p[t[:, 0]], p[t[:, 2]] - p[t[:, 0]]),
+                                      axis=1).sum())
+    return (4 * a[1] - a[0]) / 3
+
+
+def _pieces_cage():
+    """An L of three quads, a disjoint quad, and two disjoint unit cubes."""
+    from SubdivWorkbench.core import Cage
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    grid = np.array([[x, y, 0.2 * x * y] for y in range(3) for x in range(3)], float)
+    faces = [(0, 1, 4, 3), (1, 2, 5, 4), (3, 4, 7, 6)]
+    pts = [grid, np.array([[5, 0, 0], [6, 0, 0], [6, 1, 0.3], [5, 1, 0]], float)]
+    faces.append((9, 10, 11, 12))
+    base = 13
+    for shift in ((0, 4, 0), (3, 4, 1)):
+        pts.append(CUBE_POINTS + shift)
+        faces += [tuple(base + i for i in f) for f in CUBE_FACES]
+        base += 8
+    return Cage(np.vstack(pts), faces)
+
+
+def test_every_patch_of_a_multi_piece_cage_ends_up_in_the_result():
+    from SubdivWorkbench.core import Cage
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    cage = _pieces_cage()
+    shape, info = brep.build_shape(cage)
+    assert shape.ShapeType == "Compound" and shape.isValid()
+    assert len(shape.Solids) == 2 and len(shape.Shells) == 4 and info["pieces"] == 4
+    assert len(shape.Faces) == info["patches"]
+    # OCCT's area of the whole against the limit mesh of the whole (was 2.67 for 3.35: faces lost)
+    assert abs(shape.Area - limit_area(cage)) / limit_area(cage) < 1e-4
+    ref_volume, _ = limit_volume(Cage(CUBE_POINTS, CUBE_FACES))
+    for so in shape.Solids:
+        assert abs(so.Volume - ref_volume) / ref_volume < 5e-4 and so.Volume > 0
+    open_shells = [s for s in shape.Shells if not s.isClosed()]
+    assert sorted(len(s.Faces) for s in open_shells) == [1, 3]
+
+
+def test_two_disjoint_quads_give_a_compound_of_two_shells():
+    from SubdivWorkbench.core import Cage
+    pts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [3, 0, 0], [4, 0, 0], [4, 1, 0],
+                    [3, 1, 0]], float)
+    cage = Cage(pts, [(0, 1, 2, 3), (4, 5, 6, 7)])
+    shape, info = brep.build_shape(cage)
+    assert shape.ShapeType == "Compound" and len(shape.Shells) == 2 and len(shape.Faces) == 2
+    assert abs(shape.Area - limit_area(cage)) / limit_area(cage) < 1e-4
+    assert abs(shape.Faces[0].Area - shape.Faces[1].Area) < 1e-9
+
+
+def test_a_lost_face_is_an_error(monkeypatch):
+    cage = _pieces_cage()
+    real = brep._pieces
+    monkeypatch.setattr(brep, "_pieces", lambda sewn, faces: real(sewn, faces)[:-1])
+    from SubdivWorkbench.core import CageError
+    with pytest.raises(CageError, match="sewing lost faces"):
+        brep.build_shape(cage)
