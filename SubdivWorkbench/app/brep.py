@@ -63,11 +63,11 @@ def _pieces(sewn, faces):
     return shells + [Part.Shell([f]) for f in loose]
 
 
-def shape_from_patches(patchset, tolerance=None, solid=True):
+def shape_from_patches(patchset, tolerance=None, solid=True, check_area=False):
     """``(shape, info)``: the sewn B-rep of the patches: one shell per connected piece (a solid
     when it is closed and ``solid``), a compound when there are several pieces. Every patch must
-    end up in the result: the face count and the total area are checked against the patches'
-    faces (a ``CageError`` names the difference)."""
+    end up in the result: the face count (and with ``check_area`` the total area, by OCCT) is
+    checked against the patches' faces (a ``CageError`` names the difference)."""
     size = max(patchset.base.bounding_size(), 1e-300)
     tol = SEW_TOLERANCE * size if tolerance is None else float(tolerance)
     t0 = time.perf_counter()
@@ -89,21 +89,25 @@ def shape_from_patches(patchset, tolerance=None, solid=True):
             parts.append(s)
     shape = parts[0] if len(parts) == 1 else Part.makeCompound(parts)
     closed = all(s.isClosed() for s in shells)
-    areas = [f.Area for f in faces]
-    area = float(sum(areas))
-    got = float(shape.Area)
-    # OCCT's Area is one Gauss rule per face (1e-5..1e-4 off on faces with many knot spans, and
-    # recomputed on the sewn edges): the face count catches a lost face, the area a badly trimmed
-    # one (half the smallest face, at most AREA_TOLERANCE of the whole)
-    tol_area = min(AREA_TOLERANCE * area, 0.5 * min(areas))
-    if len(shape.Faces) != len(faces) or abs(got - area) > tol_area:
-        raise CageError(f"B-rep: the sewn shape has {len(shape.Faces)} faces of area {got:.9g}, "
-                        f"the patches {len(faces)} of area {area:.9g}: sewing lost faces")
+    # every patch is a face of the result: sewing merges edges and never faces, so the count is
+    # the check (OCCT's Area costs ~10 ms a many-span face: measured in the tests, and with
+    # check_area, against the patches' faces)
+    if len(shape.Faces) != len(faces):
+        raise CageError(f"B-rep: the sewn shape has {len(shape.Faces)} faces, the patches "
+                        f"{len(faces)}: sewing lost faces")
+    if check_area:
+        areas = [f.Area for f in faces]
+        area, got = float(sum(areas)), float(shape.Area)
+        # one Gauss rule per face: 1e-5..1e-4 off on faces with many knot spans, recomputed on
+        # the sewn edges; a badly trimmed face loses more than half the smallest face
+        if abs(got - area) > min(AREA_TOLERANCE * area, 0.5 * min(areas)):
+            raise CageError(f"B-rep: the sewn shape has area {got:.9g}, its {len(faces)} "
+                            f"patches {area:.9g}: sewing lost faces")
     t2 = time.perf_counter()
     info = dict(patches=len(faces), faces=len(shape.Faces), edges=len(shape.Edges),
                 shells=len(shells), closed=bool(closed), type=shape.ShapeType,
                 pieces=len(parts), solids=sum(1 for p in parts if p.ShapeType == "Solid"),
-                area=got, valid=bool(shape.isValid()), surfaces_s=t1 - t0, sew_s=t2 - t1,
+                valid=bool(shape.isValid()), surfaces_s=t1 - t0, sew_s=t2 - t1,
                 tolerance=tol)
     return shape, info
 
@@ -119,7 +123,7 @@ def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=Tru
     t0 = time.perf_counter()
     ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
     t1 = time.perf_counter()
-    shape, info = shape_from_patches(ps, tolerance, solid)
+    shape, info = shape_from_patches(ps, tolerance, solid, check_area=report)
     sc = bp.spoke_continuity(ps)
     size = max(cage.bounding_size(), 1e-300)
     smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]

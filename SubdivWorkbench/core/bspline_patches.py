@@ -46,6 +46,7 @@ its n-gon points (the corners of an open grid too) need equal intervals around t
 ``CageError`` names the faces.
 """
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -177,7 +178,14 @@ class Patch:
         v = np.asarray(v, dtype=float).ravel()
         Bu = basis_matrix(self.uknots, self.degree[0], u, du)
         Bv = basis_matrix(self.vknots, self.degree[1], v, dv)
-        return np.einsum("ki,ijc,kj->kc", Bu, self.poles, Bv)
+        iu = np.flatnonzero(np.abs(Bu).max(0) > 0) if len(u) else np.zeros(0, dtype=np.int64)
+        jv = np.flatnonzero(np.abs(Bv).max(0) > 0) if len(v) else np.zeros(0, dtype=np.int64)
+        if not len(iu) or not len(jv):
+            return np.zeros((len(u), 3))
+        iu, jv = np.arange(iu[0], iu[-1] + 1), np.arange(jv[0], jv[-1] + 1)
+        P = self.poles[iu[0]:iu[-1] + 1, jv[0]:jv[-1] + 1]       # only the poles the samples see
+        X = (Bu[:, iu] @ P.reshape(len(iu), -1)).reshape(len(u), len(jv), 3)
+        return np.einsum("kjc,kj->kc", X, Bv[:, jv])
 
     def evaluate_grid(self, us, vs, du=0, dv=0):
         Bu = basis_matrix(self.uknots, self.degree[0], us, du)
@@ -651,8 +659,20 @@ def _graded(n_cells, scale, depth, lo, hi):
     return np.array([0.0] * 4 + inner + [float(N)] * 4)
 
 
+def _frozen(*arrays):
+    for a in arrays:
+        a.setflags(write=False)
+    return arrays
+
+
+@functools.lru_cache(maxsize=512)
 def _reduction(n_level_cells, scale, depth, lo, hi):
-    """``(graded knots, M)``: graded clamped poles = ``M @`` (uniform level poles incl. ring)."""
+    """``(graded knots, M)``: graded clamped poles = ``M @`` (uniform level poles incl. ring).
+    Cached (read-only arrays): a cage has few distinct rectangle sizes."""
+    return _frozen(*_reduction_uncached(n_level_cells, scale, depth, bool(lo), bool(hi)))
+
+
+def _reduction_uncached(n_level_cells, scale, depth, lo, hi):
     N = n_level_cells
     t_uniform = np.arange(-3, N + 4, dtype=float)
     t_c, C = clamp_matrix(t_uniform, DEGREE, 0.0, float(N))
@@ -667,6 +687,12 @@ def _reduction(n_level_cells, scale, depth, lo, hi):
     T = insertion_matrix(t_g, t_f, DEGREE)
     R = np.linalg.pinv(T)
     return t_g, R @ ins @ C
+
+
+def _apply2(Mu, W, Mv):
+    """``Mu W Mv^T`` on a (a, b, 3) pole grid (two matrix products, not one 5-index einsum)."""
+    X = np.tensordot(Mu, W, axes=(1, 0))                   # (i, b, 3)
+    return np.ascontiguousarray(np.tensordot(Mv, X, axes=(1, 1)).transpose(1, 0, 2))
 
 
 def _limit(sub, cage):
@@ -776,7 +802,7 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
             W = window(g, sharp_b, base.points, H, ok)
             tu, Mu = _reduction(a, 1, 0, False, False)
             tv, Mv = _reduction(b, 1, 0, False, False)
-        Q = np.einsum("ia,abc,jb->ijc", Mu, W, Mv)
+        Q = _apply2(Mu, W, Mv)
         h = 1.0 / scale
         cells = []
         boxes = (((0, h), (0, h)), ((a - h, a), (0, h)), ((a - h, a), (b - h, b)),
@@ -962,17 +988,11 @@ def spoke_continuity(ps, samples=9, reach=2.0):
             out_e, in_e = sides[k]
             for e, along_out in ((out_e, True), (in_e, False)):
                 by_spoke.setdefault((patch.corners[k], e), []).append((i, k, along_out))
+    pairs = [(v, users) for (v, e), users in by_spoke.items() if not sharp[e] and len(users) == 2]
+    values = _sample_spokes(ps.patches, [u for _, users in pairs for u in users], t)
     out = {}
-    for (v, e), users in by_spoke.items():
-        if sharp[e] or len(users) != 2:
-            continue
-        (p1, k1, o1), (p2, k2, o2) = users
-        u1, v1 = _spoke_params(ps.patches[p1], k1, o1, t)
-        u2, v2 = _spoke_params(ps.patches[p2], k2, o2, t)
-        x1 = ps.patches[p1].evaluate(u1, v1)
-        x2 = ps.patches[p2].evaluate(u2, v2)
-        n1 = patch_normals(ps.patches[p1], u1, v1)
-        n2 = patch_normals(ps.patches[p2], u2, v2)
+    for v, (a, b) in pairs:
+        (x1, n1), (x2, n2) = values[a], values[b]
         gap = float(np.linalg.norm(x1 - x2, axis=1).max())
         ang = float(np.degrees(np.arccos(np.clip((n1 * n2).sum(1), -1, 1))).max())
         g0, a0, _ = out.get(v, (0.0, 0.0, None))
@@ -986,17 +1006,36 @@ def _spoke_continuity_quadratic(ps, samples, reach):
     Doo-Sabin level ``depth`` below the base; the corner cell is ``2 * 2^-depth``."""
     h = 2.0 * 2.0 ** -ps.depth
     t = np.linspace(h / samples, reach * h, samples)
+    values = _sample_spokes(ps.patches, [S for _, A, B in ps.spoke_pairs for S in (A, B)], t)
     out = {}
     for f, A, B in ps.spoke_pairs:
-        pa, pb = ps.patches[A[0]], ps.patches[B[0]]
-        ua, va = _spoke_params(pa, A[1], A[2], t)
-        ub, vb = _spoke_params(pb, B[1], B[2], t)
-        gap = float(np.linalg.norm(pa.evaluate(ua, va) - pb.evaluate(ub, vb), axis=1).max())
-        c = (patch_normals(pa, ua, va) * patch_normals(pb, ub, vb)).sum(1)
-        ang = float(np.degrees(np.arccos(np.clip(c, -1, 1))).max())
+        (xa, na), (xb, nb) = values[tuple(A)], values[tuple(B)]
+        gap = float(np.linalg.norm(xa - xb, axis=1).max())
+        ang = float(np.degrees(np.arccos(np.clip((na * nb).sum(1), -1, 1))).max())
         g0, a0, _ = out.get(f, (0.0, 0.0, None))
         out[f] = (max(g0, gap), max(a0, ang), "smooth")
     return out
+
+
+def _sample_spokes(patches, users, t):
+    """``{(patch, corner, along_out): (points, unit normals)}`` at the spoke parameters ``t``: one
+    evaluation (point, both derivatives) per patch for all its spokes."""
+    wanted = {}
+    for user in users:
+        wanted.setdefault(user[0], []).append(tuple(user))
+    values = {}
+    for i, mine in wanted.items():
+        patch = patches[i]
+        uv = [_spoke_params(patch, k, o, t) for _, k, o in mine]
+        u = np.concatenate([a for a, _ in uv])
+        w = np.concatenate([b for _, b in uv])
+        X = patch.evaluate(u, w)
+        n = np.cross(patch.evaluate(u, w, du=1), patch.evaluate(u, w, dv=1))
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+        for j, user in enumerate(mine):
+            sl = slice(j * len(t), (j + 1) * len(t))
+            values[user] = (X[sl], n[sl])
+    return values
 
 
 def _patch_sides(ps, i):
@@ -1309,9 +1348,15 @@ def _graded_q(n_cells, depth, lo, hi, p):
     return np.array([0.0] * (p + 1) + sorted(need) + [float(n_cells)] * (p + 1))
 
 
+@functools.lru_cache(maxsize=512)
 def _reduction_q(n_cells, level, depth, lo, hi, p=QDEG):
     """``(knots, M)``: clamped (graded) degree-2 poles = ``M @`` the uniform window poles of the
-    level ``level`` below the base (``n_cells 2^level + 2`` poles, pole i at ``(i - 1/2) h``)."""
+    level ``level`` below the base (``n_cells 2^level + 2`` poles, pole i at ``(i - 1/2) h``).
+    Cached (read-only arrays)."""
+    return _frozen(*_reduction_q_uncached(n_cells, level, depth, bool(lo), bool(hi), p))
+
+
+def _reduction_q_uncached(n_cells, level, depth, lo, hi, p):
     h = 2.0 ** -level
     N = n_cells * 2 ** level
     t_u = (np.arange(N + 5) - 2.0) * h
@@ -1516,7 +1561,7 @@ def extract_patches_quadratic(cage, scheme="doo-sabin", depth=3, pack_faces=True
         else:
             tu, Mu = _reduction_q(a, level, depth, lo_u, hi_u)
             tv, Mv = _reduction_q(b, level, depth, lo_v, hi_v)
-        Q = np.einsum("ia,abc,jb->ijc", Mu, X, Mv)
+        Q = _apply2(Mu, X, Mv)
         cells = []
         boxes = (((0, 2 * h), (0, 2 * h)), ((a - 2 * h, a), (0, 2 * h)),
                  ((a - 2 * h, a), (b - 2 * h, b)), ((0, 2 * h), (b - 2 * h, b)))
@@ -1612,14 +1657,23 @@ def _fit_twists_quadratic(patches, records, pairs, depth, iters=8, samples=16, r
     pairs = [(A, B) for _, A, B in pairs]
     # basis values on every paired spoke, once, on the poles they reach: (rows, cols, Bu, Bu',
     # Bv, Bv', across_v, the twist's coefficient in the cross derivative)
-    basis = {}
+    basis, memo = {}, {}
+
+    def cached(p, axis, x, deriv):
+        """Basis values along one spoke's parameter (shared by the spokes of a patch side)."""
+        key = (p, axis, deriv, x.tobytes())
+        if key not in memo:
+            knots = patches[p].uknots if axis == 0 else patches[p].vknots
+            memo[key] = basis_matrix(knots, QDEG, x, deriv)
+        return memo[key]
+
     for pair in pairs:
         for S in pair:
             p, k, out = S
             patch = patches[p]
             u, v = _spoke_params(patch, k, out, t)
-            Bu, Bu1 = basis_matrix(patch.uknots, QDEG, u), basis_matrix(patch.uknots, QDEG, u, 1)
-            Bv, Bv1 = basis_matrix(patch.vknots, QDEG, v), basis_matrix(patch.vknots, QDEG, v, 1)
+            Bu, Bu1 = cached(p, 0, u, 0), cached(p, 0, u, 1)
+            Bv, Bv1 = cached(p, 1, v, 0), cached(p, 1, v, 1)
             across_v = (k % 2 == 0) == bool(out)
             tw = _CORNER_POLES[k][3]
             ti, tj = tw[0] % patch.poles.shape[0], tw[1] % patch.poles.shape[1]
