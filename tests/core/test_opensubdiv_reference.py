@@ -7,7 +7,9 @@ corners, ``uniform`` and ``chaikin``, the three boundary modes, hole tags.
 
 Compared: every refined point (as sets: the two number edges differently), the number of hole
 faces, limit positions everywhere but at darts (OpenSubdiv applies the smooth limit mask there;
-ours is the exact limit, see test_loop), and limit normals where the tangent plane is one
+ours is the exact limit, see test_loop) and where semi-sharpness has not decayed at the level
+(OpenSubdiv applies the mask of the current rule, ours is the limit of a deep refinement; our
+masks alone are OpenSubdiv's there), and limit normals where the tangent plane is one
 (smooth vertices; Loop's boundary creases too). At interior creases and corners the normal is
 one-sided, of a span that depends on how each library orders a vertex's faces.
 """
@@ -22,6 +24,7 @@ from SubdivWorkbench.core import Cage, make_subdivider
 from SubdivWorkbench.core.schemes._sharp import (SMOOTH, CREASE, classify,
                                                  effective_edge_sharpness,
                                                  effective_vertex_sharpness)
+from SubdivWorkbench.core.schemes._true_limit import undecayed_vertices
 
 REF = np.load(os.path.join(os.path.dirname(__file__), "osd_reference", "reference.npz"))
 CASES = range(int(REF["count"]))
@@ -63,9 +66,21 @@ def test_refined_points_holes_and_limits_are_opensubdivs(k):
     n_sharp = np.bincount(out.edges[s_edge > 0].ravel(), minlength=out.n_vertices)
     dart = (rule == SMOOTH) & (n_sharp == 1)
     assert dart.sum() < 0.05 * out.n_vertices
+    # where semi-sharpness has not decayed, OpenSubdiv applies the mask of the current rule (not
+    # the limit; ours is the limit: below); our masks there are OpenSubdiv's
+    live = np.zeros(out.n_vertices, dtype=bool)
+    live[undecayed_vertices(out)] = True
     err = np.linalg.norm(lim.points - REF[f"{k}/osd_limit"][idx], axis=1)
+    assert err[~dart & ~live].max() < 1e-12 * size
+    masks_only = sub.limit_masks(out)[0] @ out.points
+    err = np.linalg.norm(masks_only - REF[f"{k}/osd_limit"][idx], axis=1)
     assert err[~dart].max() < 1e-12 * size
-    one_plane = (rule == SMOOTH) & (n_sharp == 0)
+    if live.any():                      # the true limit: a deep refinement's vertices
+        s = np.concatenate([effective_edge_sharpness(out), effective_vertex_sharpness(out)])
+        extra = int(np.ceil(s[np.isfinite(s)].max()))      # then every sharpness has decayed
+        deep = sub.refine(cage, levels + extra, limit=True).points[:out.n_vertices]
+        assert np.abs(lim.points - deep)[live].max() < 1e-12 * size
+    one_plane = (rule == SMOOTH) & (n_sharp == 0) & ~live
     if scheme == "loop":
         one_plane |= (rule == CREASE) & out.topology.boundary_vertex_mask
     cos = np.einsum("ij,ij->i", lim.normals, REF[f"{k}/osd_normals"][idx])

@@ -8,6 +8,7 @@ output-size guard live here once.
 from ..cage import Cage
 from ..errors import CageError
 from ..stencils import Plan
+from ._true_limit import exact_limit_masks
 
 #: Refusal threshold for the number of output points (estimated before anything is allocated).
 OUTPUT_LIMIT = {"points": 30_000_000}
@@ -77,7 +78,8 @@ class Subdivider:
                 progress(k + 1, levels)
         masks = None
         if limit:
-            masks = self.limit_masks(current)
+            # true limits where semi-sharpness has not decayed yet (local refinement there)
+            masks = exact_limit_masks(self, current, self.limit_masks(current))
         return Plan(steps, current, masks, n_in=cage.n_vertices)
 
     def refine(self, cage, levels, limit=False, progress=None):
