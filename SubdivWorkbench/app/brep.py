@@ -116,25 +116,39 @@ def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=Tru
     """``(shape, info)``: the limit surface of ``cage`` as a valid B-rep (see the module docstring).
 
     ``info`` has counts, times, the patch summary and the spoke continuity measured on the patches
-    (``max_gap``, ``max_angle`` in degrees over smooth irregular vertices, ``cone_points``; numpy,
-    along every spoke of every extraordinary point, where the only G1 defect is). ``report=True``
-    adds :func:`continuity_report` of the B-rep (every shared edge, evaluated by OCCT; seconds on
-    big shapes) as ``info["report"]`` and takes the larger of both."""
+    (numpy, along every smooth spoke of every extraordinary point, where the only G1 defect is):
+    ``max_gap`` (relative to the cage size, all spokes), ``max_angle`` in degrees over *smooth*
+    extraordinary vertices only, ``crease_max_angle`` over those on creases (their sectors' tangent
+    planes are fitted), ``cone_points``. ``report=True`` adds :func:`continuity_report` of the
+    B-rep (every shared edge, evaluated by OCCT, creases included; seconds on big shapes) as
+    ``info["report"]``, the area check of the sewn shape, and per extraordinary vertex the
+    deviation of its corner cells from the limit surface inside them
+    (:func:`~..core.bspline_patches.corner_deviation`): ``info["corners"]`` ``{vertex: {kind,
+    deviation (relative to the size), angle (degrees)}}``, ``max_deviation`` and
+    ``max_corner_angle`` (smooth vertices)."""
     t0 = time.perf_counter()
     ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
     t1 = time.perf_counter()
     shape, info = shape_from_patches(ps, tolerance, solid, check_area=report)
     sc = bp.spoke_continuity(ps)
     size = max(cage.bounding_size(), 1e-300)
-    smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]
+    smooth = [(g, a) for g, a, kind in sc.values() if kind == "smooth"]
+    crease = [a for g, a, kind in sc.values() if kind == "crease"]
     if report:
         rep = continuity_report(shape)
         info["report"] = {k: v for k, v in rep.items() if k != "edges"}
-        smooth.append((rep["max_gap"], rep["max_angle"]))
+        cd = bp.corner_deviation(ps)
+        info["corners"] = {int(v): dict(kind=k, deviation=d, angle=a)
+                           for v, (d, a, k) in cd.items()}
+        info["max_deviation"] = max([d for d, _, _ in cd.values()], default=0.0)
+        info["max_corner_angle"] = max([a for _, a, k in cd.values() if k == "smooth"],
+                                       default=0.0)
     info.update(cage_faces=cage.n_faces, patches_s=t1 - t0, total_s=time.perf_counter() - t0,
                 summary=ps.summary(), irregular_vertices=len(ps.irregular_vertices),
-                max_gap=max([g for g, _ in smooth], default=0.0) / size,
+                max_gap=max([x[0] for x in sc.values()] +
+                            ([info["report"]["max_gap"]] if report else []), default=0.0) / size,
                 max_angle=max([a for _, a in smooth], default=0.0),
+                crease_max_angle=max(crease, default=0.0),
                 cone_points=sum(1 for *_, kind in sc.values() if kind == "cone"))
     if not info["valid"]:
         raise CageError(f"B-rep: the sewn shape is not valid ({info})")

@@ -212,6 +212,7 @@ class PatchSet:
     notes: list = field(default_factory=list)
     spokes: dict = field(default_factory=dict)   # (vertex, base edge) -> shared spoke pole
     spoke_pairs: list = field(default_factory=list)  # biquadratic: (face, side A, side B)
+    deep: object = None                # bicubic: the base cage ``depth`` levels down (corners)
 
     @property
     def n_patches(self):
@@ -832,7 +833,7 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
     irregular = np.unique([r[2] for r in records]).astype(np.int64) if records else \
         np.zeros(0, dtype=np.int64)
     return PatchSet(patches=patches, scheme=str(scheme), base_level=k0, depth=depth, base=base,
-                    irregular_vertices=irregular, spokes=spokes)
+                    irregular_vertices=irregular, spokes=spokes, deep=deep)
 
 
 def _quad_next(h):
@@ -1036,6 +1037,76 @@ def _sample_spokes(patches, users, t):
             sl = slice(j * len(t), (j + 1) * len(t))
             values[user] = (X[sl], n[sl])
     return values
+
+
+def corner_deviation(ps, levels=3):
+    """Deviation of every corner cell from the limit surface, per irregular vertex (bicubic
+    sets): ``{vertex: (position deviation / cage size, normal deviation in degrees, kind)}``.
+
+    The reference is the limit surface *inside* the cell: the faces around the corner cells of the
+    deep level are cropped from ``ps.deep`` (see :mod:`.schemes._true_limit`) and refined
+    ``levels`` more levels, and the limit points and normals (limit masks) of the
+    ``(2^levels + 1)^2`` vertices of each cell are compared with the patch at their parameters.
+    ``kind`` as :func:`spoke_continuity`; at crease and cone vertices the samples on the two spokes
+    of the cell (where the core's normal is the mean of both sides) are left out of the angle."""
+    from .schemes._true_limit import ring_crop
+    if ps.deep is None or not ps.patches or ps.patches[0].degree[0] != DEGREE:
+        return {}
+    sub = make_subdivider("catmull-clark")
+    deep = ps.deep
+    dt = deep.topology
+    g = _Grid(dt)
+    cls = _Classes(ps.base)
+    n_sharp = np.bincount(ps.base.edges[cls.sharp].ravel(), minlength=ps.base.n_vertices)
+    size = max(ps.base.bounding_size(), 1e-300)
+    h = 2.0 ** -ps.depth
+    m = 2 ** levels
+    cells = []                                   # (patch, corner, deep half-edge of the cell)
+    for i, patch in enumerate(ps.patches):
+        if not any(patch.irregular):
+            continue
+        Hd = patch.halfedges
+        for _ in range(ps.depth):
+            Hd = refine_grid(Hd)
+        for k in range(4):
+            if patch.irregular[k]:
+                cells.append((i, k, int(Hd[(0, -1, -1, 0)[k], (0, 0, -1, -1)[k]])))
+    if not cells:
+        return {}
+    he = np.array([c[2] for c in cells], dtype=np.int64)
+    verts = np.unique(np.concatenate([g.vertices(np.array([[x]])).ravel() for x in he]))
+    local, _, faces = ring_crop(deep, verts, with_faces=True)
+    pos = np.searchsorted(faces, dt.he_face[he])
+    H = (local.topology.face_offsets[pos] + (he - dt.face_offsets[dt.he_face[he]]))[:, None, None]
+    plan = sub.plan(local, levels, limit=True)
+    X, N = plan.apply(local.points)
+    gr = _Grid(plan.result.topology)
+    t = np.arange(m + 1) / m
+    out = {}
+    for (i, k, _), Hc in zip(cells, H):
+        for _ in range(levels):
+            Hc = refine_grid(Hc)
+        ids = gr.vertices(Hc).ravel()
+        patch = ps.patches[i]
+        a, b = patch.size
+        u0 = 0.0 if k in (0, 3) else a - h
+        v0 = 0.0 if k in (0, 1) else b - h
+        U, V = np.meshgrid(u0 + h * t, v0 + h * t, indexing="ij")
+        P = patch.evaluate(U.ravel(), V.ravel())
+        Np = patch_normals(patch, U.ravel(), V.ravel())
+        dev = float(np.linalg.norm(P - X[ids], axis=1).max()) / size
+        c = np.linalg.norm(np.cross(Np, N[ids]), axis=1)
+        ang = np.where((Np * N[ids]).sum(1) >= 0, np.degrees(np.arcsin(np.clip(c, 0, 1))), 180.0)
+        v = int(patch.corners[k])
+        kind = "crease" if n_sharp[v] else ("cone" if cls.corner_rule[v] else "smooth")
+        if kind != "smooth":
+            # the two spokes of the vertex: the core's normal on a crease is both sides' mean
+            ang = ang.reshape(m + 1, m + 1)
+            ang[0 if k in (0, 3) else m, :] = 0.0
+            ang[:, 0 if k in (0, 1) else m] = 0.0
+        d0, a0, _ = out.get(v, (0.0, 0.0, kind))
+        out[v] = (max(d0, dev), max(a0, float(ang.max())), kind)
+    return out
 
 
 def _patch_sides(ps, i):

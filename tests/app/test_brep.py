@@ -369,3 +369,23 @@ def test_a_lost_face_is_an_error(monkeypatch):
     from SubdivWorkbench.core import CageError
     with pytest.raises(CageError, match="sewing lost faces"):
         brep.build_shape(cage)
+
+
+def test_max_angle_is_about_smooth_extraordinary_vertices_and_corners_are_reported():
+    """Issue 15, item 3: ``max_angle`` over smooth extraordinary vertices only (creases apart);
+    ``report=True`` gives every corner's deviation from the limit surface inside its cells."""
+    from SubdivWorkbench.core import bspline_patches as bp
+    cage = example("crease_cube")
+    shape, info = brep.build_shape(cage, report=True)
+    sc = bp.spoke_continuity(bp.extract_patches(cage))
+    kinds = {k for _, _, k in sc.values()}
+    assert "smooth" in kinds and len(kinds) > 1                # corners of the rim: cones
+    assert info["max_angle"] == max(a for _, a, k in sc.values() if k == "smooth") <= 0.5
+    assert info["max_angle"] < max(a for _, a, k in sc.values())
+    assert info["crease_max_angle"] == max([a for _, a, k in sc.values() if k == "crease"],
+                                           default=0.0)
+    assert info["report"]["max_angle"] > 45                  # OCCT's report keeps the creases
+    corners = info["corners"]
+    assert len(corners) == info["irregular_vertices"]
+    assert {c["kind"] for c in corners.values()} <= {"smooth", "crease", "cone"}
+    assert info["max_deviation"] == max(c["deviation"] for c in corners.values()) < 1e-2

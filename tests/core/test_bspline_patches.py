@@ -608,3 +608,29 @@ def test_non_uniform_quadratic_nurss_patches_are_the_limit_surface(zero):
     du[0] = 2.0
     with pytest.raises(CageError, match="non-uniform quadratic NURSS.*cage faces 0"):
         bp.extract_patches(quadratic_grid(du, dv), scheme="nurss-quadratic")
+
+
+def test_corner_deviation_is_measured_against_the_limit_inside_the_cell():
+    """Issue 15, item 3: per-vertex deviation of the corner cells from the limit surface inside
+    them. The dyadic points of the cell sit at limit vertices of a deep refinement (nearest
+    neighbour: a lower bound of the true deviation); deeper corners deviate less."""
+    cage = example("cube")
+    ps = bp.extract_patches(cage, depth=3)
+    dev = bp.corner_deviation(ps, levels=2)
+    assert set(dev) == set(ps.irregular_vertices.tolist())
+    assert all(kind == "smooth" for _, _, kind in dev.values())
+    worst = max(d for d, _, _ in dev.values())
+    ref = make_subdivider("catmull-clark").refine(cage, ps.base_level + 3 + 2, limit=True).points
+    tree = cKDTree(ref)
+    nn = 0.0
+    for p in ps.patches:
+        for (u0, u1), (v0, v1) in p.corner_cells:
+            us, vs = np.linspace(u0, u1, 5), np.linspace(v0, v1, 5)
+            nn = max(nn, tree.query(p.evaluate_grid(us, vs).reshape(-1, 3))[0].max())
+    size = cage.bounding_size()
+    assert nn / size <= worst * (1 + 1e-9) + 1e-15
+    assert worst > 1e-5                      # the default depth is not yet within 1e-5 of it
+    deeper = max(d for d, _, _ in bp.corner_deviation(bp.extract_patches(cage, depth=5),
+                                                      levels=2).values())
+    assert deeper < worst / 4
+    assert bp.corner_deviation(bp.extract_patches(example("torus"))) == {}

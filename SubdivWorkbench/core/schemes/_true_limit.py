@@ -78,21 +78,25 @@ def crop(cage, faces):
     return sub, verts
 
 
-def ring_crop(cage, vertices):
+def ring_crop(cage, vertices, with_faces=False):
     """:func:`crop` of the face rings of ``vertices``, grown by the ring of any vertex where the
-    rings meet without sharing an edge (non-manifold in the crop); the whole cage at worst."""
+    rings meet without sharing an edge (non-manifold in the crop); the whole cage at worst.
+    ``with_faces``: also the cage's face ids of the crop's faces (in order)."""
     t = cage.topology
     faces = _ring_faces(t, vertices)
     for _ in range(4):
         try:
-            return crop(cage, faces)
+            sub, verts = crop(cage, faces)
+            return (sub, verts, faces) if with_faces else (sub, verts)
         except CageError as exc:
             verts = np.unique(t.face_indices[np.isin(t.he_face, faces)])
             bad = verts[np.asarray(getattr(exc, "indices", []), dtype=np.int64)]
             if not len(bad):
                 break
             faces = np.union1d(faces, _ring_faces(t, bad))
-    return crop(cage, np.arange(t.n_faces))
+    faces = np.arange(t.n_faces)
+    sub, verts = crop(cage, faces)
+    return (sub, verts, faces) if with_faces else (sub, verts)
 
 
 def local_limit_rows(sub, cage, vertices):
