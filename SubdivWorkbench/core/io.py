@@ -23,7 +23,11 @@ shape files, ``f`` indices 1-based as in every OBJ):
                                               2k ints as pairs, 1 or k floats)
 ============================================  =================================================
 
-Unknown tags are ignored with a warning. Keyword options given to :func:`read` win over the
+``t smoothtriangles 1/0/0 0`` is accepted (the standard Catmull-Clark rules on triangles); ``1``,
+OpenSubdiv's smooth triangle weights (Bank/Smith), is refused with a ``CageError``. The
+face-varying tags (``facevaryinginterpolateboundary``, ``facevaryingpropagatecorners``) have no
+effect (no face-varying data is read) and say so in a warning. Other unknown tags are ignored with
+a warning. Keyword options given to :func:`read` win over the
 file's: ``boundary``, ``crease_method``, ``holes``, ``default_knot`` replace, the dictionaries
 ``sharpness``, ``corner_sharpness``, ``knots`` are merged entry by entry.
 """
@@ -406,10 +410,15 @@ def _obj_indices(tokens, base, face_line, count, what):
     return out
 
 
+#: OpenSubdiv's face-varying options: they act on face-varying data only (not read here)
+_FACE_VARYING_TAGS = ("facevaryinginterpolateboundary", "facevaryingpropagatecorners",
+                      "fvarlinearinterpolation")
+
+
 def _obj_tags(tags, n_faces):
     sharp, corner, knots, holes = {}, {}, {}, []
     options = {}
-    ignored = {}
+    ignored, face_varying = {}, {}
     for number, toks in tags:
         where = f"line {number}"
         if len(toks) < 2:
@@ -461,8 +470,19 @@ def _obj_tags(tags, n_faces):
             bad = [f for f in ints if not 0 <= f < n_faces]
             need(not bad, f"face {bad[0] if bad else ''} out of range 0..{n_faces - 1}")
             holes.extend(ints)
+        elif name == "smoothtriangles":
+            need(ni == 1 and ints[0] in (0, 1), "needs one int: 0 Catmull-Clark, 1 smooth")
+            need(ints[0] == 0, "1 asks for OpenSubdiv's smooth triangle weights (Bank/Smith), "
+                 "which this Catmull-Clark does not implement: its triangles take the standard "
+                 "rules; remove the tag or set it to 0")
+        elif name in _FACE_VARYING_TAGS:
+            face_varying.setdefault(name, number)
         else:
             ignored.setdefault(name, number)
+    if face_varying:
+        warnings.warn("face-varying OBJ tags have no effect (no face-varying data such as vt is "
+                      "read): " + ", ".join(f"{k!r} (line {n})" for k, n in face_varying.items()),
+                      stacklevel=4)
     if ignored:
         warnings.warn("ignored OBJ tags: " + ", ".join(
             f"{k!r} (line {n})" for k, n in ignored.items()), stacklevel=4)

@@ -124,3 +124,19 @@ def test_closed_cage_round_trip(tmp_path):
                 corner_sharpness={7: 3.0}, holes=[5])
     io.write(cage, tmp_path / "cube.obj")
     same_cage(cage, io.read(tmp_path / "cube.obj"))
+
+
+def test_smoothtriangles_is_refused_clearly_and_face_varying_tags_say_they_do_nothing(tmp_path):
+    """Issue 15, item 6: ``t smoothtriangles 1/0/0 1`` (Bank/Smith triangle weights) is not
+    implemented: a CageError naming the tag and line; ``0`` (the standard rules) is accepted."""
+    path = tmp_path / "tri.obj"
+    path.write_text(OPENSUBDIV_TEXT + "t smoothtriangles 1/0/0 1\n")
+    with pytest.raises(io.CageError, match=r"line 21: tag 'smoothtriangles'.*Bank/Smith"):
+        io.read(str(path))
+    path.write_text(OPENSUBDIV_TEXT + "t smoothtriangles 1/0/0 0\n")
+    plain = tmp_path / "plain.obj"
+    plain.write_text(OPENSUBDIV_TEXT)
+    same_cage(io.read(str(path)), io.read(str(plain)))
+    path.write_text(OPENSUBDIV_TEXT + "t facevaryingpropagatecorners 1/0/0 1\n")
+    with pytest.warns(UserWarning, match="face-varying OBJ tags have no effect"):
+        same_cage(io.read(str(path)), io.read(str(plain)))
