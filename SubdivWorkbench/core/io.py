@@ -3,11 +3,17 @@
 >>> cage = read("examples/crease_cube.obj")          # sharpness, corners, knots, holes from tags
 >>> write(cage, "out/cube.ply")
 
-OBJ, OFF, PLY and STL are parsed and written here with numpy, in float64 and with the faces exactly
-as the file gives them, so that a bad file reaches :class:`Cage`'s checks (SPEC §9) and gets an
-error that names the faces. OpenMesh (``openmesh.read_polymesh``) reads what is left (``.om``,
-binary OFF): it stores points as float32 and repairs non-manifold input by duplicating vertices,
-which is why the common formats do not go through it.
+OBJ, OFF (text and binary), PLY and STL are parsed and written here with numpy, in float64 and
+with the faces exactly as the file gives them, so that a bad file reaches :class:`Cage`'s checks
+(SPEC §9) and gets an error that names the faces. OpenMesh (``openmesh.read_polymesh``) reads only
+``.om``: it stores points as float32 and repairs non-manifold input by duplicating vertices, which
+is why the common formats do not go through it.
+
+Readers accept regular files only, at most :data:`.files.MAX_READ_BYTES` (see
+:func:`.files.set_max_read_bytes`); a UTF-8 byte-order mark is skipped; every line has the number
+of values its statement needs, and a number with anything after it (``8.5`` for an index,
+``8xyz``) is an error. Writers write atomically (:func:`.files.write_atomic`) and refuse
+non-finite values.
 
 OBJ tags (``t name nint/nfloat/nstring ints floats strings``, indices 0-based as in OpenSubdiv's
 shape files, ``f`` indices 1-based as in every OBJ):
@@ -36,6 +42,7 @@ import numpy as np
 
 from .cage import Cage
 from .errors import CageError
+from .files import read_regular, write_atomic
 
 INDEX = np.int64
 
@@ -47,6 +54,8 @@ WRITABLE = ("obj", "off", "ply", "stl")
 
 _BOUNDARY_CODES = {0: "none", 1: "edge-and-corner", 2: "edge-only"}
 _CREASE_NAMES = {"uniform": "uniform", "normal": "uniform", "chaikin": "chaikin"}
+_BOM = b"\xef\xbb\xbf"
+_INT64_MAX = np.iinfo(np.int64).max
 
 
 # ---- public ---------------------------------------------------------------------------------
@@ -59,11 +68,9 @@ def read(path, format=None, **cage_options):
     """
     path = os.fspath(path)
     fmt = format_of(path, format)
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read()
-    except OSError as exc:
-        raise CageError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    data = read_regular(path)
+    if fmt != "openmesh" and data.startswith(_BOM):
+        data = data[len(_BOM):]
     reader = {"obj": _read_obj, "off": _read_off, "ply": _read_ply, "stl": _read_stl,
               "openmesh": _read_openmesh}[fmt]
     with warnings.catch_warnings(record=True) as caught:
@@ -74,6 +81,8 @@ def read(path, format=None, **cage_options):
             cage = Cage(points, (offsets, indices), **options)
         except CageError as exc:
             raise CageError(f"{path}: {exc}", exc.indices) from None
+        except MemoryError:
+            raise CageError(f"{path}: not enough memory to read it") from None
     for w in caught:
         warnings.warn(f"{path}: {w.message}", w.category, stacklevel=2)
     if normals is not None:
@@ -92,13 +101,22 @@ def write(cage, path, format=None):
     fmt = writable_format(path, format)
     if cage.points is None:
         raise CageError(f"{path}: the cage has no points to write")
+    check_finite(cage.points, f"{path}: not written: points")
+    normals = getattr(cage, "normals", None)
+    if normals is not None:
+        check_finite(normals, f"{path}: not written: normals")
     encode = {"obj": _obj_bytes, "off": _off_bytes, "ply": _ply_bytes, "stl": _stl_bytes}[fmt]
     payload = encode(cage)
-    try:
-        with open(path, "wb") as fh:
-            fh.write(payload)
-    except OSError as exc:
-        raise CageError(f"{path}: cannot write: {exc.strerror or exc}") from None
+    write_atomic(path, payload)
+
+
+def check_finite(values, what):
+    """Raise :class:`CageError` (``what`` and the first rows) where ``values`` has NaN or inf."""
+    v = np.asarray(values, dtype=float)
+    if v.size and not np.isfinite(v).all():
+        rows = np.flatnonzero(~np.isfinite(v.reshape(len(v), -1)).all(axis=1))
+        from .errors import fail
+        fail(f"{what} not finite at", rows)
 
 
 # ---- helpers --------------------------------------------------------------------------------
@@ -150,8 +168,8 @@ def _offsets(sizes):
 def _floats(tokens, what):
     try:
         return np.array(tokens, dtype=float)
-    except ValueError:
-        bad = next(t for t in tokens if not _is_float(t))
+    except (ValueError, OverflowError):
+        bad = next((t for t in tokens if not _is_float(t)), "?")
         raise CageError(f"{what}: {bad!r} is not a number") from None
 
 
@@ -159,7 +177,10 @@ def _ints(tokens, what):
     try:
         return np.array(tokens, dtype=INDEX)
     except (ValueError, OverflowError):
-        bad = next(t for t in tokens if not _is_int(t))
+        bad = next((t for t in tokens if not _is_int(t)), None)
+        if bad is None:
+            bad = next((t for t in tokens if abs(int(t)) > _INT64_MAX), "?")
+            raise CageError(f"{what}: {bad!r} is out of range") from None
         raise CageError(f"{what}: {bad!r} is not an integer") from None
 
 
@@ -167,7 +188,7 @@ def _is_float(t):
     try:
         float(t)
         return True
-    except ValueError:
+    except (ValueError, OverflowError):
         return False
 
 
@@ -175,13 +196,26 @@ def _is_int(t):
     try:
         int(t)
         return True
-    except ValueError:
+    except (ValueError, OverflowError):
         return False
+
+
+def _int(token, what):
+    """One integer token, strictly (no ``8.5``, no ``8xyz``), within int64."""
+    try:
+        value = int(token)
+    except (ValueError, TypeError):
+        raise CageError(f"{what}: {token!r} is not an integer") from None
+    if abs(value) > _INT64_MAX:
+        raise CageError(f"{what}: {token!r} is out of range")
+    return value
 
 
 def _text(data, path):
     if b"\0" in data[:4096]:
         raise CageError("binary data where text was expected")
+    if data.startswith(_BOM):
+        data = data[len(_BOM):]
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError:
@@ -253,11 +287,14 @@ def _token_counts(lines_text):
 def _fromstring(text, dtype):
     """Numbers of ``text`` parsed in C; None where numpy stops early (the slow path explains)."""
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
+        warnings.simplefilter("error")          # junk after a number: numpy warns and stops
         try:
-            return np.fromstring(text, dtype=dtype, sep=" ")
-        except ValueError:
+            out = np.fromstring(text, dtype=dtype, sep=" ")
+        except (ValueError, DeprecationWarning, OverflowError):
             return None
+    if np.dtype(dtype).kind == "i" and out.size and (np.abs(out) == _INT64_MAX).any():
+        return None                              # saturated: the slow path names the token
+    return out
 
 
 _OBJ_UNKNOWN_HEAD = re.compile(r"\n(?!(?:" + "|".join(
@@ -274,6 +311,8 @@ def _read_obj_fast(text):
     v_lines, f_bodies = _obj_statements(text, "v"), _obj_statements(text, "f")
     if not v_lines or not f_bodies:
         return None
+    if not (_token_counts("\n".join(v_lines)) == 3).all():
+        return None                # w or colours, or a line short of coordinates: the line parser
     xyz = _fromstring(" ".join(v_lines), float)
     if xyz is None or xyz.size != 3 * len(v_lines):
         return None
@@ -348,7 +387,7 @@ def _read_obj_lines(text):
     if unknown:
         warnings.warn("ignored OBJ statements: " + ", ".join(
             f"{k!r} (line {n})" for k, n in list(unknown.items())[:5]), stacklevel=4)
-    points = _obj_vectors(v_lines, "v")
+    points = _obj_vectors(v_lines, "v", _OBJ_V_COUNTS)
     if not f_bodies:
         raise CageError("no faces ('f' lines) in the file")
     tokens_per_face = [b.split() for b in f_bodies]
@@ -377,19 +416,38 @@ def _read_obj_lines(text):
     return points, offsets, indices, options, normals
 
 
-def _obj_vectors(lines, what):
+#: values an OBJ ``v`` line may have: x y z, x y z w, x y z r g b, x y z w r g b
+_OBJ_V_COUNTS = (3, 4, 6, 7)
+
+
+def _obj_vectors(lines, what, counts=None):
+    """(n, 3) floats: the first three values of each line. Every line must have one of
+    ``counts`` values (default exactly 3; ``"same"``: one count >= 3 for all lines), and all
+    of them must be numbers."""
     if not lines:
         if what == "v":
             raise CageError("no vertices ('v' lines) in the file")
         return np.zeros((0, 3))
-    tokens = " ".join(lines).split()
-    if len(tokens) == 3 * len(lines):
-        return _floats(tokens, f"'{what}' lines").reshape(-1, 3)
-    rows = [ln.split()[:3] for ln in lines]
-    short = [i for i, r in enumerate(rows) if len(r) < 3]
-    if short:
-        raise CageError(f"'{what}' line number {short[0] + 1} has fewer than 3 coordinates")
-    return _floats([t for r in rows for t in r], f"'{what}' lines").reshape(-1, 3)
+    per_line = _token_counts("\n".join(lines))[:len(lines)]
+    if counts == "same":
+        ok = (per_line == per_line[0]) & (per_line >= 3)
+        expected = f"{int(per_line[0])} values (as the first line)" if per_line[0] >= 3 \
+            else "at least 3 values"
+    else:
+        counts = counts or (3,)
+        ok = np.isin(per_line, counts)
+        expected = " or ".join(map(str, counts)) + " values"
+    bad = np.flatnonzero(~ok)
+    if len(bad):
+        k = int(per_line[bad[0]])
+        has = "fewer than 3 coordinates" if k < 3 else f"{k} values, expected {expected}"
+        raise CageError(f"'{what}' line number {int(bad[0]) + 1} has {has}: "
+                        f"{lines[bad[0]].strip()!r}")
+    if (per_line == 3).all():
+        return _floats(" ".join(lines).split(), f"'{what}' lines").reshape(-1, 3)
+    rows = [ln.split() for ln in lines]
+    _floats([t for r in rows for t in r], f"'{what}' lines")       # all values are numbers
+    return _floats([t for r in rows for t in r[:3]], f"'{what}' lines").reshape(-1, 3)
 
 
 def _obj_indices(tokens, base, face_line, count, what):
@@ -416,8 +474,10 @@ def _obj_tags(tags, n_faces):
             raise CageError(f"{where}: a tag needs a name and counts 'nint/nfloat/nstring'")
         name, counts = toks[0].lower(), toks[1].split("/")
         try:
-            ni, nf, ns = (int(c) for c in counts)
-        except ValueError:
+            if len(counts) != 3:
+                raise ValueError
+            ni, nf, ns = (_int(c, where) for c in counts)
+        except (ValueError, CageError):
             raise CageError(f"{where}: tag {name!r}: counts must be 'nint/nfloat/nstring', "
                             f"got {toks[1]!r}") from None
         values = toks[2:]
@@ -425,9 +485,9 @@ def _obj_tags(tags, n_faces):
             raise CageError(f"{where}: tag {name!r} announces {ni}+{nf}+{ns} values but has "
                             f"{len(values)}")
         try:
-            ints = [int(v) for v in values[:ni]]
+            ints = [_int(v, where) for v in values[:ni]]
             floats = [float(v) for v in values[ni:ni + nf]]
-        except ValueError:
+        except (ValueError, CageError):
             raise CageError(f"{where}: tag {name!r}: bad number in {' '.join(values)!r}") from None
         strings = values[ni + nf:]
 
@@ -511,7 +571,7 @@ def _read_off(data, path):
     lines = []
     first = data.lstrip().split(b"\n", 1)[0].upper()
     if b"BINARY" in first and b"OFF" in first:
-        return _read_openmesh(data, path)
+        return _read_off_binary(data)
     for line in _text(data, path).splitlines():
         if "#" in line:
             line = line.split("#", 1)[0]
@@ -531,13 +591,22 @@ def _read_off(data, path):
         rest = lines[1].split()
         pos = 2
     try:
+        if len(rest) not in (2, 3):
+            raise ValueError
         nv, nf = int(rest[0]), int(rest[1])
+        if len(rest) == 3:
+            int(rest[2])
     except (ValueError, IndexError):
         raise CageError(f"bad OFF counts line {' '.join(rest)!r} (expected 'nv nf ne')") from None
     if nv < 0 or nf < 0 or len(lines) < pos + nv + nf:
         raise CageError(f"the file announces {nv} vertices and {nf} faces but has only "
                         f"{max(len(lines) - pos, 0)} data lines")
-    points = _obj_vectors(lines[pos:pos + nv], "vertex") if nv else np.zeros((0, 3))
+    if len(lines) > pos + nv + nf:
+        raise CageError(f"the file announces {nv} vertices and {nf} faces but has "
+                        f"{len(lines) - pos - nv - nf} more data lines: "
+                        f"{lines[pos + nv + nf]!r}")
+    width = (3,) if keyword == "OFF" else "same"     # COFF/NOFF: colours, normals after xyz
+    points = _obj_vectors(lines[pos:pos + nv], "vertex", width) if nv else np.zeros((0, 3))
     offsets, indices = _counted_faces(lines[pos + nv:pos + nv + nf], "face")
     return points, offsets, indices, {}, None
 
@@ -546,29 +615,106 @@ def _counted_faces(lines, what):
     """Faces from lines ``k i1 ... ik [extra]`` (OFF, ASCII PLY): ``(offsets, indices)``."""
     if not lines:
         return _offsets([]), np.zeros(0, dtype=INDEX)
-    tokens = " ".join(lines).split()
-    width = len(tokens) // len(lines)
-    if width * len(lines) == len(tokens) and width >= 4:
-        table = _floats(tokens, f"{what} lines").reshape(len(lines), width)
-        k = table[:, 0]
-        if np.all(k == k[0]) and width >= k[0] + 1 and k[0] == int(k[0]):
-            k0 = int(k[0])
-            idx = table[:, 1:k0 + 1]
-            if np.all(idx == np.round(idx)):
+    joined = "\n".join(lines)
+    per_line = _token_counts(joined)[:len(lines)]
+    width = int(per_line[0])
+    if (per_line == width).all() and width >= 4 and not re.search(r"[^0-9\s+-]", joined):
+        table = _fromstring(joined, INDEX)            # integers only: strict, in C
+        if table is not None and table.size == width * len(lines):
+            table = table.reshape(len(lines), width)
+            k = table[:, 0]
+            if np.all(k == k[0]) and width >= k[0] + 1 and k[0] >= 0:
+                k0 = int(k[0])
                 return (np.arange(len(lines) + 1, dtype=INDEX) * k0,
-                        idx.astype(INDEX).ravel())
+                        np.ascontiguousarray(table[:, 1:k0 + 1]).ravel())
     sizes, flat = [], []
     for n, line in enumerate(lines):
         toks = line.split()
-        try:
-            k = int(toks[0])
-            flat.extend(int(t) for t in toks[1:k + 1])
-        except ValueError:
-            raise CageError(f"{what} {n}: bad line {line!r}") from None
-        if len(toks) < k + 1:
+        k = _int(toks[0], f"{what} {n}: the number of indices")
+        if k < 0 or len(toks) < k + 1:
             raise CageError(f"{what} {n}: announces {k} indices but has {len(toks) - 1}")
+        flat.extend(_int(t, f"{what} {n}: index") for t in toks[1:k + 1])
         sizes.append(k)
     return _offsets(sizes), np.asarray(flat, dtype=INDEX)
+
+
+#: binary OFF: values per vertex after the keyword (x y z, normals, RGBA colour)
+_OFF_BINARY_WIDTH = {"OFF": 3, "NOFF": 6, "COFF": 7, "CNOFF": 10, "NCOFF": 10}
+
+
+def _read_off_binary(data):
+    """Binary OFF (Geomview): ``[C][N]OFF BINARY`` line, int32 ``nv nf ne``, float32 vertex
+    records, then per face int32 ``k i1..ik nc`` and ``nc`` float32 colour values; big-endian as
+    the format says, little-endian accepted when only it fits the file."""
+    head = re.match(rb"\s*([A-Z]*OFF)[ \t]+BINARY[ \t]*\r?\n", data)
+    if head is None:
+        raise CageError("bad binary OFF header (expected 'OFF BINARY' on the first line)")
+    keyword = head.group(1).decode("ascii")
+    if keyword not in _OFF_BINARY_WIDTH:
+        raise CageError(f"unsupported binary OFF variant {keyword!r}")
+    width = _OFF_BINARY_WIDTH[keyword]
+    body = data[head.end():]
+    errors = []
+    for order in (">", "<"):
+        try:
+            return _off_binary_body(body, order, width)
+        except CageError as exc:
+            errors.append(str(exc))
+    raise CageError(f"binary OFF: {errors[0]}")
+
+
+def _off_binary_body(body, order, width):
+    i4, f4 = np.dtype(order + "i4"), np.dtype(order + "f4")
+    if len(body) < 12:
+        raise CageError("the file ends inside the counts")
+    nv, nf, _ne = (int(v) for v in np.frombuffer(body, dtype=i4, count=3))
+    if nv < 0 or nf < 0 or 12 + 4 * width * nv + 12 * nf > len(body):
+        raise CageError(f"counts {nv} vertices, {nf} faces do not fit a file of "
+                        f"{len(body) + 0:,} bytes")
+    pos = 12
+    points = np.frombuffer(body, dtype=f4, count=width * nv, offset=pos).reshape(nv, width)
+    points = points[:, :3].astype(float)
+    pos += 4 * width * nv
+    words = np.frombuffer(body[pos:pos + (len(body) - pos) // 4 * 4], dtype=i4)
+    # one face after another: k, k indices, nc, nc colour values (read as words)
+    sizes = np.zeros(nf, dtype=INDEX)
+    starts = np.zeros(nf, dtype=INDEX)
+    w = 0
+    if nf and len(words) >= 2:
+        k0 = int(words[0])
+        nc0 = int(words[k0 + 1]) if 0 <= k0 < len(words) - 1 else -1
+        step = k0 + 2 + nc0
+        if k0 >= 0 and nc0 >= 0 and step * nf <= len(words):
+            table = words[:step * nf].reshape(nf, step)
+            if (table[:, 0] == k0).all() and (table[:, k0 + 1] == nc0).all():
+                sizes[:] = k0
+                starts[:] = np.arange(nf, dtype=INDEX) * step + 1
+                w = step * nf
+                nf_done = nf
+            else:
+                nf_done = 0
+        else:
+            nf_done = 0
+    else:
+        nf_done = 0
+    for f in range(nf_done, nf):                    # faces of different sizes: walk the counts
+        if w >= len(words):
+            raise CageError(f"the file ends inside face {f}")
+        k = int(words[w])
+        if k < 0 or w + k + 2 > len(words):
+            raise CageError(f"face {f}: bad size {k}")
+        nc = int(words[w + k + 1])
+        if not 0 <= nc <= 4:
+            raise CageError(f"face {f}: bad colour count {nc}")
+        sizes[f], starts[f] = k, w + 1
+        w += k + 2 + nc
+    rest = body[pos + 4 * w:]
+    if rest.strip(b" \t\r\n\0"):
+        raise CageError(f"{len(rest)} bytes after the last face")
+    offsets = _offsets(sizes)
+    within = np.arange(offsets[-1], dtype=INDEX) - np.repeat(offsets[:-1], sizes)
+    indices = words[np.repeat(starts, sizes) + within].astype(INDEX)
+    return points, offsets, indices, {}, None
 
 
 def _off_bytes(cage):
@@ -595,14 +741,26 @@ def _ply_header(data):
         if not toks or toks[0] in ("comment", "obj_info"):
             continue
         if toks[0] == "format":
-            fmt = toks[1] if len(toks) > 1 else None
+            if len(toks) != 3 or fmt is not None:
+                raise CageError(f"header line {n}: bad PLY format line {line!r}")
+            fmt = toks[1]
         elif toks[0] == "element" and len(toks) == 3:
-            elements.append((toks[1], int(toks[2]), []))
-        elif toks[0] == "property" and elements:
+            if any(e[0] == toks[1] for e in elements):
+                raise CageError(f"header line {n}: element {toks[1]!r} given twice")
+            count = _int(toks[2], f"header line {n}: element count")
+            if count < 0:
+                raise CageError(f"header line {n}: negative element count {count}")
+            elements.append((toks[1], count, []))
+        elif toks[0] == "property" and elements and len(toks) >= 3:
             props = elements[-1][2]
+            if any(p[0] == toks[-1] for p in props):
+                raise CageError(f"header line {n}: property {toks[-1]!r} given twice")
             if toks[1] == "list" and len(toks) == 5:
                 if toks[2] not in _PLY_TYPES or toks[3] not in _PLY_TYPES:
                     raise CageError(f"header line {n}: unknown PLY type in {line!r}")
+                if _PLY_TYPES[toks[2]][0] not in "iu":
+                    raise CageError(f"header line {n}: a list count must be an integer type, "
+                                    f"got {toks[2]!r}")
                 props.append((toks[4], _PLY_TYPES[toks[2]], _PLY_TYPES[toks[3]]))
             elif len(toks) == 3 and toks[1] in _PLY_TYPES:
                 props.append((toks[2], _PLY_TYPES[toks[1]], None))
@@ -628,15 +786,20 @@ def _read_ply(data, path):
     missing = [c for c in "xyz" if c not in vertex]
     if missing:
         raise CageError(f"the PLY vertex element has no {', '.join(missing)} property")
+    lists = [c for c in ("x", "y", "z", "nx", "ny", "nz") if isinstance(vertex.get(c), tuple)]
+    if lists:
+        raise CageError(f"the PLY vertex property {lists[0]} is a list, not a number")
     points = np.stack([vertex[c] for c in "xyz"], axis=1).astype(float)
     normals = None
     if all(c in vertex for c in ("nx", "ny", "nz")):
         normals = np.stack([vertex[c] for c in ("nx", "ny", "nz")], axis=1).astype(float)
     face = values["face"]
     key = next((k for k in ("vertex_indices", "vertex_index") if k in face), None)
-    if key is None:
+    if key is None or not isinstance(face[key], tuple):
         raise CageError("the PLY face element has no vertex_indices list")
     offsets, indices = face[key]
+    if indices.dtype.kind not in "iu":
+        raise CageError(f"PLY face indices must be integers, not {indices.dtype.name}")
     return points, offsets, indices.astype(INDEX), {}, normals
 
 
@@ -649,16 +812,25 @@ def _ply_ascii(body, elements):
             raise CageError(f"the PLY file ends inside element {name!r} "
                             f"({len(chunk)} of {count} lines)")
         pos += count
+        if count == 0:
+            values[name] = {p[0]: (_offsets([]), np.zeros(0, dtype=INDEX)) if p[2] else
+                            np.zeros(0) for p in props}
+            continue
         if all(p[2] is None for p in props):
+            per_line = _token_counts("\n".join(chunk))[:count] if count else np.zeros(0)
+            bad = np.flatnonzero(per_line != len(props))
+            if len(bad):
+                raise CageError(f"PLY element {name!r} line {int(bad[0])}: expected "
+                                f"{len(props)} values, got {int(per_line[bad[0]])}")
             table = _floats(" ".join(chunk).split(), f"PLY {name} lines")
-            if table.size != count * len(props):
-                raise CageError(f"PLY element {name!r}: expected {len(props)} values a line")
             table = table.reshape(count, len(props))
             values[name] = {p[0]: table[:, k] for k, p in enumerate(props)}
-        elif len(props) == 1 and name == "face":
+        elif len(props) == 1 and name == "face" and props[0][2][0] in "iu":
             values[name] = {props[0][0]: _counted_faces(chunk, "face")}
         else:
             values[name] = _ply_ascii_mixed(chunk, props, name)
+    if pos < len(lines):
+        raise CageError(f"{len(lines) - pos} lines after the last PLY element: {lines[pos]!r}")
     return values
 
 
@@ -672,11 +844,16 @@ def _ply_ascii_mixed(chunk, props, name):
                     out[pname].append(float(toks[t]))
                     t += 1
                 else:
-                    k = int(toks[t])
+                    k = _int(toks[t], f"PLY {name} {n}")
+                    if k < 0 or t + 1 + k > len(toks):
+                        raise ValueError
+                    conv = float if itype[0] == "f" else (lambda x: _int(x, f"PLY {name} {n}"))
                     out[pname][0].append(k)
-                    out[pname][1].extend(int(float(x)) for x in toks[t + 1:t + 1 + k])
+                    out[pname][1].extend(conv(x) for x in toks[t + 1:t + 1 + k])
                     t += 1 + k
-        except (ValueError, IndexError):
+            if t != len(toks):
+                raise ValueError
+        except (ValueError, IndexError, CageError):
             raise CageError(f"PLY {name} {n}: bad line {line!r}") from None
     return {k: (_offsets(v[0]), np.asarray(v[1], dtype=INDEX)) if isinstance(v, tuple)
             else np.asarray(v) for k, v in out.items()}
@@ -684,6 +861,11 @@ def _ply_ascii_mixed(chunk, props, name):
 
 def _ply_binary(body, elements, order):
     pos, values = 0, {}
+    least = sum(count * sum(np.dtype(p[1]).itemsize for p in props)
+                for _, count, props in elements)
+    if least > len(body):
+        raise CageError(f"the PLY header announces at least {least:,} bytes of data, the file "
+                        f"has {len(body):,}")
     for name, count, props in elements:
         if all(p[2] is None for p in props):
             dt = np.dtype([(p[0], order + p[1]) for p in props])
@@ -700,6 +882,8 @@ def _ply_binary(body, elements, order):
             if len(body) < pos + ct.itemsize:
                 raise CageError(f"the PLY file ends inside element {name!r}")
             k = int(np.frombuffer(body, dtype=ct, count=1, offset=pos)[0])
+            if k < 0:
+                raise CageError(f"PLY element {name!r}: negative list size {k}")
             dt = np.dtype([("n", ct), ("i", it, (k,))])
             if len(body) >= pos + dt.itemsize * count:
                 table = np.frombuffer(body, dtype=dt, count=count, offset=pos)
@@ -712,6 +896,8 @@ def _ply_binary(body, elements, order):
                 values[name], pos = _ply_byte_counted(body, pos, count, pname, it, name)
                 continue
         values[name], pos = _ply_binary_walk(body, pos, count, props, order, name)
+    if body[pos:].strip(b" \t\r\n\0"):
+        raise CageError(f"{len(body) - pos} bytes after the last PLY element")
     return values
 
 
@@ -753,6 +939,8 @@ def _ply_binary_walk(body, pos, count, props, order, name):
                     out[pname].append(value)
                 else:
                     k = int(value)
+                    if k < 0 or pos + k * it.itemsize > len(body):
+                        raise ValueError
                     out[pname][0].append(k)
                     out[pname][1].append(np.frombuffer(body, dtype=it, count=k, offset=pos))
                     pos += k * it.itemsize
@@ -803,14 +991,14 @@ _STL_RECORD = np.dtype([("normal", "<f4", (3,)), ("v", "<f4", (3, 3)), ("attr", 
 
 def _read_stl(data, path):
     n = int(np.frombuffer(data, dtype="<u4", count=1, offset=80)[0]) if len(data) >= 84 else -1
+    text_start = data[len(_BOM):] if data.startswith(_BOM) else data
     if n >= 0 and len(data) == 84 + 50 * n:
         tris = np.frombuffer(data, dtype=_STL_RECORD, count=n, offset=84)["v"].astype(float)
-    elif data.lstrip()[:5].lower() == b"solid":
-        text = data.decode("ascii", "replace")
-        coords = re.findall(r"vertex\s+(\S+)\s+(\S+)\s+(\S+)", text)
-        if len(coords) % 3:
-            raise CageError(f"ASCII STL with {len(coords)} vertices, not a multiple of 3")
-        tris = _floats([c for xyz in coords for c in xyz], "STL vertices").reshape(-1, 3, 3)
+    elif text_start.lstrip()[:5].lower() == b"solid" and b"\0" not in data[:4096]:
+        tris = _stl_ascii(text_start.decode("ascii", "replace"))
+    elif n >= 0:
+        raise CageError(f"binary STL announces {n:,} triangles ({84 + 50 * n:,} bytes) but the "
+                        f"file has {len(data):,} bytes (truncated or not an STL file)")
     else:
         raise CageError("not an STL file (neither binary of the right size nor 'solid' text)")
     if len(tris) == 0:
@@ -824,6 +1012,31 @@ def _read_stl(data, path):
                       f"one point): {np.flatnonzero(degenerate)[:8].tolist()}", stacklevel=3)
         faces = faces[~degenerate]
     return points, np.arange(len(faces) + 1, dtype=INDEX) * 3, faces.ravel(), {}, None
+
+
+def _stl_ascii(text):
+    """Triangles of an ASCII STL: every facet ``facet normal n n n / outer loop / vertex x y z``
+    x3 ``/ endloop / endfacet``, the file closed by ``endsolid`` (a truncated file is refused)."""
+    body = re.sub(r"\s+", " ", text).strip()
+    if not re.search(r"(^| )endsolid( [^ ]*)*$", body):
+        raise CageError("ASCII STL without 'endsolid' at the end (truncated?)")
+    body = body[:body.rfind("endsolid")]
+    start = (" " + body).find(" facet ")
+    facets = body[start:].strip() if start >= 0 else ""
+    if not facets:
+        raise CageError("the STL file has no triangles")
+    num = r"(\S+)"
+    one = (r"facet normal \S+ \S+ \S+ outer loop" + r" vertex {0} {0} {0}".format(num) * 3
+           + r" endloop endfacet")
+    found = re.findall(one, facets)
+    n_facets = facets.count("endfacet")
+    if len(found) != n_facets or facets.count("facet normal") != n_facets \
+            or len(re.sub(one, "", facets).strip()):
+        bad = re.sub(one, "|", facets).replace("|", " ").strip()[:60]
+        raise CageError(f"malformed ASCII STL facet near {bad!r} (each facet: 'facet normal' "
+                        f"3 values, 'outer loop', 3 'vertex' lines of 3 values, 'endloop', "
+                        f"'endfacet')")
+    return _floats([c for f in found for c in f], "STL vertices").reshape(-1, 3, 3)
 
 
 def weld(points):
@@ -849,12 +1062,15 @@ def weld(points):
 
 
 def _stl_bytes(cage):
+    from .stencils import unit_normals
     tri = cage.triangles()
     p = np.asarray(cage.points, dtype=float)
     corners = p[tri]
-    normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
-    length = np.linalg.norm(normal, axis=1, keepdims=True)
-    normal = normal / np.where(length > 0, length, 1.0)
+    with np.errstate(over="ignore"):
+        if np.abs(corners).max(initial=0) > np.finfo(np.float32).max:
+            raise CageError("coordinates beyond the float32 range of binary STL "
+                            f"(largest {np.abs(corners).max():.3g}); write OBJ, OFF or PLY")
+    normal = unit_normals(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     rec = np.zeros(len(tri), dtype=_STL_RECORD)
     rec["normal"] = normal
     rec["v"] = corners
@@ -872,7 +1088,7 @@ def _read_openmesh(data, path):
                         "(pip install openmesh)") from None
     try:
         mesh = openmesh.read_polymesh(path)
-    except RuntimeError as exc:
+    except (RuntimeError, MemoryError) as exc:
         raise CageError(f"openmesh cannot read it: {exc}") from None
     fv = np.asarray(mesh.face_vertex_indices(), dtype=INDEX)
     if mesh.n_faces() == 0 or fv.size == 0:

@@ -103,12 +103,34 @@ class Plan:
     def output(self, points):
         """The output :class:`Cage` for these cage points."""
         pos, normals = self.apply(points)
+        _check_output(pos, "points")
+        if normals is not None:
+            _check_output(normals, "normals")
         out = self.result.with_points(np.ascontiguousarray(pos, dtype=float), check=False)
         out.normals = normals
         return out
 
 
+def _check_output(values, what):
+    if not np.isfinite(values).all():
+        from .errors import fail
+        rows = np.flatnonzero(~np.isfinite(values).all(axis=1))
+        fail(f"the refined {what} are not finite (coordinates or knot intervals too extreme for "
+             f"float64) at output points", rows)
+
+
 def unit_normals(t1, t2):
+    """Unit ``t1 x t2`` per row, scale-free: each tangent is divided by its largest component
+    first (so 1e300 or 1e-320 coordinates neither overflow nor vanish); zero where a tangent
+    is zero."""
+    t1, t2 = _scaled(t1), _scaled(t2)
     n = np.cross(t1, t2)
+    n = _scaled(n)
     length = np.linalg.norm(n, axis=1, keepdims=True)
     return n / np.where(length > 0, length, 1.0)
+
+
+def _scaled(v):
+    v = np.asarray(v, dtype=float)
+    big = np.abs(v).max(axis=1, keepdims=True) if v.size else np.ones((len(v), 1))
+    return v / np.where(big > 0, big, 1.0)
