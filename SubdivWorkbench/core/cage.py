@@ -2,6 +2,7 @@
 
 import itertools
 import math
+import numbers
 import warnings
 
 import numpy as np
@@ -14,48 +15,188 @@ CREASE_METHODS = ("uniform", "chaikin")
 INFINITE_SHARPNESS = 10.0     # OpenSubdiv: sharpness >= 10 is infinitely sharp
 
 
+#: indices beyond this are refused before any arithmetic on them (no int64 overflow)
+_MAX_INDEX = 2 ** 53
+
+
+def _index_array(values, what):
+    """An int64 copy of the integer (or integral float) array ``values``; :class:`CageError` for
+    booleans, strings, complex, masked or non-integral values."""
+    if np.ma.isMaskedArray(values) and np.ma.getmaskarray(values).any():
+        raise CageError(f"{what} has masked entries")
+    arr = np.asarray(values)
+    kind = arr.dtype.kind
+    if kind in "iu":
+        if arr.size and kind == "u" and arr.max() > _MAX_INDEX:
+            raise CageError(f"{what}: index {int(arr.max())} is out of range")
+        return arr.astype(np.int64).ravel()
+    if kind == "f":
+        flat = arr.ravel()
+        bad = np.flatnonzero(~np.isfinite(flat) | (flat != np.round(flat))
+                             | (np.abs(flat) > _MAX_INDEX))
+        if len(bad):
+            raise CageError(f"{what}: {flat[bad[0]]!r} (entry {int(bad[0])}) is not a vertex index")
+        return flat.astype(np.int64)
+    names = {"b": "booleans", "U": "strings", "S": "bytes", "c": "complex numbers",
+             "O": "objects", "M": "dates", "m": "time spans", "V": "records"}
+    raise CageError(f"{what} must be integer vertex indices, not {names.get(kind, arr.dtype)}")
+
+
 def _faces_to_arrays(faces):
-    """Faces as ``(offsets, indices)``; accepts a list of index sequences or such a pair."""
+    """Faces as ``(offsets, indices)``; accepts a list of index sequences, an (f, k) integer
+    array or an ``(offsets, indices)`` pair. Booleans, strings and non-integral numbers are
+    refused (never reinterpreted)."""
+    if isinstance(faces, (str, bytes)):
+        raise CageError(f"faces must be a sequence of index sequences, not a string {faces!r}")
     if isinstance(faces, tuple) and len(faces) == 2 and isinstance(faces[0], np.ndarray) \
             and faces[0].ndim == 1 and isinstance(faces[1], np.ndarray):
-        return np.asarray(faces[0], dtype=np.int64), np.asarray(faces[1], dtype=np.int64)
+        offsets = _index_array(faces[0], "face offsets")
+        indices = _index_array(faces[1], "face indices")
+        if len(offsets) == 0 or offsets[0] != 0 or (np.diff(offsets) < 0).any() \
+                or offsets[-1] != len(indices):
+            raise CageError("face offsets must start at 0, not decrease and end at the number "
+                            f"of face indices ({len(indices)})")
+        return offsets, indices
     if isinstance(faces, np.ndarray) and faces.ndim == 2:
         k = faces.shape[1]
-        return k * np.arange(len(faces) + 1, dtype=np.int64), faces.astype(np.int64).ravel()
-    faces = list(faces)
+        return k * np.arange(len(faces) + 1, dtype=np.int64), _index_array(faces, "faces")
+    if isinstance(faces, np.ndarray) and faces.ndim != 1:
+        raise CageError(f"faces must be an (f, k) array or a sequence of faces, got shape "
+                        f"{faces.shape}")
+    try:
+        faces = list(faces)
+    except TypeError:
+        raise CageError(f"faces must be a sequence of index sequences, got "
+                        f"{type(faces).__name__}") from None
     try:                      # the common case, done by numpy's and itertools' own loops
+        containers = set(map(type, faces))
+        if any(issubclass(t, (str, bytes, dict, set, frozenset)) for t in containers):
+            raise TypeError
         sizes = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+        types = set(map(type, itertools.chain.from_iterable(faces)))
+        if not all(_is_index_type(t) for t in types):
+            raise TypeError
         values = np.fromiter(itertools.chain.from_iterable(faces), dtype=float,
                              count=int(sizes.sum()))
-        if not (np.isfinite(values) & (values == np.round(values))).all():
+        if not (np.isfinite(values) & (values == np.round(values))
+                & (np.abs(values) <= _MAX_INDEX)).all():
             raise ValueError
-    except (TypeError, ValueError):
-        bad = next(i for i, f in enumerate(faces) if not _is_index_sequence(f))
-        raise CageError(f"face {bad} is not a sequence of vertex indices: {faces[bad]!r}",
-                        [bad]) from None
+    except (TypeError, ValueError, OverflowError):
+        bad = next((i for i, f in enumerate(faces) if not _is_index_sequence(f)), 0)
+        raise CageError(f"face {bad} is not a sequence of vertex indices: "
+                        f"{_short_repr(faces[bad]) if faces else '[]'}", [bad]) from None
     offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
     np.cumsum(sizes, out=offsets[1:])
     return offsets, values.astype(np.int64)
 
 
+def _short_repr(x, limit=60):
+    text = repr(x)
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
+def _is_index_type(t):
+    return issubclass(t, (numbers.Integral, float, np.floating)) \
+        and not issubclass(t, (bool, np.bool_))
+
+
 def _is_index_sequence(face):
     try:
-        return all(float(v) == int(v) for v in face)
+        if isinstance(face, (str, bytes, dict, set, frozenset)):
+            return False
+        return all(_is_index_type(type(v)) and float(v) == int(v) and abs(v) <= _MAX_INDEX
+                   for v in face)
     except (TypeError, ValueError, OverflowError):
         return False
 
 
+def _is_number(v):
+    return isinstance(v, (numbers.Real, np.floating, np.integer)) \
+        and not isinstance(v, (bool, np.bool_))
+
+
+def _vertex_number(v, what, key):
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Integral, np.integer)):
+        raise CageError(f"{what}: key {key!r} is not made of vertex numbers (ints)")
+    v = int(v)
+    if abs(v) > _MAX_INDEX:
+        raise CageError(f"{what}: key {key!r}: vertex {v} is out of range")
+    return v
+
+
+def _pair_key(k, what):
+    """``(i, j)`` from a key: a pair of ints (tuple, list, array) or the text ``"i-j"``."""
+    if isinstance(k, str):
+        parts = k.split("-")
+        if len(parts) != 2 or not all(p.strip().isdecimal() for p in parts):
+            raise CageError(f"{what}: key {k!r} is not a vertex pair (i, j) or 'i-j'")
+        return int(parts[0]), int(parts[1])
+    if isinstance(k, np.ndarray):
+        k = k.tolist()
+    if not isinstance(k, (tuple, list)) or len(k) != 2:
+        raise CageError(f"{what}: key {k!r} is not a vertex pair (i, j)")
+    return _vertex_number(k[0], what, k), _vertex_number(k[1], what, k)
+
+
 def _pairs_values(mapping, what):
-    """``{(i, j): value}`` as an (k, 2) int array and a (k,) float array, values checked."""
+    """``{(i, j): value}`` as an (k, 2) int array and a (k,) float array, keys and values
+    checked strictly (a key that is not a pair of ints, a value that is not a real number:
+    :class:`CageError` naming it)."""
+    if mapping is None:
+        return np.zeros((0, 2), dtype=INDEX), np.zeros(0)
+    if not isinstance(mapping, dict):
+        try:
+            mapping = dict(mapping)
+        except (TypeError, ValueError):
+            raise CageError(f"{what} must map vertex pairs (i, j) to numbers") from None
     if not mapping:
         return np.zeros((0, 2), dtype=INDEX), np.zeros(0)
-    items = list(dict(mapping).items())
-    try:
-        pairs = np.array([(int(k[0]), int(k[1])) for k, _ in items], dtype=np.int64).reshape(-1, 2)
-        values = np.array([float(v) for _, v in items], dtype=float)
-    except (TypeError, ValueError, IndexError):
-        raise CageError(f"{what} must map vertex pairs (i, j) to numbers") from None
+    items = list(mapping.items())
+    pairs = np.array([_pair_key(k, what) for k, _ in items], dtype=np.int64).reshape(-1, 2)
+    for k, v in items:
+        if not _is_number(v):
+            raise CageError(f"{what}[{k!r}] = {v!r} is not a number")
+    values = np.array([float(v) for _, v in items], dtype=float)
     return pairs, values
+
+
+def _refuse_conflicts(ids, values, pairs, what):
+    """Two keys naming one edge (end) with different values: which wins would depend on the
+    order of the dictionary, so refuse."""
+    if len(ids) < 2:
+        return
+    order = np.lexsort((values, ids))
+    si, sv = ids[order], values[order]
+    clash = np.flatnonzero((si[1:] == si[:-1]) & (sv[1:] != sv[:-1]) & ~(np.isnan(sv[1:])
+                                                                        & np.isnan(sv[:-1])))
+    if len(clash):
+        a, b = order[clash[0]], order[clash[0] + 1]
+        raise CageError(f"{what} given twice with different values for one edge: "
+                        f"{tuple(pairs[a].tolist())} = {values[a]!r} and "
+                        f"{tuple(pairs[b].tolist())} = {values[b]!r}", [pairs[a], pairs[b]])
+
+
+def _points_array(points):
+    """(n, 3) float64 copy of ``points``; complex, masked, boolean or text input refused."""
+    if np.ma.isMaskedArray(points) and np.ma.getmaskarray(points).any():
+        raise CageError("points has masked entries")
+    try:
+        arr = np.asarray(points)
+    except (TypeError, ValueError):
+        raise CageError("points must be an (n, 3) array of numbers") from None
+    kind = arr.dtype.kind
+    if kind == "O":
+        flat = arr.ravel().tolist()
+        if not all(_is_number(v) for v in flat):
+            raise CageError("points must be an (n, 3) array of real numbers (ragged, or holding "
+                            "other objects)")
+    elif kind not in "iuf":
+        names = {"b": "booleans", "U": "strings", "S": "bytes", "c": "complex numbers"}
+        raise CageError(f"points must be real numbers, not {names.get(kind, arr.dtype)}")
+    try:
+        return np.array(arr, dtype=float, copy=True)
+    except (TypeError, ValueError, OverflowError):
+        raise CageError("points must be an (n, 3) array of real numbers") from None
 
 
 class Cage:
@@ -82,7 +223,7 @@ class Cage:
 
     def __init__(self, points, faces, *, sharpness=None, corner_sharpness=None, knots=None,
                  boundary="edge-only", default_knot=1.0, crease_method="uniform", holes=None):
-        pts = np.array(points, dtype=float, copy=True)
+        pts = _points_array(points)
         if pts.ndim != 2 or pts.shape[1] != 3:
             raise CageError(f"points must be an (n, 3) array, got shape {pts.shape}")
         bad = np.flatnonzero(~np.isfinite(pts).all(axis=1))
@@ -110,8 +251,19 @@ class Cage:
         self._set_corner_sharpness(corner_sharpness, point_map)
         self._set_knots(knots, point_map)
         self.face_holes = np.zeros(self.n_faces, dtype=bool)
-        if holes:
-            h = np.asarray(list(holes), dtype=np.int64)
+        if holes is not None:
+            if isinstance(holes, (str, bytes, dict)) or np.ndim(holes) == 0 \
+                    and not isinstance(holes, (set, frozenset)):
+                raise CageError(f"holes must be a sequence of face numbers, got {holes!r}")
+            if not isinstance(holes, np.ndarray):
+                try:
+                    holes = np.array(list(holes))
+                except (TypeError, ValueError):
+                    raise CageError(f"holes must be face numbers, got {holes!r}") from None
+            if holes.ndim > 1:
+                raise CageError(f"holes must be a flat sequence of face numbers, got shape "
+                                f"{holes.shape}")
+            h = _index_array(holes, "holes")
             bad = h[(h < 0) | (h >= self.n_faces)]
             if len(bad):
                 fail("hole faces out of range", bad)
@@ -131,6 +283,8 @@ class Cage:
             raise CageError(f"unknown boundary mode {boundary!r}; use one of {BOUNDARY_MODES}")
         if crease_method not in CREASE_METHODS:
             raise CageError(f"unknown crease method {crease_method!r}; use one of {CREASE_METHODS}")
+        if not _is_number(default_knot):
+            raise CageError(f"default_knot must be a number, got {default_knot!r}")
         default_knot = float(default_knot)
         if not (math.isfinite(default_knot) and default_knot >= 0):
             raise CageError(f"default_knot must be finite and >= 0, got {default_knot}")
@@ -156,18 +310,23 @@ class Cage:
         if len(bad):
             fail("sharpness must be >= 0 (inf allowed) on edges", pairs[bad])
         ids = self._edge_ids(pairs, point_map, "sharpness")
+        _refuse_conflicts(ids, values, pairs, "sharpness")
         self.edge_sharpness[ids] = values
 
     def _set_corner_sharpness(self, corner, point_map):
         self.vertex_sharpness = np.zeros(self.n_vertices)
         if not corner:
             return
-        items = list(dict(corner).items())
         try:
-            idx = np.array([int(k) for k, _ in items], dtype=np.int64)
-            val = np.array([float(v) for _, v in items])
+            items = list(dict(corner).items())
         except (TypeError, ValueError):
             raise CageError("corner_sharpness must map vertex indices to numbers") from None
+        for k, v in items:
+            _vertex_number(k, "corner_sharpness", k)
+            if not _is_number(v):
+                raise CageError(f"corner_sharpness[{k!r}] = {v!r} is not a number")
+        idx = np.array([int(k) for k, _ in items], dtype=np.int64)
+        val = np.array([float(v) for _, v in items])
         out = (idx < 0) | (idx >= len(point_map))
         if out.any():
             fail("corner sharpness keyed to vertices out of range", idx[out])
@@ -190,6 +349,7 @@ class Cage:
         ids = self._edge_ids(pairs, point_map, "knot intervals")
         start = point_map[pairs[:, 0]]
         end = np.where(self.topology.edge_vertices[ids, 0] == start, 0, 1)
+        _refuse_conflicts(2 * ids + end, values, pairs, "knot intervals")
         self.edge_knots[ids, end] = values
 
     @classmethod

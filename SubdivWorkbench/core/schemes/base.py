@@ -5,17 +5,86 @@ cage without points) and :meth:`Subdivider.limit_masks`; planning, refining, ste
 output-size guard live here once.
 """
 
+import math
+import numbers
+import os
+
+import numpy as np
+
 from ..cage import Cage
 from ..errors import CageError
 from ..stencils import Plan
 
-#: Refusal threshold for the number of output points (estimated before anything is allocated).
-OUTPUT_LIMIT = {"points": 30_000_000}
+
+def _default_bytes():
+    """8 GiB, or half the machine's memory where that is less; ``SUBDIV_MAX_BYTES`` wins."""
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        total = 16 * 1024 ** 3
+    value = min(8 * 1024 ** 3, total // 2)
+    try:
+        env = int(float(os.environ.get("SUBDIV_MAX_BYTES", value)))
+    except (ValueError, OverflowError):
+        env = value
+    return env if env > 0 else value
 
 
-def set_output_limit(points):
-    """Change the largest number of output points a refinement may produce."""
-    OUTPUT_LIMIT["points"] = int(points)
+#: Refusal thresholds, checked before anything is allocated: output points, and the memory
+#: (bytes) a refinement is estimated to need on the path it takes (:meth:`Subdivider.memory`).
+#: Raise them with :func:`set_output_limit` (or ``SUBDIV_MAX_BYTES`` in the environment).
+OUTPUT_LIMIT = {"points": 30_000_000, "bytes": _default_bytes()}
+
+#: levels beyond this are refused outright (every scheme at least doubles the points a level)
+MAX_LEVELS = 64
+
+#: memory model (bytes), measured peaks with a margin: per output point without and with the
+#: limit masks, and per m**2 (m: largest face size or valence; the rules and limit masks of a
+#: face or vertex ring are dense blocks) without and with the limit masks
+MEMORY_MODEL = {
+    "catmull-clark": (350, 1300, 0, 200),
+    "nurss-cubic": (450, 2600, 0, 350),
+    "doo-sabin": (350, 2000, 80, 300),
+    "nurss-quadratic": (400, 1800, 90, 200),
+    "loop": (400, 1300, 0, 40),
+}
+_DEFAULT_MODEL = (450, 2600, 100, 350)
+
+#: knot intervals whose ratio is beyond this cannot be divided reliably in float64
+KNOT_SPAN = 1e60
+
+
+def set_output_limit(points=None, bytes=None):
+    """Change the largest number of output points and/or the memory (bytes) a refinement may
+    use; returns the previous ``(points, bytes)``."""
+    old = (OUTPUT_LIMIT["points"], OUTPUT_LIMIT["bytes"])
+    for key, value in (("points", points), ("bytes", bytes)):
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+                or not value > 0 or not math.isfinite(value):
+            raise CageError(f"the output limit ({key}) must be a positive number, got {value!r}")
+        OUTPUT_LIMIT[key] = int(value)
+    return old
+
+
+def check_levels(levels, maximum=MAX_LEVELS, what="levels"):
+    """``levels`` as an int in 0..maximum; :class:`CageError` for anything else (None, text,
+    booleans, NaN, inf, 2.9)."""
+    if isinstance(levels, (bool, np.bool_)) or not isinstance(levels, (numbers.Real, np.number)):
+        raise CageError(f"{what} must be a whole number, got {levels!r}")
+    if isinstance(levels, (numbers.Integral, np.integer)):
+        value = int(levels)
+    else:
+        f = float(levels)
+        if not math.isfinite(f) or f != math.floor(f):
+            raise CageError(f"{what} must be a whole number, got {levels!r}")
+        value = int(f)
+    if value < 0:
+        raise CageError(f"{what} must be >= 0, got {value}")
+    if value > maximum:
+        raise CageError(f"{what} {value} is above the maximum of {maximum}")
+    return value
 
 
 class Subdivider:
@@ -43,41 +112,82 @@ class Subdivider:
         raise NotImplementedError
 
     # ---- shared machinery -------------------------------------------------------------------
+    #: estimates stop growing here (exact below; above, a lower bound far beyond any limit)
+    ESTIMATE_CAP = 2 ** 62
+
     def estimate(self, cage, levels):
-        """Number of output points after ``levels`` levels, without refining."""
+        """Number of output points after ``levels`` levels, without refining: exact up to
+        :attr:`ESTIMATE_CAP`, and at most that many grow steps however large ``levels`` is (the
+        counts at least double a level), so huge requests are answered at once."""
+        levels = check_levels(levels, maximum=10 ** 18)
         t = cage.topology
         counts = (t.n_vertices, t.n_edges, t.n_faces, t.n_halfedges,
                   int(t.boundary_edge_mask.sum()))
         for _ in range(levels):
             counts = self.grow(*counts)
+            if counts[0] > self.ESTIMATE_CAP:
+                break
         return int(counts[0])
 
-    def _guard(self, cage, levels):
+    def memory(self, cage, levels, limit=False):
+        """Estimated peak memory (bytes) of :meth:`refine` on the path it takes: per output
+        point (limit masks cost more) plus the dense per-face / per-ring blocks of the largest
+        face or valence (:data:`MEMORY_MODEL`)."""
+        per_point, per_point_limit, dense, dense_limit = MEMORY_MODEL.get(self.name,
+                                                                          _DEFAULT_MODEL)
+        n = self.estimate(cage, levels)
+        t = cage.topology
+        m = max(int(t.face_sizes.max(initial=0)), int(t.valence.max(initial=0)))
+        return n * (per_point_limit if limit else per_point) \
+            + m * m * (dense_limit if limit else dense)
+
+    def _guard(self, cage, levels, limit=False):
         if not isinstance(cage, Cage):
             raise CageError(f"expected a Cage, got {type(cage).__name__}")
-        levels = int(levels)
-        if levels < 0:
-            raise CageError(f"levels must be >= 0, got {levels}")
+        levels = check_levels(levels)
         self.check(cage)
         n = self.estimate(cage, levels)
         if n > OUTPUT_LIMIT["points"]:
-            raise CageError(f"output size: {levels} levels of {self.name} would make {n:,} points, "
-                            f"above the limit of {OUTPUT_LIMIT['points']:,} (set_output_limit)")
+            shown = f"{n:,}" if n <= self.ESTIMATE_CAP else f"more than {self.ESTIMATE_CAP:.1e}"
+            raise CageError(f"output size: {levels} levels of {self.name} would make {shown} "
+                            f"points, above the limit of {OUTPUT_LIMIT['points']:,} "
+                            f"(core.set_output_limit(points=...))")
+        need = self.memory(cage, levels, limit)
+        if need > OUTPUT_LIMIT["bytes"]:
+            t = cage.topology
+            m = max(int(t.face_sizes.max(initial=0)), int(t.valence.max(initial=0)))
+            raise CageError(f"output size: {levels} levels of {self.name}"
+                            f"{' with the limit' if limit else ''} would need about "
+                            f"{need / 2 ** 30:,.1f} GiB ({n:,} points, largest face or valence "
+                            f"{m}), above the memory limit of {OUTPUT_LIMIT['bytes'] / 2 ** 30:,.1f}"
+                            f" GiB (core.set_output_limit(bytes=...) or SUBDIV_MAX_BYTES)")
         return levels
 
     def plan(self, cage, levels, limit=False, progress=None):
         """A :class:`Plan` for ``levels`` levels (and the limit projection)."""
-        levels = self._guard(cage, levels)
+        levels = self._guard(cage, levels, bool(limit))
+        scaled, exponent = _normalised_knots(cage)
         steps = []
-        current = cage
-        for k in range(levels):
-            step, current = self.step(current)
-            steps.append(step)
-            if progress is not None:
-                progress(k + 1, levels)
-        masks = None
-        if limit:
-            masks = self.limit_masks(current)
+        current = scaled
+        try:
+            for k in range(levels):
+                step, current = self.step(current)
+                steps.append(step)
+                if progress is not None:
+                    progress(k + 1, levels)
+            masks = None
+            if limit:
+                masks = self.limit_masks(current)
+        except np.linalg.LinAlgError as exc:
+            raise CageError(f"{self.name}: the limit masks cannot be computed for this cage "
+                            f"({exc}); check for extreme coordinates or knot intervals") from None
+        except MemoryError:
+            raise CageError(f"{self.name}: out of memory refining this cage ({levels} levels"
+                            f"{', limit' if limit else ''}); lower the levels, or the memory "
+                            f"limit (core.set_output_limit(bytes=...)) to refuse such requests "
+                            f"up front") from None
+        if exponent:
+            _scale_knots(current, exponent)
         return Plan(steps, current, masks, n_in=cage.n_vertices)
 
     def refine(self, cage, levels, limit=False, progress=None):
@@ -91,3 +201,37 @@ class Subdivider:
 
     def __repr__(self):
         return f"<Subdivider {self.name}>"
+
+
+def _normalised_knots(cage):
+    """``(cage, e)``: the rules take ratios of knot intervals, so a cage whose intervals are all
+    multiplied by ``2**-e`` (exact) refines to the same points. ``e`` puts the largest interval
+    in [1, 2), which makes 1e-310 or 1e200 intervals as good as 1; intervals spanning more than
+    :data:`KNOT_SPAN` are refused (their ratios underflow)."""
+    k = cage._edge_knots
+    set_k = k[~np.isnan(k)] if k is not None else np.zeros(0)
+    used = set_k if (k is not None and not np.isnan(k).any()) else \
+        np.concatenate([set_k, [cage.default_knot]])
+    positive = used[used > 0]
+    if len(positive) == 0:
+        return cage, 0
+    hi, lo = float(positive.max()), float(positive.min())
+    if math.log10(hi) - math.log10(lo) > math.log10(KNOT_SPAN):
+        raise CageError(f"knot intervals span from {lo:.3g} to {hi:.3g}, more than "
+                        f"{KNOT_SPAN:.0e}: their ratios cannot be taken in float64; use "
+                        f"0 for a crease, or intervals closer together")
+    e = math.frexp(hi)[1] - 1
+    if e == 0:
+        return cage, 0
+    out = Cage.from_topology(cage.points, cage.topology, **cage._attributes())
+    out.point_map = cage.point_map
+    out.normals = cage.normals
+    _scale_knots(out, -e)
+    return out, e
+
+
+def _scale_knots(cage, e):
+    """Multiply every knot interval of ``cage`` (and its default) by ``2**e``, exactly."""
+    if cage._edge_knots is not None:
+        cage._edge_knots = np.ldexp(cage._edge_knots, e)
+    cage.default_knot = float(np.ldexp(cage.default_knot, e))
