@@ -3,7 +3,9 @@
     python -m SubdivWorkbench subdivide IN OUT --scheme catmull-clark --levels 3 [--limit]
     python -m SubdivWorkbench info IN [--json]
 
-Exit codes: 0 ok, 1 bad input (an unreadable file, an invalid cage: :class:`CageError`), 2 usage.
+Exit codes: 0 ok, 1 bad input (an unreadable file, an invalid cage: :class:`CageError`, a request
+above the output limits, too little memory: one line on stderr), 2 usage; 0 quietly when the
+output pipe is closed early (``info ... | head``). Output files are written atomically.
 
 Commands live in :data:`COMMANDS` (name -> :class:`Command`). To add one, either call
 :func:`register` before :func:`main`, or name a module in :data:`OPTIONAL_COMMANDS`: it is imported
@@ -47,12 +49,15 @@ def register(name, help, add_arguments, run):
 
 # ---- subdivide ------------------------------------------------------------------------------
 def _levels(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    from .core.schemes.base import MAX_LEVELS
+    text = text.strip()
+    if len(text) > 20 or not text.lstrip("+-").isdecimal():
+        raise argparse.ArgumentTypeError(f"not a whole number of levels: {text[:24]!r}")
+    value = int(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"levels must be >= 0, got {value}")
+    if value > MAX_LEVELS:
+        raise argparse.ArgumentTypeError(f"levels must be at most {MAX_LEVELS}, got {value}")
     return value
 
 
@@ -94,6 +99,7 @@ def _subdivide_run(args):
     io.writable_format(args.output)             # an unknown output format fails before any work
     cage = Cage.from_file(args.input, **_cage_options(args))
     subdivider = make_subdivider(args.scheme)
+    subdivider.guard(cage, args.levels, args.limit)      # limits first: one line, no progress
     expected = subdivider.estimate(cage, args.levels)
     show = not args.quiet and (args.verbose or expected >= PROGRESS_POINTS)
 
@@ -287,19 +293,49 @@ def main(argv=None):
         warnings.simplefilter("default")
         warnings.showwarning = _show_warning
         try:
-            return int(args.run(args) or EXIT_OK)
+            code = int(args.run(args) or EXIT_OK)
+            sys.stdout.flush()                  # a closed pipe shows here, not at exit
+            return code
+        except BrokenPipeError:                 # output piped into `head`: not an error
+            _silence_stdout()
+            return EXIT_OK
         except CageError as exc:
-            print(f"{PROG} {args.command}: error: {exc}", file=sys.stderr)
+            _error(args, exc)
             return EXIT_BAD_INPUT
         except OSError as exc:
-            print(f"{PROG} {args.command}: error: {exc}", file=sys.stderr)
+            _error(args, exc.strerror and f"{exc.filename or ''}: {exc.strerror}" or exc)
             return EXIT_BAD_INPUT
-        except BrokenPipeError:                 # output piped into `head`: not an error
-            try:
-                sys.stdout = open(os.devnull, "w")
-            except OSError:
-                pass
-            return EXIT_OK
+        except MemoryError:
+            _error(args, "not enough memory for this request (lower --levels, or drop --limit)")
+            return EXIT_BAD_INPUT
+        except RecursionError:
+            _error(args, "the input nests too deeply")
+            return EXIT_BAD_INPUT
         except KeyboardInterrupt:
             print(f"{PROG} {args.command}: interrupted", file=sys.stderr)
             return 130
+        except Exception as exc:                # a bug, but still one line and exit 1
+            if os.environ.get("SUBDIV_DEBUG"):
+                raise
+            _error(args, f"internal error: {type(exc).__name__}: {exc} (SUBDIV_DEBUG=1 shows "
+                         f"the traceback)")
+            return EXIT_BAD_INPUT
+
+
+def _error(args, message):
+    """One line on stderr (newlines of a message folded)."""
+    text = " ".join(str(message).split())
+    try:
+        print(f"{PROG} {args.command}: error: {text}", file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def _silence_stdout():
+    """After a closed pipe: point stdout at /dev/null so the interpreter's final flush is quiet."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass

@@ -35,6 +35,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .errors import CageError
+from .files import atomic_path, write_atomic
 from . import curves
 
 KINDS = {"catmull-clark": "primal", "nurss-cubic": "primal", "doo-sabin": "dual",
@@ -544,10 +545,8 @@ def report(scheme, out_dir, valences=range(3, 13), plots=True, map_levels=4, **k
             f"n={n}: {'no folds' if m['folds'] == 0 else str(m['folds']) + ' folded faces'}"
             for n, m in maps.items())
     base = os.path.join(out_dir, scheme)
-    with open(base + ".json", "w") as f:
-        json.dump({"scheme": scheme, "rows": rows}, f, indent=1)
-    with open(base + ".txt", "w") as f:
-        f.write(text + "\n")
+    write_atomic(base + ".json", json.dumps({"scheme": scheme, "rows": rows}, indent=1))
+    write_atomic(base + ".txt", text + "\n")
     files += [base + ".json", base + ".txt"]
     return {"rows": rows, "files": files, "text": text}
 
@@ -560,12 +559,16 @@ def curve_report(out_dir, degrees=range(1, 7), plots=True):
     if plots:
         files.append(_plot_curves(rows, out_dir))
     path = os.path.join(out_dir, "curves.txt")
-    with open(path, "w") as f:
-        f.write(text + "\n")
-    with open(os.path.join(out_dir, "curves.json"), "w") as f:
-        json.dump({"rows": rows}, f, indent=1)
+    write_atomic(path, text + "\n")
+    write_atomic(os.path.join(out_dir, "curves.json"), json.dumps({"rows": rows}, indent=1))
     return {"rows": rows, "files": files + [path, os.path.join(out_dir, "curves.json")],
             "text": text}
+
+
+def _savefig(fig, path):
+    """``fig`` as a PNG at ``path``, written atomically."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
 
 
 def _pyplot():
@@ -608,7 +611,7 @@ def _plot_scheme(scheme, rows, maps, out_dir):
     ax2.grid(alpha=0.3, which="both")
     fig.tight_layout()
     path = os.path.join(out_dir, f"{scheme}-spectrum.png")
-    fig.savefig(path, dpi=110)
+    _savefig(fig, path)
     plt.close(fig)
     files.append(path)
     cols = min(5, len(maps))
@@ -628,7 +631,7 @@ def _plot_scheme(scheme, rows, maps, out_dir):
     fig.suptitle(f"{scheme}: characteristic maps (control nets)")
     fig.tight_layout()
     path = os.path.join(out_dir, f"{scheme}-characteristic-maps.png")
-    fig.savefig(path, dpi=110)
+    _savefig(fig, path)
     plt.close(fig)
     files.append(path)
     return files
@@ -647,7 +650,7 @@ def _plot_curves(rows, out_dir):
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
     path = os.path.join(out_dir, "curves-spectrum.png")
-    fig.savefig(path, dpi=110)
+    _savefig(fig, path)
     plt.close(fig)
     return path
 
@@ -656,31 +659,78 @@ def _plot_curves(rows, out_dir):
 cli_help = "eigen-analysis of the local subdivision matrices (thesis 2.3), with plots"
 
 
-def _range(text):
+#: what the command line accepts: the local matrices are dense (size ~ valence * rings^2)
+MAX_VALENCE = 64
+MAX_DEGREE = 12
+MAX_ITEMS = 64
+MAX_LEVEL = 8
+
+
+def _range(text, lowest, highest, what):
+    import argparse
     try:
         if "-" in text:
             lo, hi = text.split("-", 1)
-            out = list(range(int(lo), int(hi) + 1))
+            lo, hi = int(lo), int(hi)
+            if hi < lo:
+                raise ValueError
+            if lo < lowest or hi > highest:
+                raise argparse.ArgumentTypeError(f"{what} must be in {lowest}..{highest}: {text!r}")
+            out = list(range(lo, hi + 1))
         else:
             out = [int(v) for v in text.split(",")]
     except ValueError:
-        import argparse
         raise argparse.ArgumentTypeError(f"not a range like 3-12 or a list like 3,5,6: "
                                          f"{text!r}") from None
+    if not out or min(out) < lowest or max(out) > highest:
+        raise argparse.ArgumentTypeError(f"{what} must be in {lowest}..{highest}: {text!r}")
+    if len(out) > MAX_ITEMS:
+        raise argparse.ArgumentTypeError(f"at most {MAX_ITEMS} {what}, got {len(out)}")
     return out
+
+
+def _valences(text):
+    return _range(text, 3, MAX_VALENCE, "valences")
+
+
+def _degrees(text):
+    return _range(text, 1, MAX_DEGREE, "degrees")
+
+
+def _level(text):
+    import argparse
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if not 0 <= value <= MAX_LEVEL:
+        raise argparse.ArgumentTypeError(f"level must be in 0..{MAX_LEVEL}, got {value}")
+    return value
+
+
+def _intervals(text):
+    import argparse
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a list of numbers: {text!r}") from None
+    if len(values) > MAX_VALENCE or not all(math.isfinite(v) and v >= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"intervals must be at most {MAX_VALENCE} finite "
+                                         f"numbers >= 0: {text!r}")
+    return values
 
 
 def cli_add_arguments(parser):
     parser.add_argument("--scheme", action="append", choices=sorted(KINDS),
                         help="surface scheme (repeatable; default: every registered one)")
-    parser.add_argument("--valences", type=_range, default=list(range(3, 13)),
+    parser.add_argument("--valences", type=_valences, default=list(range(3, 13)),
                         help="valences, as 3-12 or 3,5,8 (default 3-12)")
-    parser.add_argument("--curves", type=_range, default=None, metavar="DEGREES",
+    parser.add_argument("--curves", type=_degrees, default=None, metavar="DEGREES",
                         help="also the uniform B-spline curves of these degrees (e.g. 1-6)")
-    parser.add_argument("--intervals", type=lambda s: [float(v) for v in s.split(",")],
+    parser.add_argument("--intervals", type=_intervals,
                         help="NURSS: n knot intervals on the spokes (primal) or the central "
                              "face's edges (dual), for a single valence n")
-    parser.add_argument("--level", type=int, default=0,
+    parser.add_argument("--level", type=_level, default=0,
                         help="refinement level of the local matrix (non-stationary schemes)")
     parser.add_argument("--out", default="analysis", help="folder for the report files")
     parser.add_argument("--no-plots", action="store_true", help="tables only")

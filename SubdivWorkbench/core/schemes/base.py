@@ -141,6 +141,11 @@ class Subdivider:
         return n * (per_point_limit if limit else per_point) \
             + m * m * (dense_limit if limit else dense)
 
+    def guard(self, cage, levels, limit=False):
+        """Refuse (:class:`CageError`) a request above the output limits, before any work;
+        returns ``levels`` as an int."""
+        return self._guard(cage, levels, limit)
+
     def _guard(self, cage, levels, limit=False):
         if not isinstance(cage, Cage):
             raise CageError(f"expected a Cage, got {type(cage).__name__}")
