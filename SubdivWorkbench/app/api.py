@@ -10,9 +10,10 @@ import numpy as np
 
 import FreeCAD
 
-from ..core import CageError
+from ..core import BOUNDARY_MODES, CageError, available_schemes
+from ..core.schemes.base import check_levels
 from . import compat, convert, edgedata, primitives
-from .surface import SubdivSurface, is_subdiv_surface
+from .surface import MAX_LEVELS, SubdivSurface, is_subdiv_surface
 
 
 def _document(doc):
@@ -35,6 +36,19 @@ def make_subdiv_surface(source=None, points=None, faces=None, scheme="catmull-cl
     """
     if source is None and (points is None or faces is None):
         raise CageError("make_subdiv_surface needs a source object, or points and faces")
+    # everything is checked before an object is added: a refusal leaves the document as it was
+    scheme = check_scheme(scheme, available_schemes())
+    levels = check_levels(levels, MAX_LEVELS, "levels")
+    boundary = check_choice(boundary, BOUNDARY_MODES, "boundary")
+    if not isinstance(limit, (bool, np.bool_, int)):
+        raise CageError(f"limit must be True or False, got {limit!r}")
+    if source is not None and not hasattr(source, "TypeId"):
+        raise CageError(f"source must be a document object, got {type(source).__name__}")
+    if source is None:
+        import warnings
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            convert.make_cage(points, faces)          # a bad cage fails here, named
     doc = _document(doc)
     obj = doc.addObject("Mesh::FeaturePython", name)
     SubdivSurface(obj)
@@ -65,9 +79,31 @@ def make_cage_primitive(kind, doc=None, scheme="catmull-clark", levels=3, **para
                                name=f"Subdiv{kind.capitalize()}")
 
 
+def check_scheme(scheme, schemes):
+    """``scheme`` spelled as the registry spells it (``"Catmull_Clark"`` -> ``"catmull-clark"``);
+    :class:`CageError` naming the choices for anything else."""
+    if not isinstance(scheme, str):
+        raise CageError(f"scheme must be a name, got {scheme!r}; use one of {', '.join(schemes)}")
+    key = scheme.strip().lower().replace("_", "-").replace(" ", "-")
+    if key not in schemes:
+        raise CageError(f"unknown scheme {scheme!r}; use one of {', '.join(schemes)}")
+    return key
+
+
+def check_choice(value, choices, what):
+    if not isinstance(value, str) or value not in choices:
+        raise CageError(f"unknown {what} {value!r}; use one of {', '.join(choices)}")
+    return value
+
+
 def set_cage(obj, points, faces, recompute=True):
-    """Store a cage on ``obj`` (per-edge values on edges that remain keep their values)."""
+    """Store a cage on ``obj`` (per-edge values on edges that remain keep their values).
+    The cage is checked first: a refused one leaves the stored cage as it was."""
     _require(obj)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        convert.make_cage(points, faces)
     convert.store_cage(obj, points, faces)
     _recompute(obj, recompute)
     return obj
@@ -76,7 +112,8 @@ def set_cage(obj, points, faces, recompute=True):
 def set_cage_points(obj, points, recompute=True):
     """Move the cage points (same topology: the cached stencils are reused)."""
     _require(obj)
-    pts = np.asarray(points, dtype=float)
+    from ..core.cage import _points_array
+    pts = _points_array(points)
     if pts.shape != (len(obj.CagePoints), 3) or not np.isfinite(pts).all():
         raise CageError(f"expected {len(obj.CagePoints)} finite points, got shape {pts.shape}")
     obj.CagePoints = [FreeCAD.Vector(*p) for p in pts.tolist()]
@@ -90,6 +127,7 @@ def set_knot_spacing(obj, edges, value, directed=False, recompute=True):
     quadratic scheme reads each end); otherwise both ends get the value."""
     _require(obj)
     _check_value(value)
+    _require_edges(obj, edges)
     obj.KnotSpacings = edgedata.set_values(obj.KnotSpacings, edges, value,
                                            True if directed else "both")
     _recompute(obj, recompute)
@@ -100,6 +138,7 @@ def set_sharpness(obj, edges, value, recompute=True):
     """Crease sharpness ``value`` (>= 0, ``float("inf")`` sharp; None = smooth) on cage ``edges``."""
     _require(obj)
     _check_value(value)
+    _require_edges(obj, edges)
     obj.Sharpness = edgedata.set_values(obj.Sharpness, edges, value, False)
     _recompute(obj, recompute)
     return obj
@@ -110,6 +149,7 @@ def set_corner_sharpness(obj, vertices, value, recompute=True):
     ``vertices`` (vertex numbers of the stored cage, or ``"i"`` keys)."""
     _require(obj)
     _check_value(value)
+    _require_vertices(obj, vertices)
     obj.CornerSharpness = edgedata.set_vertex_values(obj.CornerSharpness, vertices, value)
     _recompute(obj, recompute)
     return obj
@@ -120,10 +160,18 @@ def set_holes(obj, faces, hole=True, recompute=True):
     the topology (their neighbours are unchanged) but are left out of the Mesh."""
     _require(obj)
     ids = set()
-    for f in ([faces] if isinstance(faces, int) else faces):
-        if isinstance(f, bool) or not isinstance(f, (int, np.integer)) or f < 0:
+    if isinstance(faces, (str, bytes, float)):
+        raise CageError(f"faces must be face numbers, got {faces!r}")
+    if isinstance(faces, np.ndarray):
+        faces = faces.ravel().tolist() if faces.dtype.kind in "iu" else list(faces.ravel())
+    for f in ([faces] if isinstance(faces, (int, np.integer)) else faces):
+        if isinstance(f, (bool, np.bool_)) or not isinstance(f, (int, np.integer)) or f < 0:
             raise CageError(f"face {f!r} is not a face number (int >= 0)")
         ids.add(int(f))
+    n_faces = len(obj.CageFaceSizes)
+    out = sorted(f for f in ids if f >= n_faces)
+    if hole and out:
+        raise CageError(f"faces {out[:8]} are not faces of the cage (it has {n_faces})")
     current = {int(f) for f in obj.HoleFaces}
     obj.HoleFaces = sorted(current | ids if hole else current - ids)
     _recompute(obj, recompute)
@@ -154,17 +202,50 @@ EXPORT_FORMATS = ("stl", "obj", "ply")
 
 
 def export_mesh(obj, path):
-    """Write ``obj``'s Mesh to ``path`` (.stl, .obj or .ply, chosen by the extension)."""
+    """Write ``obj``'s Mesh to ``path`` (.stl, .obj or .ply, chosen by the extension),
+    atomically (a temporary file in the same folder renamed over ``path``); a missing folder,
+    an empty or non-finite mesh: :class:`CageError`."""
+    from ..core.files import atomic_path
     ext = str(path).rsplit(".", 1)[-1].lower()
     if ext not in EXPORT_FORMATS:
         raise ValueError(f"export to .{ext} is not supported; use one of {EXPORT_FORMATS}")
-    obj.Mesh.write(str(path))
+    mesh = obj.Mesh
+    if mesh.CountFacets == 0:
+        raise CageError(f"{path}: {getattr(obj, 'Label', obj)} has an empty mesh (recompute it)")
+    pts, _ = convert.mesh_arrays(mesh)
+    if pts.size and not np.isfinite(pts).all():
+        raise CageError(f"{path}: not written: the mesh has non-finite points")
+    with atomic_path(str(path)) as tmp:
+        mesh.write(tmp)
     return path
 
 
 def _check_value(value):
-    if value is not None and not (isinstance(value, (int, float)) and value >= 0):
+    if value is not None and (isinstance(value, (bool, np.bool_))
+                              or not isinstance(value, (int, float, np.integer, np.floating))
+                              or not value >= 0):
         raise CageError(f"edge value must be a number >= 0 or None, got {value!r}")
+
+
+def _require_edges(obj, edges):
+    """Refuse vertex pairs that are not edges of ``obj``'s current cage (before storing)."""
+    if isinstance(edges, (str, bytes)):
+        edges = [edges]
+    pairs = edgedata.edge_pairs(edges)
+    if not pairs:
+        return
+    known = {tuple(e) for e in cage_edges(obj).tolist()}
+    bad = [p for p in pairs if (min(p), max(p)) not in known and (max(p), min(p)) not in known]
+    if bad:
+        raise CageError(f"not edges of the cage of {obj.Label}: {bad[:8]}")
+
+
+def _require_vertices(obj, vertices):
+    ids = edgedata.vertex_ids(vertices)
+    n = len(obj.CagePoints)
+    bad = [i for i in ids if i >= n]
+    if bad:
+        raise CageError(f"not vertices of the cage of {obj.Label} (it has {n}): {bad[:8]}")
 
 
 def _require(obj):

@@ -160,19 +160,29 @@ EXPORT_FORMATS = {"step": "step", "stp": "step", "iges": "iges", "igs": "iges", 
 
 
 def export(shape, path):
-    """Write ``shape`` to ``path`` as STEP, IGES or BREP (chosen by the extension)."""
-    ext = str(path).rsplit(".", 1)[-1].lower()
+    """Write ``shape`` to ``path`` as STEP, IGES or BREP (chosen by the extension), atomically:
+    OCCT writes a temporary file in the same folder, renamed over ``path`` when it succeeded
+    (:func:`..core.files.atomic_path`). A missing folder or a null shape: :class:`CageError`."""
+    from ..core.files import atomic_path
+    path = str(path)
+    ext = path.rsplit(".", 1)[-1].lower()
     kind = EXPORT_FORMATS.get(ext)
     if kind is None:
         raise ValueError(f"export to .{ext} is not supported; use .step/.stp, .iges/.igs or "
                          f".brep/.brp")
-    if kind == "step":
-        shape.exportStep(str(path))
-    elif kind == "iges":
-        shape.exportIges(str(path))
-    else:
-        shape.exportBrep(str(path))
-    return str(path)
+    if shape is None or shape.isNull():
+        raise CageError(f"{path}: nothing to export (the shape is empty; recompute the feature)")
+    with atomic_path(path) as tmp:
+        try:
+            if kind == "step":
+                shape.exportStep(tmp)
+            elif kind == "iges":
+                shape.exportIges(tmp)
+            else:
+                shape.exportBrep(tmp)
+        except Exception as exc:                # OCCT: "Writing of STEP failed" and the like
+            raise CageError(f"{path}: {kind.upper()} export failed: {exc}") from None
+    return path
 
 
 def precise_volume(shape, order=5):

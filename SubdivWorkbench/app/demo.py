@@ -159,6 +159,7 @@ def run(outdir, levels=3, cages=None, pictures=True):
     rows = build_documents(target, levels, cages)
     note = screenshots(rows) if pictures else "skipped"
     _log(f"  screenshots: {note}")
-    with open(os.path.join(target, "index.json"), "w") as f:
-        json.dump({"screenshots": note, "documents": rows}, f, indent=1)
+    from ..core.files import write_atomic
+    write_atomic(os.path.join(target, "index.json"),
+                 json.dumps({"screenshots": note, "documents": rows}, indent=1))
     return rows

@@ -20,7 +20,7 @@ def key(i, j):
 def parse_key(text):
     """``"i-j"`` -> ``(i, j)``; raises :class:`CageError` on anything else."""
     parts = str(text).split("-")
-    if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+    if len(parts) != 2 or not all(p.strip().isdecimal() for p in parts):
         raise CageError(f"edge key {text!r} is not of the form 'i-j' (two vertex numbers)")
     i, j = int(parts[0]), int(parts[1])
     if i == j:
@@ -52,10 +52,13 @@ def edge_pairs(edges):
         if isinstance(e, str):
             out.append(parse_key(e))
         else:
-            try:
-                i, j = (int(v) for v in e)
-            except (TypeError, ValueError):
-                raise CageError(f"edge {e!r} is not a vertex pair (i, j)") from None
+            if isinstance(e, np.ndarray):
+                e = e.tolist()
+            if not isinstance(e, (tuple, list)) or len(e) != 2 or not all(
+                    isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+                    and v >= 0 for v in e):
+                raise CageError(f"edge {e!r} is not a vertex pair (i, j) of ints >= 0")
+            i, j = int(e[0]), int(e[1])
             if i == j:
                 raise CageError(f"edge {e!r} joins a vertex to itself")
             out.append((i, j))
@@ -113,7 +116,7 @@ def resolve(mapping, cage, what):
 # ---- per-vertex values (corner sharpness): {"i": "value"} ----------------------------------------
 def parse_vertex_key(text):
     """``"i"`` -> ``i``; raises :class:`CageError` on anything else."""
-    if not str(text).strip().isdigit():
+    if not str(text).strip().isdecimal():
         raise CageError(f"vertex key {text!r} is not a vertex number")
     return int(str(text).strip())
 

@@ -8,6 +8,85 @@ unpickled; a state that is not exactly that shape is refused with a message nami
 """
 
 
+import hashlib
+
+import numpy as np
+
+CAGE_PROPERTIES = ("CagePoints", "CageFaceSizes", "CageFaceIndices")
+
+
+def cage_digest(obj):
+    """``"points:faces:hash"`` of the stored cage (``CagePoints`` as float32, sizes, indices):
+    kept in the hidden ``CageDigest`` property so that a truncated or padded list in a file
+    (FreeCAD fills a short binary list with zeros) is found on restore."""
+    pts = np.array([tuple(p) for p in obj.CagePoints], dtype=np.float32).reshape(-1, 3)
+    sizes = np.array(list(obj.CageFaceSizes), dtype=np.int64)
+    flat = np.array(list(obj.CageFaceIndices), dtype=np.int64)
+    h = hashlib.blake2b(digest_size=12)
+    for a in (pts, sizes, flat):
+        h.update(np.ascontiguousarray(a).tobytes())
+        h.update(b"|")
+    return f"{len(pts)}:{len(sizes)}:{h.hexdigest()}"
+
+
+def add_digest_property(obj):
+    if "CageDigest" not in obj.PropertiesList:
+        obj.addProperty("App::PropertyString", "CageDigest", "Cage",
+                        "Counts and checksum of the stored cage (checked on restore)")
+    obj.setEditorMode("CageDigest", 2)          # hidden
+
+
+def update_digest(obj, prop):
+    """From ``onChanged``: keep ``CageDigest`` in step with edits of the cage (not while the
+    document is being restored: then the file's values are checked against it instead)."""
+    if prop not in CAGE_PROPERTIES or "CageDigest" not in obj.PropertiesList:
+        return
+    doc = getattr(obj, "Document", None)
+    if doc is None or getattr(doc, "Restoring", False):
+        return
+    digest = cage_digest(obj)
+    if obj.CageDigest != digest:
+        obj.CageDigest = digest
+
+
+def digest_problem(obj):
+    """A message when the restored cage does not match its stored counts/checksum, else None."""
+    stored = getattr(obj, "CageDigest", "") or ""
+    if not stored:
+        return None                              # documents from before the digest
+    now = cage_digest(obj)
+    if now == stored:
+        return None
+    try:
+        n_pts, n_faces = (int(v) for v in stored.split(":")[:2])
+    except ValueError:
+        return "the stored cage checksum is malformed (file edited?)"
+    have_pts, have_faces = (int(v) for v in now.split(":")[:2])
+    if (n_pts, n_faces) != (have_pts, have_faces):
+        return (f"the file's cage has {have_pts} points / {have_faces} faces but was saved with "
+                f"{n_pts} / {n_faces} (truncated or edited file)")
+    return "the file's cage points or faces differ from those saved (truncated or edited file)"
+
+
+def wrong_type(obj, expected):
+    """A message when a proxy was restored onto an object of another type (tampered file)."""
+    type_id = getattr(obj, "TypeId", None)
+    if type_id != expected:
+        return (f"this proxy belongs on a {expected}, but the object is a {type_id} (the file "
+                f"was tampered with or comes from another program)")
+    return None
+
+
+def report_state_error(obj, text):
+    """Put ``text`` in ``Status`` (added when missing) and the report view."""
+    import FreeCAD
+    if "Status" not in obj.PropertiesList:
+        obj.addProperty("App::PropertyString", "Status", "Status", "Status")
+    if obj.Status != text:
+        obj.Status = text
+    FreeCAD.Console.PrintError(f"{getattr(obj, 'Label', obj)}: {text}\n")
+
+
 def check_state(state, type_name, version):
     """Validate a restored proxy state: ``{"type": type_name, "version": 1..version}`` or None."""
     if state is None:

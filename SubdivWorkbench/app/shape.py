@@ -24,7 +24,8 @@ import numpy as np
 import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
-from . import brep, convert, edgedata
+from ..core.schemes.base import check_levels
+from . import brep, convert, edgedata, proxy as _proxy
 from .proxy import StoredState, set_enum
 
 TYPE = "SubdivShape"
@@ -70,6 +71,19 @@ def setup_properties(obj):
     set_enum(obj, "Scheme", SCHEMES, SCHEMES[0])
     set_enum(obj, "BoundaryMode", BOUNDARY_MODES, BOUNDARY_MODES[0])
     obj.setEditorMode("Status", 1)
+    _proxy.add_digest_property(obj)
+
+
+def check_depth(depth):
+    """``Depth`` as an int in 1..MAX_DEPTH (a tampered file may hold anything)."""
+    depth = check_levels(depth, MAX_DEPTH, "Depth")
+    if depth < 1:
+        raise CageError(f"Depth must be in 1..{MAX_DEPTH}, got {depth}")
+    return depth
+
+
+#: cages smaller than this (model units) are below what OCCT's tolerances can sew
+MIN_CAGE_SIZE = 1e-5
 
 
 class SubdivShape(StoredState):
@@ -92,10 +106,35 @@ class SubdivShape(StoredState):
     def onDocumentRestored(self, obj):
         error = getattr(self, "_state_error", None)
         self.info = None
+        wrong = _proxy.wrong_type(obj, "Part::FeaturePython")
+        if wrong:
+            self._state_error = wrong
+            _proxy.report_state_error(obj, f"Error: {wrong}")
+            return
+        had_digest = "CageDigest" in obj.PropertiesList
+        depth = int(obj.Depth) if "Depth" in obj.PropertiesList else 3
         setup_properties(obj)
-        if error:
-            obj.Status = f"Error: {error}"
-            FreeCAD.Console.PrintError(f"{obj.Label}: {error}\n")
+        problems = [error] if error else []
+        if not 1 <= depth <= MAX_DEPTH:
+            problems.append(f"Depth {depth} in the file is outside 1..{MAX_DEPTH}; set to 3")
+            obj.Depth = (3, 1, MAX_DEPTH, 1)
+        else:
+            obj.Depth = (depth, 1, MAX_DEPTH, 1)
+        bad_cage = _proxy.digest_problem(obj) if had_digest else None
+        if bad_cage:
+            self._cage_error = bad_cage
+            problems.append(bad_cage)
+        elif not had_digest or not obj.CageDigest:
+            obj.CageDigest = _proxy.cage_digest(obj)
+        if problems:
+            _proxy.report_state_error(obj, "Error: " + "; ".join(problems))
+
+    def onChanged(self, obj, prop):
+        if prop in _proxy.CAGE_PROPERTIES:
+            doc = getattr(obj, "Document", None)
+            if doc is not None and not getattr(doc, "Restoring", False):
+                self._cage_error = None
+            _proxy.update_digest(obj, prop)
 
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
@@ -103,9 +142,14 @@ class SubdivShape(StoredState):
         try:
             if getattr(self, "_state_error", None):
                 raise CageError(f"not recomputed: {self._state_error}; recreate the object")
+            if getattr(self, "_cage_error", None) and obj.Surface is None:
+                raise CageError(f"not recomputed: {self._cage_error}")
+            depth = check_depth(obj.Depth)
+            if obj.Surface is not None:
+                from .surface import check_source_chain
+                check_source_chain(obj)
             cage, scheme = self.cage(obj)
-            shape, info = brep.build_shape(cage, scheme=scheme, depth=int(obj.Depth),
-                                           solid=bool(obj.MakeSolid))
+            shape, info = _build(cage, scheme, depth, bool(obj.MakeSolid))
         except Exception as exc:
             reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
             text = f"Error: {reason}"
@@ -159,6 +203,31 @@ class SubdivShape(StoredState):
             cage = convert.make_cage(points, faces, boundary=obj.BoundaryMode, sharpness=sharp,
                                      knots=knots) if (sharp or knots) else bare
         return cage, str(obj.Scheme)
+
+
+def _build(cage, scheme, depth, solid):
+    """:func:`brep.build_shape` with clear messages for cages OCCT cannot sew (tiny, flat or
+    degenerate) instead of its internals."""
+    size = cage.bounding_size()
+    if not size > MIN_CAGE_SIZE:
+        raise CageError(f"the cage is too small for a B-rep (size {size:.3g}; OCCT works to "
+                        f"1e-7 model units): scale it up to at least {MIN_CAGE_SIZE:g}")
+    p = cage.points
+    if np.linalg.matrix_rank(p - p.mean(axis=0), tol=1e-12 * size) < 2:
+        raise CageError("the cage is degenerate (all points on a line): no surface to make")
+    try:
+        shape, info = brep.build_shape(cage, scheme=scheme, depth=depth, solid=solid)
+    except CageError as exc:
+        text = str(exc)
+        if text.startswith("B-rep:"):
+            raise CageError("B-rep failed: the limit surface could not be sewn into a valid "
+                            "shell; the cage may be degenerate (coincident points, zero-area "
+                            f"or folded faces) or too large/small for OCCT (size {size:.3g})"
+                            ) from None
+        raise
+    if not np.isfinite([info.get("max_gap", 0.0), info.get("max_angle", 0.0)]).all():
+        raise CageError("B-rep failed: non-finite patch data (extreme coordinates?)")
+    return shape, info
 
 
 def convert_points(points, placement):

@@ -10,9 +10,9 @@
 
 import FreeCAD
 
-from ..core import CageError
+from ..core import BOUNDARY_MODES, CageError
 from . import brep, convert, edgedata
-from .shape import SubdivShape, is_subdiv_shape
+from .shape import SCHEMES, SubdivShape, check_depth, is_subdiv_shape
 
 
 def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-clark", knots=None,
@@ -27,6 +27,17 @@ def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-cla
     """
     if surface is None and (points is None or faces is None):
         raise CageError("make_subdiv_shape needs a surface, or points and faces")
+    from .api import check_choice, check_scheme
+    depth = check_depth(depth)
+    boundary = check_choice(boundary, BOUNDARY_MODES, "boundary")
+    if surface is None:
+        scheme = check_scheme(scheme, SCHEMES)
+        import warnings
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            convert.make_cage(points, faces, sharpness=sharpness, knots=knots)
+    elif getattr(getattr(surface, "Proxy", None), "Type", None) != "SubdivSurface":
+        raise CageError(f"surface must be a SubdivSurface, got {getattr(surface, 'Label', surface)!r}")
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
     obj = doc.addObject("Part::FeaturePython", name)
     SubdivShape(obj)

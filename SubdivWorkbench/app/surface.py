@@ -31,7 +31,8 @@ import FreeCAD
 
 from ..core import BOUNDARY_MODES, CREASE_METHODS, CageError, available_schemes, make_subdivider
 from ..core.schemes._sharp import visible_faces
-from . import compat, convert, edgedata
+from ..core.schemes.base import check_levels
+from . import compat, convert, edgedata, proxy as _proxy
 from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivSurface"
@@ -100,6 +101,7 @@ def setup_properties(obj, defaults=None):
     level = int(obj.Levels)
     obj.Levels = (min(max(level, 0), MAX_LEVELS), 0, MAX_LEVELS, 1)
     obj.setEditorMode("Status", 1)          # read-only
+    _proxy.add_digest_property(obj)
     for name, value in defaults.items():
         setattr(obj, name, value)
 
@@ -133,10 +135,22 @@ class SubdivSurface(StoredState):
         error = getattr(self, "_state_error", "the stored proxy state could not be read "
                                               "(not JSON, tampered with or from another program)")
         self._reset()
+        wrong = _proxy.wrong_type(obj, "Mesh::FeaturePython")
+        if wrong:                                # not ours to set up: refuse, say so
+            self._state_error = wrong
+            _proxy.report_state_error(obj, f"Error: {wrong}")
+            return
+        had_digest = "CageDigest" in obj.PropertiesList
         self._state_error = error
         level = int(obj.Levels) if "Levels" in obj.PropertiesList else 0
         setup_properties(obj)
         problems = [error] if error else []
+        bad_cage = _proxy.digest_problem(obj) if had_digest else None
+        if bad_cage:
+            self._cage_error = bad_cage
+            problems.append(bad_cage + "; set the cage again (set_cage) or restore a good file")
+        elif not had_digest or not obj.CageDigest:
+            obj.CageDigest = _proxy.cage_digest(obj)
         if not 0 <= level <= MAX_LEVELS:
             problems.append(f"Levels {level} in the file is outside 0..{MAX_LEVELS}; "
                             f"set to {obj.Levels}")
@@ -146,12 +160,22 @@ class SubdivSurface(StoredState):
             FreeCAD.Console.PrintError(f"{obj.Label}: {text}\n")
         attach_view_provider(obj)
 
+    def onChanged(self, obj, prop):
+        if prop in _proxy.CAGE_PROPERTIES:
+            doc = getattr(obj, "Document", None)
+            if doc is not None and not getattr(doc, "Restoring", False):
+                self._cage_error = None          # a new cage was set: the old doubt is gone
+            _proxy.update_digest(obj, prop)
+
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
         start = time.perf_counter()
         try:
             if getattr(self, "_state_error", None):
                 raise CageError(f"not recomputed: {self._state_error}; recreate the object")
+            if getattr(self, "_cage_error", None) and obj.Source is None:
+                stored_cage(obj)                  # its own message when the lists disagree
+                raise CageError(f"not recomputed: {self._cage_error}")
             cage, notes = self.build_cage(obj)
             pos, reused = self._compute(obj, cage)
             mesh = convert.mesh_from_arrays(pos, self._triangles, neighbours=self._neighbours)
@@ -175,6 +199,7 @@ class SubdivSurface(StoredState):
         """``(Cage, notes)`` from the Source or the stored cage with the per-edge values."""
         notes = []
         if obj.Source is not None:
+            check_source_chain(obj)               # before the stored cage can be overwritten
             tol = obj.WeldTolerance if obj.WeldTolerance > 0 else None
             points, faces = convert.cage_data_from_object(obj.Source, tol)
             points = convert.to_local(points, obj.Placement)
@@ -229,9 +254,7 @@ class SubdivSurface(StoredState):
 
     def _compute(self, obj, cage):
         """Output points (and whether the cached plan was reused)."""
-        levels = int(obj.Levels)
-        if not 0 <= levels <= MAX_LEVELS:
-            raise CageError(f"Levels must be in 0..{MAX_LEVELS}, got {levels}")
+        levels = check_levels(obj.Levels, MAX_LEVELS, "Levels")
         key = topology_key(obj, cage)
         reused = key == self._cache_key and self._plan is not None
         if not reused:
@@ -302,6 +325,39 @@ def _attach_now(obj):
     proxy = getattr(vobj, "Proxy", None) if vobj is not None else None
     if isinstance(proxy, ViewProviderSubdivSurface) and not hasattr(proxy, "switch"):
         proxy.attach(vobj)                   # 0.20 does not attach a proxy set after restore
+
+
+def source_chain(obj):
+    """The objects reached from ``obj`` by ``Source`` / ``Surface`` links, in order; raises
+    :class:`CageError` naming the loop when the chain comes back to an object already in it
+    (a surface that is its own Source, or a cycle through others)."""
+    def ident(o):
+        return (getattr(getattr(o, "Document", None), "Name", None), getattr(o, "Name", id(o)))
+
+    chain, seen = [obj], {ident(obj)}
+    current = obj
+    while True:
+        nxt = None
+        for name in ("Source", "Surface"):
+            if name in getattr(current, "PropertiesList", ()):
+                nxt = getattr(current, name)
+                if nxt is not None:
+                    break
+        if nxt is None:
+            return chain
+        if ident(nxt) in seen:
+            names = " -> ".join(getattr(o, "Label", "?") for o in chain + [nxt])
+            raise CageError(f"Source link loop ({names}): a surface cannot use its own output "
+                            f"as cage; the stored cage is kept, unset Source or pick another")
+        chain.append(nxt)
+        seen.add(ident(nxt))
+        current = nxt
+        if len(chain) > 10_000:
+            raise CageError("Source chain longer than 10,000 links")
+
+
+def check_source_chain(obj):
+    source_chain(obj)
 
 
 def stored_cage(obj):

@@ -27,7 +27,9 @@ try:
             view.viewIsometric()
             FreeCADGui.SendMsgToActiveView("ViewFit")
             QtGui.QApplication.processEvents()
-            view.saveImage(job["png"], 800, 600, "White")
+            from SubdivWorkbench.core.files import atomic_path
+            with atomic_path(job["png"]) as tmp:        # no half-written picture, ever
+                view.saveImage(tmp, 800, 600, "White")
             done[job["png"]] = os.path.getsize(job["png"]) > 0
             FreeCAD.closeDocument(doc.Name)
         except Exception:

@@ -165,7 +165,9 @@ class TestEdits(DocCase):
         faces = [f for f in self.faces]
         quad = faces[0]
         faces[0:1] = [(quad[0], quad[1], quad[2]), (quad[0], quad[2], quad[3])]
-        sw.set_sharpness(self.surf, ["5-100"], 1.0, recompute=False)   # not an edge
+        # set_sharpness refuses a pair that is not an edge (issue 13): a stale key as a file
+        # from an older cage would have it
+        self.surf.Sharpness = dict(self.surf.Sharpness, **{"5-100": "1.0"})
         sw.set_cage(self.surf, self.points, faces)
         self.assertTrue(self.surf.isValid(), self.surf.Status)
         self.assertEqual(dict(self.surf.Sharpness), {"0-1": "2.0", "4-5": "2.0"})
