@@ -97,6 +97,8 @@ def _subdivide_run(args):
     from .core import Cage, io, make_subdivider
     start = time.perf_counter()
     io.writable_format(args.output)             # an unknown output format fails before any work
+    from .core.files import check_target
+    check_target(args.output)                   # and so does a missing output folder
     cage = Cage.from_file(args.input, **_cage_options(args))
     subdivider = make_subdivider(args.scheme)
     subdivider.guard(cage, args.levels, args.limit)      # limits first: one line, no progress

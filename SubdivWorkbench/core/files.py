@@ -53,7 +53,9 @@ def _target_mode(path):
         return 0o666 & ~_umask()
 
 
-def _check_target(path):
+def check_target(path):
+    """The folder of ``path``; :class:`CageError` when it is missing or ``path`` is not a
+    (possible) regular file."""
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise CageError(f"{path}: cannot write: the folder {folder} does not exist")
@@ -70,7 +72,7 @@ def atomic_path(path, suffix=None):
     by it); renamed over ``path`` when the block ends without an error and the file exists and
     is not empty, removed otherwise. Raises :class:`CageError` for a missing folder."""
     path = os.fspath(path)
-    folder = _check_target(path)
+    folder = check_target(path)
     mode = _target_mode(path)
     ext = suffix if suffix is not None else os.path.splitext(path)[1]
     try:

@@ -6,6 +6,7 @@ intervals must give finite results that match the unit-scale ones (scale invaria
 independent reference).
 """
 
+import functools
 import math
 import time
 import warnings
@@ -151,17 +152,21 @@ def test_the_estimate_is_exact_where_it_is_small():
 
 
 # ---- memory guard -------------------------------------------------------------------------------
+@functools.lru_cache(maxsize=None)
 def pillow(n):
     t = np.linspace(0, 2 * np.pi, n, endpoint=False)
     p = np.stack([np.cos(t), np.sin(t), 0 * t], 1)
     return Cage(p, [list(range(n)), list(range(n))[::-1]])
 
 
+@functools.lru_cache(maxsize=None)
 def cone(n):
     t = np.linspace(0, 2 * np.pi, n, endpoint=False)
     p = np.vstack([np.stack([np.cos(t), np.sin(t), 0 * t], 1), [[0, 0, 1]]])
-    faces = np.column_stack([np.arange(n), (np.arange(n) + 1) % n, np.full(n, n)])
-    return Cage(p, [list(f) for f in faces.tolist()] + [list(range(n))[::-1]])
+    tris = np.column_stack([np.arange(n), (np.arange(n) + 1) % n, np.full(n, n)]).ravel()
+    indices = np.concatenate([tris, np.arange(n)[::-1]])
+    offsets = np.concatenate([np.arange(n + 1) * 3, [4 * n]])
+    return Cage(p, (offsets, indices))
 
 
 @pytest.mark.parametrize("make, n", [(pillow, 10_000), (cone, 100_000)])
