@@ -74,7 +74,7 @@ def make_cage_primitive(kind, doc=None, scheme="catmull-clark", levels=3, **para
     """A SubdivSurface on a stored cage primitive: ``kind`` in ``"cube", "cylinder", "torus",
     "plane"`` with that primitive's parameters (see :mod:`.primitives`, e.g. ``sides``, ``rings``,
     ``nx``, ``ny``, ``divisions``)."""
-    points, faces = primitives.make(kind, **params)
+    points, faces = _primitive(kind, params)
     return make_subdiv_surface(points=points, faces=faces, scheme=scheme, levels=levels, doc=doc,
                                name=f"Subdiv{kind.capitalize()}")
 
@@ -94,6 +94,42 @@ def check_choice(value, choices, what):
     if not isinstance(value, str) or value not in choices:
         raise CageError(f"unknown {what} {value!r}; use one of {', '.join(choices)}")
     return value
+
+
+#: whole-number primitive parameters and their largest values (a cube of 1000 divisions
+#: already has 6 M faces); every other parameter is a size or a flag
+PRIMITIVE_COUNTS = {"divisions": 1000, "sides": 10_000, "segments": 10_000, "rings": 10_000,
+                    "nx": 3000, "ny": 3000}
+PRIMITIVE_FLAGS = ("caps",)
+
+
+def _primitive(kind, params):
+    """:func:`primitives.make` with every parameter checked first (:class:`CageError`)."""
+    import inspect
+    if not isinstance(kind, str) or kind not in primitives.KINDS:
+        raise CageError(f"unknown cage primitive {kind!r}; use one of {primitives.KINDS}")
+    known = inspect.signature(getattr(primitives, kind)).parameters
+    unknown = sorted(set(params) - set(known))
+    if unknown:
+        raise CageError(f"{kind}: unknown parameters {unknown}; it takes {sorted(known)}")
+    checked = {}
+    for name, value in params.items():
+        if name in PRIMITIVE_COUNTS:
+            checked[name] = check_levels(value, PRIMITIVE_COUNTS[name], f"{kind} {name}")
+        elif name in PRIMITIVE_FLAGS:
+            if not isinstance(value, (bool, np.bool_)):
+                raise CageError(f"{kind} {name} must be True or False, got {value!r}")
+            checked[name] = bool(value)
+        else:
+            if isinstance(value, (bool, np.bool_)) or not isinstance(
+                    value, (int, float, np.integer, np.floating)) or not np.isfinite(value) \
+                    or not value > 0:
+                raise CageError(f"{kind} {name} must be a finite number > 0, got {value!r}")
+            checked[name] = float(value)
+    try:
+        return primitives.make(kind, **checked)
+    except ValueError as exc:
+        raise CageError(str(exc)) from None
 
 
 def set_cage(obj, points, faces, recompute=True):

@@ -226,8 +226,16 @@ def make_subdiv_curve(source=None, points=None, scheme="cubic", levels=3, doc=No
     """
     if source is None and points is None:
         raise CageError("make_subdiv_curve needs a source object, or points")
-    if scheme not in SCHEMES:
+    if not isinstance(scheme, str) or scheme not in SCHEMES:
         raise CageError(f"unknown curve scheme {scheme!r}; use one of {SCHEMES}")
+    from ..core.schemes.base import check_levels
+    levels = check_levels(levels, MAX_LEVELS, "levels")          # before an object is added
+    if degree is not None:
+        degree = check_levels(degree, MAX_DEGREE, "degree")
+        if degree < 1:
+            raise CageError(f"degree must be in 1..{MAX_DEGREE}, got {degree}")
+    if output not in OUTPUTS:
+        raise CageError(f"unknown output {output!r}; use one of {OUTPUTS}")
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
     obj = doc.addObject("Part::FeaturePython", name)
     SubdivCurve(obj)

@@ -264,9 +264,12 @@ def stencils(n, degree=3, levels=1, closed=False, intervals=None):
 
 
 def _levels(levels):
-    if isinstance(levels, bool) or int(levels) != levels or int(levels) < 0:
-        raise CurveError(f"levels must be an integer >= 0, got {levels!r}")
-    return int(levels)
+    from .schemes.base import check_levels
+    try:
+        return check_levels(levels)              # whole numbers 0..64 only (None, "abc", 2.9: no)
+    except CageError as exc:
+        raise CurveError(f"levels must be an integer >= 0 (at most 64), got {levels!r}: "
+                         f"{exc}") from None
 
 
 def refine(points, degree=3, levels=1, closed=False, intervals=None):

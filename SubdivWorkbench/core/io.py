@@ -334,7 +334,7 @@ def _read_obj_fast(text):
             table = _fromstring(ftext.replace("/", " "), INDEX)
             width = 1 + slashes // n_tok
         else:
-            table, width = _fromstring(re.sub(r"/\S*", "", ftext), INDEX), 1
+            return None            # mixed or malformed references: the line parser checks them
         if table is None or table.size != width * n_tok:
             return None
         table = table.reshape(n_tok, width)
@@ -397,6 +397,11 @@ def _read_obj_lines(text):
     joined = " ".join(flat)
     face_line = np.repeat(np.asarray(f_lines, dtype=INDEX), sizes)
     base = np.repeat(np.asarray(f_nv, dtype=INDEX), sizes)
+    if re.search(r"[^0-9/+\- ]", joined) or re.search(r"(^| )[^ /]*(/[^ /]*){3,}", joined):
+        k = next((k for k, t in enumerate(flat)
+                 if not re.fullmatch(r"[+-]?\d+(/([+-]?\d+)?(/[+-]?\d*)?)?", t)), 0)
+        raise CageError(f"line {int(face_line[k])}: face reference {flat[k]!r} is not an "
+                        f"integer reference ('v', 'v/t', 'v//n' or 'v/t/n')")
     if "/" in joined:
         refs = [t.split("/") for t in flat]
         v_tok = [r[0] for r in refs]

@@ -66,6 +66,19 @@ class TestMakeValidatesFirst(DocCase):
                 sw.make_subdiv_shape(**args)
             self.assertEqual(self.doc.Objects, [])
 
+    def test_bad_primitive_parameters_are_refused_at_once(self):
+        import time
+        for kind, params in (("cube", dict(divisions=10 ** 7)), ("cube", dict(divisions="abc")),
+                             ("cube", dict(size=float("nan"))), ("torus", dict(sides=2.5)),
+                             ("plane", dict(nx=True)), ("cylinder", dict(caps="no")),
+                             ("cube", dict(colour=1)), ("sphere", {}),
+                             ("torus", dict(major_radius=1, minor_radius=2))):
+            t0 = time.perf_counter()
+            with self.assertRaises(CageError, msg=(kind, params)):
+                sw.make_cage_primitive(kind, doc=self.doc, **params)
+            self.assertLess(time.perf_counter() - t0, 1.0)
+        self.assertEqual(self.doc.Objects, [])
+
     def test_edits_that_name_no_edge_or_vertex_are_refused(self):
         surf = sw.make_subdiv_surface(points=CUBE_POINTS, faces=CUBE_FACES, levels=1,
                                       doc=self.doc)

@@ -216,6 +216,15 @@ def test_face_indices_must_be_integers(tmp_path, token):
         read_text(tmp_path, "idx.off", off)
 
 
+@pytest.mark.parametrize("fmt", ["{0}/{0}/{0}x", "{0}/{0}/{0}/{0}", "{0}/x", "{0}x/{0}",
+                                 "{0}/{0}/{0}.5"])
+def test_face_references_must_be_integers_in_every_part(tmp_path, fmt):
+    text = cube_obj_text().replace("f 1 2 4 3", "f " + " ".join(fmt.format(i) for i in
+                                                                 (1, 2, 4, 3)))
+    with pytest.raises(CageError, match="line 9|face"):
+        read_text(tmp_path, "ref.obj", "vt 0 0\nvn 0 0 1\n" + text)
+
+
 @pytest.mark.parametrize("tag", ["t crease 2/1/0 0 99999999999999999999999 1.0",
                                  "t crease 2/1/0 0 1.5 1.0", "t crease 2/1/0/4 0 1 1.0",
                                  "t hole 1/0/0 99999999999999999999999"])
