@@ -163,6 +163,8 @@ def set_knot_spacing(obj, edges, value, directed=False, recompute=True):
     quadratic scheme reads each end); otherwise both ends get the value."""
     _require(obj)
     _check_value(value)
+    if value is not None and not np.isfinite(value):
+        raise CageError(f"a knot spacing must be finite, got {value!r}")
     _require_edges(obj, edges)
     obj.KnotSpacings = edgedata.set_values(obj.KnotSpacings, edges, value,
                                            True if directed else "both")

@@ -174,7 +174,7 @@ def cone(n):
 def test_huge_faces_and_valences_are_refused_up_front_in_bytes(make, n, scheme):
     cage = make(n)
     t0 = time.perf_counter()
-    with pytest.raises(CageError, match="GiB"):
+    with pytest.raises(CageError, match="GiB|cubic"):
         make_subdivider(scheme).refine(cage, 1, limit=True)
     assert time.perf_counter() - t0 < 2.0
 
@@ -194,7 +194,24 @@ def test_the_memory_limit_is_a_setting():
     for bad in (0, -1, float("nan"), "1G", True):
         with pytest.raises(CageError):
             set_output_limit(bytes=bad)
-    assert (OUTPUT_LIMIT["points"], OUTPUT_LIMIT["bytes"]) == old
+    assert (OUTPUT_LIMIT["points"], OUTPUT_LIMIT["bytes"], OUTPUT_LIMIT["slow_ring"]) == old
+
+
+def test_cubic_time_limit_masks_are_refused_above_the_ring_setting():
+    cage = pillow(700)
+    sub = make_subdivider("nurss-cubic")
+    t0 = time.perf_counter()
+    with pytest.raises(CageError, match="cubic"):
+        sub.refine(cage, 1, limit=True)
+    assert time.perf_counter() - t0 < 1.0
+    assert sub.refine(cage, 1).n_vertices == sub.estimate(cage, 1)       # no limit: fast
+    old = set_output_limit(slow_ring=40)
+    try:
+        with pytest.raises(CageError, match="slow_ring"):
+            sub.refine(pillow(41), 1, limit=True)
+        assert sub.refine(pillow(40), 1, limit=True).n_vertices == 82
+    finally:
+        set_output_limit(*old)
 
 
 def test_the_memory_model_is_an_upper_bound_of_the_measured_peak():

@@ -33,7 +33,12 @@ def _default_bytes():
 #: Refusal thresholds, checked before anything is allocated: output points, and the memory
 #: (bytes) a refinement is estimated to need on the path it takes (:meth:`Subdivider.memory`).
 #: Raise them with :func:`set_output_limit` (or ``SUBDIV_MAX_BYTES`` in the environment).
-OUTPUT_LIMIT = {"points": 30_000_000, "bytes": _default_bytes()}
+OUTPUT_LIMIT = {"points": 30_000_000, "bytes": _default_bytes(), "slow_ring": 600}
+
+#: schemes whose limit masks take time cubic in the largest valence / face size (an eigen
+#: decomposition per ring): above ``OUTPUT_LIMIT["slow_ring"]`` they are refused, not run for
+#: minutes (nurss-cubic: about 5 s at 500, 30 s at 1000 here)
+CUBIC_TIME_LIMIT_MASKS = ("nurss-cubic",)
 
 #: levels beyond this are refused outright (every scheme at least doubles the points a level)
 MAX_LEVELS = 64
@@ -54,11 +59,12 @@ _DEFAULT_MODEL = (450, 2600, 100, 350)
 KNOT_SPAN = 1e60
 
 
-def set_output_limit(points=None, bytes=None):
-    """Change the largest number of output points and/or the memory (bytes) a refinement may
-    use; returns the previous ``(points, bytes)``."""
-    old = (OUTPUT_LIMIT["points"], OUTPUT_LIMIT["bytes"])
-    for key, value in (("points", points), ("bytes", bytes)):
+def set_output_limit(points=None, bytes=None, slow_ring=None):
+    """Change the largest number of output points, the memory (bytes) a refinement may use,
+    and/or the largest ring of the limit masks that take cubic time; returns the previous
+    ``(points, bytes, slow_ring)``."""
+    old = (OUTPUT_LIMIT["points"], OUTPUT_LIMIT["bytes"], OUTPUT_LIMIT["slow_ring"])
+    for key, value in (("points", points), ("bytes", bytes), ("slow_ring", slow_ring)):
         if value is None:
             continue
         if isinstance(value, bool) or not isinstance(value, numbers.Real) \
@@ -157,10 +163,15 @@ class Subdivider:
             raise CageError(f"output size: {levels} levels of {self.name} would make {shown} "
                             f"points, above the limit of {OUTPUT_LIMIT['points']:,} "
                             f"(core.set_output_limit(points=...))")
+        t = cage.topology
+        m = max(int(t.face_sizes.max(initial=0)), int(t.valence.max(initial=0)))
+        if limit and self.name in CUBIC_TIME_LIMIT_MASKS and m > OUTPUT_LIMIT["slow_ring"]:
+            raise CageError(f"output size: the {self.name} limit masks of a face or vertex of "
+                            f"{m} edges take time cubic in it; above "
+                            f"{OUTPUT_LIMIT['slow_ring']} they are refused (drop the limit, or "
+                            f"core.set_output_limit(slow_ring=...))")
         need = self.memory(cage, levels, limit)
         if need > OUTPUT_LIMIT["bytes"]:
-            t = cage.topology
-            m = max(int(t.face_sizes.max(initial=0)), int(t.valence.max(initial=0)))
             raise CageError(f"output size: {levels} levels of {self.name}"
                             f"{' with the limit' if limit else ''} would need about "
                             f"{need / 2 ** 30:,.1f} GiB ({n:,} points, largest face or valence "
