@@ -273,3 +273,40 @@ def test_cage_digest_round_trip_is_stable():
         Cage(np.array([tuple(p) for p in obj.CagePoints]), CUBE_FACES)
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+class TestTamperedProperties(DocCase):
+    """Property values a tampered file (or a careless macro) can hold: the recompute either
+    succeeds or fails with a CageError message in Status (never a raw Python error), and a
+    failure keeps the previous Mesh."""
+
+    text = st.text(alphabet="0123456789-.,einfa x", max_size=8)
+
+    @settings(max_examples=40, deadline=5000)
+    @given(st.dictionaries(text, text, max_size=3), st.dictionaries(text, text, max_size=3),
+           st.dictionaries(text, text, max_size=3),
+           st.lists(st.integers(-5, 10 ** 12), max_size=3),
+           st.floats(allow_nan=True), st.floats(allow_nan=True))
+    def test_any_property_values_give_a_result_or_a_clear_error(self, sharp, knots, corners,
+                                                                 holes, default_knot, weld):
+        if not hasattr(self, "surf"):
+            self.surf = sw.make_subdiv_surface(points=CUBE_POINTS, faces=CUBE_FACES, levels=1,
+                                               doc=self.doc)
+        self.surf.Sharpness, self.surf.KnotSpacings = {}, {}
+        self.surf.CornerSharpness, self.surf.HoleFaces = {}, []
+        self.surf.DefaultKnotSpacing = 1.0
+        self.doc.recompute()
+        good = mesh_points(self.surf.Mesh)
+        self.surf.Sharpness, self.surf.KnotSpacings = sharp, knots
+        self.surf.CornerSharpness, self.surf.HoleFaces = corners, holes
+        self.surf.DefaultKnotSpacing = default_knot
+        self.surf.WeldTolerance = weld
+        self.surf.Scheme = "nurss-quadratic" if knots else "catmull-clark"
+        self.doc.recompute()
+        if self.surf.isValid():
+            self.assertTrue(np.isfinite(mesh_points(self.surf.Mesh)).all())
+            return
+        self.assertTrue(self.surf.Status.startswith("Error: "), self.surf.Status)
+        self.assertIsNone(re.match(r"Error: [A-Za-z]*(Error|Exception): ", self.surf.Status),
+                          self.surf.Status)
+        np.testing.assert_array_equal(mesh_points(self.surf.Mesh), good)

@@ -283,3 +283,31 @@ def test_extreme_coordinates_give_finite_unit_normals(scale, scheme, tmp_path):
     out = tmp_path / "x.obj"
     got.write(str(out))
     assert "nan" not in out.read_text() and "inf" not in out.read_text()
+
+
+# ---- anything at all: a Cage or a CageError, never another exception -----------------------------
+scalars = st.one_of(st.integers(-3, 10), st.integers(2 ** 62, 2 ** 70), st.floats(),
+                    st.booleans(), st.text(max_size=3), st.none(), st.complex_numbers())
+face_lists = st.one_of(
+    st.lists(st.lists(st.integers(-2, 9), min_size=0, max_size=5), max_size=8),
+    st.lists(st.lists(scalars, max_size=4), max_size=4),
+    st.lists(scalars, max_size=4), scalars,
+    st.builds(lambda a: np.array(a), st.lists(st.lists(st.integers(0, 8), min_size=3,
+                                                       max_size=3), min_size=1, max_size=6)))
+edge_keys = st.one_of(st.sampled_from([(0, 1), (1, 0), "0-1", "1-0", (0, 4), (2, 3), "3-2"]),
+                      st.tuples(scalars, scalars), scalars)
+mappings = st.one_of(st.none(), st.dictionaries(edge_keys, st.one_of(st.floats(0, 12), scalars),
+                                                max_size=3), scalars)
+
+
+@settings(max_examples=150, deadline=2000)
+@given(st.one_of(st.just(CUBE_FACES), face_lists), mappings, mappings, mappings,
+       st.one_of(st.none(), face_lists))
+def test_any_arguments_give_a_cage_or_a_cage_error(faces, sharp, corner, knots, holes):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            Cage(CUBE_POINTS, faces, sharpness=sharp, corner_sharpness=corner, knots=knots,
+                 holes=holes)
+        except CageError:
+            pass
