@@ -675,7 +675,7 @@ def _off_binary_body(body, order, width):
     nv, nf, _ne = (int(v) for v in np.frombuffer(body, dtype=i4, count=3))
     if nv < 0 or nf < 0 or 12 + 4 * width * nv + 12 * nf > len(body):
         raise CageError(f"counts {nv} vertices, {nf} faces do not fit a file of "
-                        f"{len(body) + 0:,} bytes")
+                        f"{len(body):,} bytes")
     pos = 12
     points = np.frombuffer(body, dtype=f4, count=width * nv, offset=pos).reshape(nv, width)
     points = points[:, :3].astype(float)
@@ -684,24 +684,17 @@ def _off_binary_body(body, order, width):
     # one face after another: k, k indices, nc, nc colour values (read as words)
     sizes = np.zeros(nf, dtype=INDEX)
     starts = np.zeros(nf, dtype=INDEX)
-    w = 0
-    if nf and len(words) >= 2:
+    w = nf_done = 0
+    if nf and len(words) >= 2:                      # all faces alike: one reshape, no loop
         k0 = int(words[0])
         nc0 = int(words[k0 + 1]) if 0 <= k0 < len(words) - 1 else -1
         step = k0 + 2 + nc0
-        if k0 >= 0 and nc0 >= 0 and step * nf <= len(words):
+        if k0 >= 0 and 0 <= nc0 <= 4 and step * nf <= len(words):
             table = words[:step * nf].reshape(nf, step)
             if (table[:, 0] == k0).all() and (table[:, k0 + 1] == nc0).all():
                 sizes[:] = k0
                 starts[:] = np.arange(nf, dtype=INDEX) * step + 1
-                w = step * nf
-                nf_done = nf
-            else:
-                nf_done = 0
-        else:
-            nf_done = 0
-    else:
-        nf_done = 0
+                w, nf_done = step * nf, nf
     for f in range(nf_done, nf):                    # faces of different sizes: walk the counts
         if w >= len(words):
             raise CageError(f"the file ends inside face {f}")
@@ -713,6 +706,8 @@ def _off_binary_body(body, order, width):
             raise CageError(f"face {f}: bad colour count {nc}")
         sizes[f], starts[f] = k, w + 1
         w += k + 2 + nc
+    if w > len(words):
+        raise CageError(f"the file ends inside the colour of face {nf - 1}")
     rest = body[pos + 4 * w:]
     if rest.strip(b" \t\r\n\0"):
         raise CageError(f"{len(rest)} bytes after the last face")
