@@ -123,6 +123,12 @@ class SubdivCurve(StoredState):
     def onDocumentRestored(self, obj):
         """Checks and migrations of restored documents live here, in one place."""
         error = getattr(self, "_state_error", "the stored proxy state could not be read")
+        from .proxy import report_state_error, wrong_type
+        wrong = wrong_type(obj, "Part::FeaturePython")
+        if wrong:                                # a tampered file: not ours to set up
+            self._state_error = wrong
+            report_state_error(obj, f"Error: {wrong}")
+            return
         self._state_error = error
         setup_properties(obj)
         if error:
