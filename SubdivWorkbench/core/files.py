@@ -70,10 +70,12 @@ def check_target(path):
 def atomic_path(path, suffix=None):
     """A temporary path in ``path``'s folder (same extension, for writers that choose the format
     by it); renamed over ``path`` when the block ends without an error and the file exists and
-    is not empty, removed otherwise. Raises :class:`CageError` for a missing folder."""
+    is not empty, removed otherwise. A symbolic link is followed (its target is replaced, the
+    link stays). Raises :class:`CageError` for a missing folder."""
     path = os.fspath(path)
-    folder = check_target(path)
-    mode = _target_mode(path)
+    target = os.path.realpath(path) if os.path.islink(path) else path
+    folder = check_target(target)
+    mode = _target_mode(target)
     ext = suffix if suffix is not None else os.path.splitext(path)[1]
     try:
         fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".tmp-", suffix=ext,
@@ -88,7 +90,7 @@ def atomic_path(path, suffix=None):
             raise CageError(f"{path}: the writer produced no data")
         _fsync_file(tmp)
         os.chmod(tmp, mode)
-        os.replace(tmp, path)
+        os.replace(tmp, target)
         done = True
         _fsync_folder(folder)
     except OSError as exc:

@@ -92,6 +92,15 @@ def test_a_killed_rename_keeps_the_old_file(tmp_path, monkeypatch):
     assert target.read_bytes() == b"previous" and os.listdir(tmp_path) == ["cube.ply"]
 
 
+def test_a_symlinked_target_is_replaced_through_the_link(tmp_path):
+    real = tmp_path / "real.obj"
+    real.write_text("old")
+    link = tmp_path / "link.obj"
+    link.symlink_to(real)
+    io.write(Cage(CUBE_POINTS, CUBE_FACES), str(link))
+    assert link.is_symlink() and same_cage(io.read(str(real)))
+
+
 def test_writing_into_a_missing_folder_says_so(tmp_path):
     with pytest.raises(CageError, match="does not exist"):
         io.write(Cage(CUBE_POINTS, CUBE_FACES), str(tmp_path / "nope" / "a.obj"))
