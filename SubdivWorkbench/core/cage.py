@@ -374,7 +374,7 @@ class Cage:
         ``check=False`` takes an (n, 3) float array as it is, e.g. one just computed)."""
         if not check:
             return Cage.from_topology(points, self.topology, **self._attributes())
-        points = np.asarray(points, dtype=float)
+        points = _points_array(points)
         if points.shape != (self.n_vertices, 3):
             raise CageError(f"expected {self.n_vertices} points, got shape {points.shape}")
         bad = np.flatnonzero(~np.isfinite(points).all(axis=1))

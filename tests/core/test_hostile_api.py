@@ -61,6 +61,12 @@ def test_bad_points_are_refused(points, named):
         Cage(points, CUBE_FACES)
 
 
+def test_with_points_refuses_complex_and_masked_points():
+    for bad in (CUBE_POINTS + 1j, np.ma.masked_array(CUBE_POINTS, mask=CUBE_POINTS > 0.5)):
+        with pytest.raises(CageError):
+            cube().with_points(bad)
+
+
 bad_keys = st.one_of(
     st.tuples(st.integers(0, 7), st.integers(0, 7), st.integers(0, 7)),
     st.tuples(st.floats(0.1, 6.9).filter(lambda v: v != int(v)), st.integers(0, 7)),
