@@ -78,8 +78,8 @@ def atomic_path(path, suffix=None):
     mode = _target_mode(target)
     ext = suffix if suffix is not None else os.path.splitext(path)[1]
     try:
-        fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".tmp-", suffix=ext,
-                                   dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(target)[:80] + ".tmp-",
+                                   suffix=ext[:20], dir=folder)     # short: NAME_MAX is 255
     except OSError as exc:
         raise CageError(f"{path}: cannot write: {exc.strerror or exc}") from None
     os.close(fd)

@@ -101,6 +101,12 @@ def test_a_symlinked_target_is_replaced_through_the_link(tmp_path):
     assert link.is_symlink() and same_cage(io.read(str(real)))
 
 
+def test_a_name_as_long_as_the_system_allows_is_written(tmp_path):
+    target = tmp_path / ("x" * 251 + ".obj")
+    io.write(Cage(CUBE_POINTS, CUBE_FACES), str(target))
+    assert same_cage(io.read(str(target))) and len(os.listdir(tmp_path)) == 1
+
+
 def test_writing_into_a_missing_folder_says_so(tmp_path):
     with pytest.raises(CageError, match="does not exist"):
         io.write(Cage(CUBE_POINTS, CUBE_FACES), str(tmp_path / "nope" / "a.obj"))
