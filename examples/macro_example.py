@@ -26,12 +26,14 @@ box.Length, box.Width, box.Height = 20, 10, 10
 surf = sw.make_subdiv_surface(source=box, scheme="catmull-clark", levels=3, doc=doc)
 print(surf.Status)
 
-# 2. a crease: the three cage edges at vertex 0 infinitely sharp, a semi-sharp edge (1, 2)
-corner = [tuple(e) for e in sw.cage_edges(surf).tolist() if 0 in e]
+# 2. a crease: the three cage edges at vertex 0 infinitely sharp, a semi-sharp edge elsewhere
+edges = [tuple(e) for e in sw.cage_edges(surf).tolist()]
+corner = [e for e in edges if 0 in e]
+others = [e for e in edges if 0 not in e]
 sw.set_sharpness(surf, corner, float("inf"))
-sw.set_sharpness(surf, [(1, 2)], 2.0)
+sw.set_sharpness(surf, others[:1], 2.0)
 # knot spacings (read by the NURSS schemes): 0 is a crease
-sw.set_knot_spacing(surf, [(4, 5)], 0.5)
+sw.set_knot_spacing(surf, others[-1:], 0.5)
 
 # 3. the Box changes, the surface follows
 box.Height = 15
