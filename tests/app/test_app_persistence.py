@@ -37,7 +37,8 @@ class TestRoundTrip(DocCase):
         box.Height = 4
         self.surf = sw.make_subdiv_surface(source=box, levels=2, doc=self.doc)
         sw.set_sharpness(self.surf, [(0, 1)], float("inf"), recompute=False)
-        sw.set_knot_spacing(self.surf, [(1, 2)], 0.5, recompute=False)
+        far = [tuple(e) for e in sw.cage_edges(self.surf).tolist() if not {0, 1} & set(e)]
+        sw.set_knot_spacing(self.surf, far[:1], 0.5, recompute=False)
         self.surf.BoundaryMode = "edge-and-corner"
         self.doc.recompute()
         self.assertTrue(self.surf.isValid(), self.surf.Status)
