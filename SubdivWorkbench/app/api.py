@@ -173,7 +173,8 @@ def set_knot_spacing(obj, edges, value, directed=False, recompute=True):
 
 
 def set_sharpness(obj, edges, value, recompute=True):
-    """Crease sharpness ``value`` (>= 0, ``float("inf")`` sharp; None = smooth) on cage ``edges``."""
+    """Crease sharpness ``value`` (>= 0, ``float("inf")`` sharp; None = smooth) on cage
+    ``edges`` (pairs that are not edges of the current cage are refused)."""
     _require(obj)
     _check_value(value)
     _require_edges(obj, edges)

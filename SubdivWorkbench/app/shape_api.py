@@ -37,7 +37,8 @@ def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-cla
             warnings.simplefilter("ignore")
             convert.make_cage(points, faces, sharpness=sharpness, knots=knots)
     elif getattr(getattr(surface, "Proxy", None), "Type", None) != "SubdivSurface":
-        raise CageError(f"surface must be a SubdivSurface, got {getattr(surface, 'Label', surface)!r}")
+        label = getattr(surface, "Label", surface)
+        raise CageError(f"surface must be a SubdivSurface, got {label!r}")
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
     obj = doc.addObject("Part::FeaturePython", name)
     SubdivShape(obj)

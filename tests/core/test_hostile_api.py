@@ -275,7 +275,6 @@ def test_knots_spanning_too_far_are_refused_not_nan():
 def test_extreme_coordinates_give_finite_unit_normals(scale, scheme, tmp_path):
     from tests.core.shapes import mixed_cage
     if scheme == "loop":
-        from SubdivWorkbench.core import io
         cage = Cage(CUBE_POINTS, Cage(CUBE_POINTS, CUBE_FACES).triangles())
     else:
         pts, faces = mixed_cage()

@@ -175,8 +175,9 @@ class Subdivider:
             raise CageError(f"output size: {levels} levels of {self.name}"
                             f"{' with the limit' if limit else ''} would need about "
                             f"{need / 2 ** 30:,.1f} GiB ({n:,} points, largest face or valence "
-                            f"{m}), above the memory limit of {OUTPUT_LIMIT['bytes'] / 2 ** 30:,.1f}"
-                            f" GiB (core.set_output_limit(bytes=...) or SUBDIV_MAX_BYTES)")
+                            f"{m}), above the memory limit of "
+                            f"{OUTPUT_LIMIT['bytes'] / 2 ** 30:,.1f} GiB "
+                            f"(core.set_output_limit(bytes=...) or SUBDIV_MAX_BYTES)")
         return levels
 
     def plan(self, cage, levels, limit=False, progress=None):
