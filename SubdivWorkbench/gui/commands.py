@@ -155,7 +155,12 @@ class Export(_Command):
         obj = selected_surfaces()[0]
         path = ask_export_path(obj)
         if path:
-            api.export_mesh(obj, path)
+            from ..core import CageError
+            try:
+                api.export_mesh(obj, path)
+            except (CageError, ValueError) as exc:        # a missing folder, a bad extension
+                FreeCAD.Console.PrintError(f"SubdivWorkbench: not written: {exc}\n")
+                return
             FreeCAD.Console.PrintMessage(f"SubdivWorkbench: wrote {path}\n")
 
 

@@ -54,7 +54,12 @@ class ExportShape:
         obj = FreeCADGui.Selection.getSelection()[0]
         path = ask_export_path(obj)
         if path:
-            shape_api.export_shape(obj, path)
+            from ..core import CageError
+            try:
+                shape_api.export_shape(obj, path)
+            except (CageError, ValueError) as exc:        # a missing folder, a bad extension
+                FreeCAD.Console.PrintError(f"SubdivWorkbench: not written: {exc}\n")
+                return
             FreeCAD.Console.PrintMessage(f"SubdivWorkbench: wrote {path}\n")
 
 
