@@ -1,11 +1,14 @@
 """B-rep of a subdivision limit surface: B-spline faces (``Part.BSplineSurface``), sewn into a
-shell, a ``Part.Solid`` for closed cages (App layer, no GUI).
+shell per connected piece, a ``Part.Solid`` for each closed piece, a compound of them when the cage
+has several pieces (App layer, no GUI).
 
 The patches come from :mod:`SubdivWorkbench.core.bspline_patches` (exact where the surface is a
 spline, a small approximated corner cell at each irregular vertex). Surfaces are made with
 ``buildFromPolesMultsKnots`` (the constructor ignores the periodic flags, which must be bool);
 the faces are sewn by OCCT (``sewShape``: shared edges become one edge, T-junctions of packed
-rectangles are cut), and the shell of a closed cage becomes a solid with outward orientation.
+rectangles are cut), every closed shell becomes a solid with outward orientation (a point beyond
+its bounding box must classify outside), and the face count and area are checked against the
+patches, so no patch is dropped silently.
 """
 
 import time
@@ -20,6 +23,8 @@ from ..core import bspline_patches as bp
 
 #: sewing tolerance relative to the cage size (patch boundaries agree to ~1e-14 of it)
 SEW_TOLERANCE = 1e-7
+#: relative difference allowed between the areas of the patch faces and of the sewn shape
+AREA_TOLERANCE = 1e-3
 
 
 def surface_of(patch):
@@ -37,8 +42,32 @@ def faces_of(patchset):
     return [Part.Face(surface_of(p)) for p in patchset.patches]
 
 
-def shape_from_patches(patchset, tolerance=None, solid=True):
-    """``(shape, info)``: the sewn shell (or solid when closed and ``solid``) of the patches."""
+def _outward(solid):
+    """``solid`` oriented outward: a point beyond its bounding box must classify as outside
+    (``isInside`` is ~10x cheaper than the sign of ``Volume`` on many-span faces)."""
+    bb = solid.BoundBox
+    far = FreeCAD.Vector(bb.XMax + max(bb.DiagonalLength, 1e-300), bb.YMax, bb.ZMax)
+    if solid.isInside(far, 0.0, True):
+        solid.reverse()
+    return solid
+
+
+def _pieces(sewn, faces):
+    """Shells of the sewn shape, and a one-face shell for every face sewing left in no shell (a
+    piece of one patch, or a face that touches nothing)."""
+    shells = [sewn] if sewn.ShapeType == "Shell" else list(sewn.Shells)
+    if sewn.ShapeType == "Face":
+        return [Part.Shell([sewn])]
+    in_shell = {f.hashCode() for s in shells for f in s.Faces}
+    loose = [f for f in sewn.Faces if f.hashCode() not in in_shell]
+    return shells + [Part.Shell([f]) for f in loose]
+
+
+def shape_from_patches(patchset, tolerance=None, solid=True, check_area=False):
+    """``(shape, info)``: the sewn B-rep of the patches: one shell per connected piece (a solid
+    when it is closed and ``solid``), a compound when there are several pieces. Every patch must
+    end up in the result: the face count (and with ``check_area`` the total area, by OCCT) is
+    checked against the patches' faces (a ``CageError`` names the difference)."""
     size = max(patchset.base.bounding_size(), 1e-300)
     tol = SEW_TOLERANCE * size if tolerance is None else float(tolerance)
     t0 = time.perf_counter()
@@ -49,23 +78,35 @@ def shape_from_patches(patchset, tolerance=None, solid=True):
     else:
         sewn = Part.makeCompound(faces)
         sewn.sewShape(tol)
-    shells = sewn.Shells if sewn.ShapeType != "Shell" else [sewn]
+    shells = _pieces(sewn, faces)
     if not shells:
         raise CageError("B-rep: sewing gave no shell")
+    parts = []
+    for s in shells:
+        if solid and s.isClosed():
+            parts.append(_outward(Part.Solid(s)))
+        else:
+            parts.append(s)
+    shape = parts[0] if len(parts) == 1 else Part.makeCompound(parts)
     closed = all(s.isClosed() for s in shells)
-    if closed and solid:
-        solids = []
-        for s in shells:
-            so = Part.Solid(s)
-            if so.Volume < 0:
-                so.reverse()
-            solids.append(so)
-        shape = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
-    else:
-        shape = shells[0] if len(shells) == 1 else Part.makeCompound(shells)
+    # every patch is a face of the result: sewing merges edges and never faces, so the count is
+    # the check (OCCT's Area costs ~10 ms a many-span face: measured in the tests, and with
+    # check_area, against the patches' faces)
+    if len(shape.Faces) != len(faces):
+        raise CageError(f"B-rep: the sewn shape has {len(shape.Faces)} faces, the patches "
+                        f"{len(faces)}: sewing lost faces")
+    if check_area:
+        areas = [f.Area for f in faces]
+        area, got = float(sum(areas)), float(shape.Area)
+        # one Gauss rule per face: 1e-5..1e-4 off on faces with many knot spans, recomputed on
+        # the sewn edges; a badly trimmed face loses more than half the smallest face
+        if abs(got - area) > min(AREA_TOLERANCE * area, 0.5 * min(areas)):
+            raise CageError(f"B-rep: the sewn shape has area {got:.9g}, its {len(faces)} "
+                            f"patches {area:.9g}: sewing lost faces")
     t2 = time.perf_counter()
     info = dict(patches=len(faces), faces=len(shape.Faces), edges=len(shape.Edges),
                 shells=len(shells), closed=bool(closed), type=shape.ShapeType,
+                pieces=len(parts), solids=sum(1 for p in parts if p.ShapeType == "Solid"),
                 valid=bool(shape.isValid()), surfaces_s=t1 - t0, sew_s=t2 - t1,
                 tolerance=tol)
     return shape, info
@@ -75,25 +116,39 @@ def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=Tru
     """``(shape, info)``: the limit surface of ``cage`` as a valid B-rep (see the module docstring).
 
     ``info`` has counts, times, the patch summary and the spoke continuity measured on the patches
-    (``max_gap``, ``max_angle`` in degrees over smooth irregular vertices, ``cone_points``; numpy,
-    along every spoke of every extraordinary point, where the only G1 defect is). ``report=True``
-    adds :func:`continuity_report` of the B-rep (every shared edge, evaluated by OCCT; seconds on
-    big shapes) as ``info["report"]`` and takes the larger of both."""
+    (numpy, along every smooth spoke of every extraordinary point, where the only G1 defect is):
+    ``max_gap`` (relative to the cage size, all spokes), ``max_angle`` in degrees over *smooth*
+    extraordinary vertices only, ``crease_max_angle`` over those on creases (their sectors' tangent
+    planes are fitted), ``cone_points``. ``report=True`` adds :func:`continuity_report` of the
+    B-rep (every shared edge, evaluated by OCCT, creases included; seconds on big shapes) as
+    ``info["report"]``, the area check of the sewn shape, and per extraordinary vertex the
+    deviation of its corner cells from the limit surface inside them
+    (:func:`~..core.bspline_patches.corner_deviation`): ``info["corners"]`` ``{vertex: {kind,
+    deviation (relative to the size), angle (degrees)}}``, ``max_deviation`` and
+    ``max_corner_angle`` (smooth vertices)."""
     t0 = time.perf_counter()
     ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
     t1 = time.perf_counter()
-    shape, info = shape_from_patches(ps, tolerance, solid)
+    shape, info = shape_from_patches(ps, tolerance, solid, check_area=report)
     sc = bp.spoke_continuity(ps)
     size = max(cage.bounding_size(), 1e-300)
-    smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]
+    smooth = [(g, a) for g, a, kind in sc.values() if kind == "smooth"]
+    crease = [a for g, a, kind in sc.values() if kind == "crease"]
     if report:
         rep = continuity_report(shape)
         info["report"] = {k: v for k, v in rep.items() if k != "edges"}
-        smooth.append((rep["max_gap"], rep["max_angle"]))
+        cd = bp.corner_deviation(ps)
+        info["corners"] = {int(v): dict(kind=k, deviation=d, angle=a)
+                           for v, (d, a, k) in cd.items()}
+        info["max_deviation"] = max([d for d, _, _ in cd.values()], default=0.0)
+        info["max_corner_angle"] = max([a for _, a, k in cd.values() if k == "smooth"],
+                                       default=0.0)
     info.update(cage_faces=cage.n_faces, patches_s=t1 - t0, total_s=time.perf_counter() - t0,
                 summary=ps.summary(), irregular_vertices=len(ps.irregular_vertices),
-                max_gap=max([g for g, _ in smooth], default=0.0) / size,
+                max_gap=max([x[0] for x in sc.values()] +
+                            ([info["report"]["max_gap"]] if report else []), default=0.0) / size,
                 max_angle=max([a for _, a in smooth], default=0.0),
+                crease_max_angle=max(crease, default=0.0),
                 cone_points=sum(1 for *_, kind in sc.values() if kind == "cone"))
     if not info["valid"]:
         raise CageError(f"B-rep: the sewn shape is not valid ({info})")
@@ -160,19 +215,29 @@ EXPORT_FORMATS = {"step": "step", "stp": "step", "iges": "iges", "igs": "iges", 
 
 
 def export(shape, path):
-    """Write ``shape`` to ``path`` as STEP, IGES or BREP (chosen by the extension)."""
-    ext = str(path).rsplit(".", 1)[-1].lower()
+    """Write ``shape`` to ``path`` as STEP, IGES or BREP (chosen by the extension), atomically:
+    OCCT writes a temporary file in the same folder, renamed over ``path`` when it succeeded
+    (:func:`..core.files.atomic_path`). A missing folder or a null shape: :class:`CageError`."""
+    from ..core.files import atomic_path
+    path = str(path)
+    ext = path.rsplit(".", 1)[-1].lower()
     kind = EXPORT_FORMATS.get(ext)
     if kind is None:
         raise ValueError(f"export to .{ext} is not supported; use .step/.stp, .iges/.igs or "
                          f".brep/.brp")
-    if kind == "step":
-        shape.exportStep(str(path))
-    elif kind == "iges":
-        shape.exportIges(str(path))
-    else:
-        shape.exportBrep(str(path))
-    return str(path)
+    if shape is None or shape.isNull():
+        raise CageError(f"{path}: nothing to export (the shape is empty; recompute the feature)")
+    with atomic_path(path) as tmp:
+        try:
+            if kind == "step":
+                shape.exportStep(tmp)
+            elif kind == "iges":
+                shape.exportIges(tmp)
+            else:
+                shape.exportBrep(tmp)
+        except Exception as exc:                # OCCT: "Writing of STEP failed" and the like
+            raise CageError(f"{path}: {kind.upper()} export failed: {exc}") from None
+    return path
 
 
 def precise_volume(shape, order=5):

@@ -194,17 +194,16 @@ class MeshHandover:
         self.n_points = int(n_points)
         self.triangles = tri
         self.neighbours = neighbours
-        self.facets = np.empty((len(tri), 6), dtype="<u4")
-        self.facets[:, :3] = tri
-        self.facets[:, 3:] = neighbours
+        self.facets = bms_facets(tri, neighbours)
 
     def mesh(self, points):
         """The ``Mesh.Mesh`` of these points (checked: shape, finite, single precision)."""
         pts = _check_points(points)
         if len(pts) != self.n_points:
             raise CageError(f"{len(pts)} mesh points for a topology of {self.n_points}")
-        mesh = _read_temp(".bms", lambda path: _write_bms_facets(path, pts, self.facets))
-        if mesh.CountPoints != len(pts) or mesh.CountFacets != len(self.facets):
+        mesh = _read_temp(".bms", lambda path: write_bms(path, pts, self.triangles, None,
+                                                         facets=self.facets))
+        if mesh.CountPoints != len(pts) or mesh.CountFacets != len(self.triangles):
             mesh = _mesh_via_lists(pts, self.triangles)     # another BMS layout
         return mesh
 
@@ -216,21 +215,23 @@ def _mesh_via_lists(pts, tri):
     return Mesh.Mesh(([vec(*p) for p in pts.tolist()], [tuple(f) for f in tri.tolist()]))
 
 
-def write_bms(path, pts, tri, neighbours):
-    """FreeCAD's binary mesh file (``MeshKernel::Write``): header, points, facets, bounding box."""
+def bms_facets(tri, neighbours):
+    """The facet block of a BMS file (corners and neighbours), for :func:`write_bms`."""
     facets = np.empty((len(tri), 6), dtype="<u4")
     facets[:, :3] = tri
     facets[:, 3:] = neighbours
-    _write_bms_facets(path, np.asarray(pts, dtype="<f4"), facets)
+    return facets.tobytes()
 
 
-def _write_bms_facets(path, pts, facets):
+def write_bms(path, pts, tri, neighbours, facets=None):
+    """FreeCAD's binary mesh file (``MeshKernel::Write``): header, points, facets, bounding box.
+    ``facets``: the facet block from :func:`bms_facets` when already made (a live drag)."""
     with open(path, "wb") as f:
         f.write(_BMS_MAGIC)
         f.write(b"SubdivWorkbench".ljust(256, b" "))
-        f.write(struct.pack("<II", len(pts), len(facets)))
-        f.write(memoryview(np.ascontiguousarray(pts, dtype="<f4")))
-        f.write(memoryview(facets))
+        f.write(struct.pack("<II", len(pts), len(tri)))
+        f.write(pts.astype("<f4", copy=False).tobytes())
+        f.write(facets if facets is not None else bms_facets(tri, neighbours))
         if len(pts):
             lo, hi = pts.min(axis=0), pts.max(axis=0)
         else:
@@ -335,6 +336,12 @@ def cage_data_from_shape(shape, tolerance=None):
     Each face's outer wire gives one polygon, ordered counter-clockwise seen from the face's
     outward normal (face orientation respected). Raises :class:`CageError` naming the faces that
     have curved edges, holes or are not planar.
+
+    Numbering (what per-edge and per-vertex values are keyed by) does not depend on the FreeCAD
+    version: cage points follow the shape's own ``shape.Vertexes`` order (the order FreeCAD
+    stores; vertices closer than the tolerance become the first of them, vertices on no face
+    are left out), faces follow ``shape.Faces`` and each polygon starts at its lowest point
+    number. (``OuterWire.OrderedVertexes`` starts at another corner on 1.0 than on 0.20.2.)
     """
     import Part
 
@@ -378,8 +385,32 @@ def cage_data_from_shape(shape, tolerance=None):
         raise CageError("the shape is not a polygon cage; " + "; ".join(problems),
                         curved + holes + nonplanar)
     tol = default_tolerance(corners) if tolerance is None else float(tolerance)
-    points, index = weld(corners, tol)
-    return points, _faces_after_weld(corner_faces, index)
+    vertexes = np.array([tuple(v.Point) for v in shape.Vertexes], dtype=float).reshape(-1, 3)
+    offset = len(vertexes)
+    points, index = weld(np.concatenate([vertexes, np.asarray(corners, dtype=float)
+                                         .reshape(-1, 3)]), tol)
+    faces = _faces_after_weld([range(r.start + offset, r.stop + offset) for r in corner_faces],
+                              index)
+    return _start_at_lowest(*_drop_unused(points, faces))
+
+
+def _drop_unused(points, faces):
+    """Points no face uses removed, the others renumbered in order."""
+    used = np.zeros(len(points), dtype=bool)
+    used[[v for f in faces for v in f]] = True
+    if used.all():
+        return points, faces
+    new = np.cumsum(used) - 1
+    return points[used], [tuple(int(new[v]) for v in f) for f in faces]
+
+
+def _start_at_lowest(points, faces):
+    """Each face rotated (order kept) to start at its lowest point number."""
+    out = []
+    for f in faces:
+        k = f.index(min(f))
+        out.append(tuple(f[k:]) + tuple(f[:k]))
+    return points, out
 
 
 def _names(ids):
@@ -401,6 +432,20 @@ def cage_data_from_mesh(mesh, tolerance=None):
     tol = default_tolerance(pts) if tolerance is None else float(tolerance)
     points, index = weld(pts, tol)
     return points, _faces_after_weld(tri.tolist(), index)
+
+
+def source_kind(obj):
+    """What :func:`cage_data_from_object` reads from ``obj``: ``"surface"`` (a SubdivSurface's
+    output), ``"mesh"``, ``"shape"`` (a Part shape) or None."""
+    proxy = getattr(obj, "Proxy", None)
+    if proxy is not None and hasattr(proxy, "output_cage"):
+        return "surface"
+    if obj.isDerivedFrom("Mesh::Feature"):
+        return "mesh"
+    shape = getattr(obj, "Shape", None)
+    if shape is not None and not shape.isNull():
+        return "shape"
+    return None
 
 
 def cage_data_from_object(obj, tolerance=None):

@@ -31,7 +31,8 @@ import FreeCAD
 
 from ..core import BOUNDARY_MODES, CREASE_METHODS, CageError, available_schemes, make_subdivider
 from ..core.schemes._sharp import visible_faces
-from . import compat, convert, edgedata
+from ..core.schemes.base import check_levels
+from . import compat, convert, edgedata, proxy as _proxy
 from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivSurface"
@@ -76,7 +77,13 @@ PROPERTIES = (
      _T("App::Property", "Corner sharpness by cage vertex 'i' (inf = sharp corner)")),
     ("App::PropertyString", "Status", "Status",
      _T("App::Property", "Counts, time and the last error of the recompute")),
+    ("App::PropertyString", "CageNumbering", "Cage",
+     _T("App::Property", "How the cage from a Source is numbered (empty: before 'vertexes')")),
 )
+
+#: how cages from Part sources are numbered now (:func:`convert.cage_data_from_shape`): by the
+#: shape's own vertex order. Objects saved before it have no ``CageNumbering`` (read as "").
+CAGE_NUMBERING = "vertexes"
 
 
 def setup_properties(obj, defaults=None):
@@ -100,6 +107,8 @@ def setup_properties(obj, defaults=None):
     level = int(obj.Levels)
     obj.Levels = (min(max(level, 0), MAX_LEVELS), 0, MAX_LEVELS, 1)
     obj.setEditorMode("Status", 1)          # read-only
+    obj.setEditorMode("CageNumbering", 2)   # hidden
+    _proxy.add_digest_property(obj)
     for name, value in defaults.items():
         setattr(obj, name, value)
 
@@ -115,12 +124,15 @@ class SubdivSurface(StoredState):
         self._state_error = None
         obj.Proxy = self
         setup_properties(obj, defaults)
+        obj.CageNumbering = CAGE_NUMBERING
         self._reset()
 
     def _reset(self):
         self._cache_key = None
         self._plan = None
         self._handover = None             # convert.MeshHandover of the cached plan's output
+        self._triangles = None            # its triangles and facet neighbours (live preview)
+        self._neighbours = None
         self._hidden_faces = 0
         self._positions = None
         #: how many times a Plan was built (tests check that point edits reuse it)
@@ -132,10 +144,29 @@ class SubdivSurface(StoredState):
         error = getattr(self, "_state_error", "the stored proxy state could not be read "
                                               "(not JSON, tampered with or from another program)")
         self._reset()
+        wrong = _proxy.wrong_type(obj, "Mesh::FeaturePython")
+        if wrong:                                # not ours to set up: refuse, say so
+            self._state_error = wrong
+            _proxy.report_state_error(obj, f"Error: {wrong}")
+            return
+        had_digest = "CageDigest" in obj.PropertiesList
         self._state_error = error
         level = int(obj.Levels) if "Levels" in obj.PropertiesList else 0
+        old_numbering = "CageNumbering" not in obj.PropertiesList
         setup_properties(obj)
         problems = [error] if error else []
+        bad_cage = _proxy.digest_problem(obj) if had_digest else None
+        if bad_cage:
+            self._cage_error = bad_cage
+            problems.append(bad_cage + "; set the cage again (set_cage) or restore a good file")
+        else:
+            notes = self._renumber_restored(obj) if old_numbering and not error else []
+            problems += [n for n in notes if n.startswith("the cage could not")]
+            notes = [n for n in notes if n not in problems]
+            if notes and not problems:
+                set_if_changed(obj, "Status", "; ".join(notes))
+            if not had_digest or not obj.CageDigest or old_numbering:
+                obj.CageDigest = _proxy.cage_digest(obj)     # the cage as it is now (renumbered)
         if not 0 <= level <= MAX_LEVELS:
             problems.append(f"Levels {level} in the file is outside 0..{MAX_LEVELS}; "
                             f"set to {obj.Levels}")
@@ -145,12 +176,41 @@ class SubdivSurface(StoredState):
             FreeCAD.Console.PrintError(f"{obj.Label}: {text}\n")
         attach_view_provider(obj)
 
+    def _renumber_restored(self, obj):
+        """A document saved before Part sources were numbered by their vertex order: renumber
+        the stored cage now, while it still matches the restored Source, so that the
+        per-edge values follow their edges by position (:func:`follow_renumbering`). Returns
+        notes (values that could not be placed are among them: :func:`follow_renumbering`
+        warns about them too) or the reason the Source could not be read."""
+        if obj.Source is None or convert.source_kind(obj.Source) != "shape":
+            obj.CageNumbering = CAGE_NUMBERING
+            return []
+        try:
+            tol = obj.WeldTolerance if obj.WeldTolerance > 0 else None
+            points, faces = convert.cage_data_from_object(obj.Source, tol)
+            points = convert.to_local(points, obj.Placement)
+            notes = follow_renumbering(obj, points, faces)
+            self._store_cage(obj, points, faces)
+        except Exception as exc:         # reported; the next recompute tries again
+            return [f"the cage could not be renumbered on opening: {exc}"]
+        return notes
+
+    def onChanged(self, obj, prop):
+        if prop in _proxy.CAGE_PROPERTIES:
+            doc = getattr(obj, "Document", None)
+            if doc is not None and not getattr(doc, "Restoring", False):
+                self._cage_error = None          # a new cage was set: the old doubt is gone
+            _proxy.update_digest(obj, prop)
+
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
         start = time.perf_counter()
         try:
             if getattr(self, "_state_error", None):
                 raise CageError(f"not recomputed: {self._state_error}; recreate the object")
+            if getattr(self, "_cage_error", None) and obj.Source is None:
+                stored_cage(obj)                  # its own message when the lists disagree
+                raise CageError(f"not recomputed: {self._cage_error}")
             cage, notes = self.build_cage(obj)
             pos, reused = self._compute(obj, cage)
             mesh = self._handover.mesh(pos)
@@ -174,9 +234,11 @@ class SubdivSurface(StoredState):
         """``(Cage, notes)`` from the Source or the stored cage with the per-edge values."""
         notes = []
         if obj.Source is not None:
+            check_source_chain(obj)               # before the stored cage can be overwritten
             tol = obj.WeldTolerance if obj.WeldTolerance > 0 else None
             points, faces = convert.cage_data_from_object(obj.Source, tol)
             points = convert.to_local(points, obj.Placement)
+            notes += follow_renumbering(obj, points, faces)
             self._store_cage(obj, points, faces)
         else:
             points, faces = stored_cage(obj)
@@ -228,9 +290,7 @@ class SubdivSurface(StoredState):
 
     def _compute(self, obj, cage):
         """Output points (and whether the cached plan was reused)."""
-        levels = int(obj.Levels)
-        if not 0 <= levels <= MAX_LEVELS:
-            raise CageError(f"Levels must be in 0..{MAX_LEVELS}, got {levels}")
+        levels = check_levels(obj.Levels, MAX_LEVELS, "Levels")
         key = topology_key(obj, cage)
         reused = key == self._cache_key and self._plan is not None
         if not reused:
@@ -254,6 +314,7 @@ class SubdivSurface(StoredState):
                     result.topology, result.triangles(), convert.fan_neighbours(result.topology),
                     visible)
                 self._handover = convert.MeshHandover(triangles, neighbours, result.n_vertices)
+                self._triangles, self._neighbours = triangles, neighbours
                 self._hidden_faces = int(len(visible) - visible.sum())
             finally:
                 if bar is not None:
@@ -304,6 +365,39 @@ def _attach_now(obj):
         proxy.attach(vobj)                   # 0.20 does not attach a proxy set after restore
 
 
+def source_chain(obj):
+    """The objects reached from ``obj`` by ``Source`` / ``Surface`` links, in order; raises
+    :class:`CageError` naming the loop when the chain comes back to an object already in it
+    (a surface that is its own Source, or a cycle through others)."""
+    def ident(o):
+        return (getattr(getattr(o, "Document", None), "Name", None), getattr(o, "Name", id(o)))
+
+    chain, seen = [obj], {ident(obj)}
+    current = obj
+    while True:
+        nxt = None
+        for name in ("Source", "Surface"):
+            if name in getattr(current, "PropertiesList", ()):
+                nxt = getattr(current, name)
+                if nxt is not None:
+                    break
+        if nxt is None:
+            return chain
+        if ident(nxt) in seen:
+            names = " -> ".join(getattr(o, "Label", "?") for o in chain + [nxt])
+            raise CageError(f"Source link loop ({names}): a surface cannot use its own output "
+                            f"as cage; the stored cage is kept, unset Source or pick another")
+        chain.append(nxt)
+        seen.add(ident(nxt))
+        current = nxt
+        if len(chain) > 10_000:
+            raise CageError("Source chain longer than 10,000 links")
+
+
+def check_source_chain(obj):
+    source_chain(obj)
+
+
 def stored_cage(obj):
     """``(points (n, 3), faces)`` of the stored cage; raises :class:`CageError` when broken."""
     points = np.array([tuple(p) for p in obj.CagePoints], dtype=float).reshape(-1, 3)
@@ -323,6 +417,60 @@ def stored_cage(obj):
     offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
     np.cumsum(sizes, out=offsets[1:])
     return points, (offsets, np.array(flat, dtype=np.int64))
+
+
+def follow_renumbering(obj, points, faces):
+    """Keep per-edge, per-vertex and per-face values on the same cage elements when the cage
+    from the Source is numbered differently from the stored one; returns notes.
+
+    The numbering counts as changed when the faces (as point numbers, in order) differ from the
+    stored cage's, or when the object was saved before Part sources were numbered by their own
+    vertex order (no ``CageNumbering``). Then each key follows the element found at the same
+    place in the stored cage (:func:`edgedata.remap`); a value whose element is not found is
+    removed and reported, never moved to another element. Otherwise (the same faces: points
+    moved, the source was edited or rotated) the keys stay."""
+    notes = []
+    old_numbering = obj.CageNumbering
+    if old_numbering != CAGE_NUMBERING:
+        obj.CageNumbering = CAGE_NUMBERING
+    values = {"Sharpness": ("edge", dict(obj.Sharpness)),
+              "KnotSpacings": ("edge", dict(obj.KnotSpacings)),
+              "CornerSharpness": ("vertex", dict(obj.CornerSharpness)),
+              "HoleFaces": ("face", [int(f) for f in obj.HoleFaces])}
+    if not any(mapping for _, mapping in values.values()):
+        return notes
+    try:
+        old_points, (offsets, flat) = stored_cage(obj)
+    except CageError:
+        return notes                        # nothing stored yet: the keys use the new numbers
+    new_sizes = np.array([len(f) for f in faces], dtype=np.int64)
+    same_faces = np.array_equal(np.diff(offsets), new_sizes) and \
+        np.array_equal(flat, np.fromiter((v for f in faces for v in f), np.int64,
+                                         int(new_sizes.sum())))
+    part_source = convert.source_kind(obj.Source) == "shape"
+    if same_faces and (old_numbering == CAGE_NUMBERING or not part_source):
+        return notes
+    old_faces = [tuple(flat[a:b].tolist()) for a, b in zip(offsets[:-1], offsets[1:])]
+    pts = np.asarray(points, dtype=float)
+    size = float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) if len(pts) else 0.0
+    tol = max(float(obj.WeldTolerance), 1e-6 * size, 1e-9)
+    moved, lost = edgedata.remap(old_points, old_faces, pts, faces, values, tol)
+    changed = 0
+    for name, (kind, mapping) in values.items():
+        new = moved[name]
+        if (list(mapping) if kind == "face" else dict(mapping)) != new:
+            setattr(obj, name, new)
+            changed += 1
+        if lost[name]:
+            note = (f"{len(lost[name])} {name} values whose cage element is no longer found "
+                    f"where it was were removed ({', '.join(sorted(lost[name])[:6])}"
+                    f"{' ...' if len(lost[name]) > 6 else ''})")
+            notes.append(note)
+            FreeCAD.Console.PrintWarning(f"{obj.Label}: {note}\n")
+    if changed:
+        notes.append("cage renumbered: per-edge, vertex and face values followed their "
+                     "elements by position")
+    return notes
 
 
 def topology_key(obj, cage):

@@ -135,6 +135,9 @@ class Plan:
     def output(self, points):
         """The output :class:`Cage` for these cage points."""
         pos, normals = self.apply(points)
+        _check_output(pos, "points")
+        if normals is not None:
+            _check_output(normals, "normals")
         out = self.result.with_points(np.ascontiguousarray(pos, dtype=float), check=False)
         out.normals = normals
         return out
@@ -233,17 +236,54 @@ def _limit_kernel(lp, li, lx, ap, ai, ax, bp, bi, bx, x, pos, nrm):
             v0 += w * x[j, 0]
             v1 += w * x[j, 1]
             v2 += w * x[j, 2]
-        n0 = u1 * v2 - u2 * v1
-        n1 = u2 * v0 - u0 * v2
-        n2 = u0 * v1 - u1 * v0
-        length = np.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
-        if length > 0:
-            n0 /= length
-            n1 /= length
-            n2 /= length
+        n0, n1, n2 = _unit_cross(u0, u1, u2, v0, v1, v2)
         pos[r, 0] = p0
         pos[r, 1] = p1
         pos[r, 2] = p2
         nrm[r, 0] = n0
         nrm[r, 1] = n1
         nrm[r, 2] = n2
+def _check_output(values, what):
+    if not np.isfinite(values).all():
+        from .errors import fail
+        rows = np.flatnonzero(~np.isfinite(values).all(axis=1))
+        fail(f"the refined {what} are not finite (coordinates or knot intervals too extreme for "
+             f"float64) at output points", rows)
+
+
+def unit_normals(t1, t2):
+    """Unit ``t1 x t2`` per row, scale-free (:func:`_unit_cross`); zero where a tangent is
+    zero."""
+    t1, t2 = _as_columns(t1), _as_columns(t2)
+    out = np.empty((len(t1), 3))
+    _unit_normals_kernel(t1, t2, out)
+    return out
+
+
+@njit
+def _unit_normals_kernel(t1, t2, out):
+    for r in range(len(t1)):
+        out[r, 0], out[r, 1], out[r, 2] = _unit_cross(t1[r, 0], t1[r, 1], t1[r, 2],
+                                                      t2[r, 0], t2[r, 1], t2[r, 2])
+
+
+@njit
+def _unit_cross(u0, u1, u2, v0, v1, v2):
+    """Unit ``u x v``, scale-free: each vector is divided by its largest component first (so
+    1e300 or 1e-320 coordinates neither overflow nor vanish); zero where one of them is zero.
+    Used by every kernel that makes normals."""
+    bu = max(abs(u0), abs(u1), abs(u2))
+    bv = max(abs(v0), abs(v1), abs(v2))
+    if not (bu > 0 and bv > 0):
+        return 0.0, 0.0, 0.0
+    u0, u1, u2 = u0 / bu, u1 / bu, u2 / bu
+    v0, v1, v2 = v0 / bv, v1 / bv, v2 / bv
+    n0 = u1 * v2 - u2 * v1
+    n1 = u2 * v0 - u0 * v2
+    n2 = u0 * v1 - u1 * v0
+    bn = max(abs(n0), abs(n1), abs(n2))
+    if not bn > 0:
+        return 0.0, 0.0, 0.0
+    n0, n1, n2 = n0 / bn, n1 / bn, n2 / bn
+    length = np.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+    return n0 / length, n1 / length, n2 / length

@@ -11,6 +11,7 @@ import pytest
 import scipy.sparse as sp
 
 from SubdivWorkbench.core import Cage, CageError, available_schemes, make_subdivider
+from SubdivWorkbench.core.schemes._true_limit import exact_limit_masks
 from SubdivWorkbench.core.stencils import csr_apply, limit_apply
 
 from .shapes import CUBE_FACES, CUBE_POINTS, mixed_cage, open_grid, tri_grid
@@ -73,14 +74,15 @@ def test_plan_apply_is_the_composed_matrix(scheme, limit):
 
 @pytest.mark.parametrize("scheme", available_schemes())
 def test_limit_masks_are_the_plans(scheme):
-    """``limit_masks`` of any cage (n-gons too) are the masks a plan applies."""
+    """``limit_masks`` of any cage (n-gons too) are the masks a plan applies (with the true
+    limits where semi-sharpness has not decayed)."""
     for name, cage in _cages():
         sub = make_subdivider(scheme)
         try:
             plan = sub.plan(cage, 0, limit=True)
         except CageError:
             continue
-        masks = sub.limit_masks(cage)
+        masks = exact_limit_masks(sub, cage, sub.limit_masks(cage))
         for a, b in zip(masks, plan.limit):
             assert abs(a - b).max() == 0, (scheme, name)
 

@@ -10,7 +10,7 @@ import scipy.sparse as sp
 
 from .._jit import njit
 from ..cage import Cage
-from ..stencils import Step, rows_matrix
+from ..stencils import Step, _unit_cross, rows_matrix
 from ..topology import refine_primal
 from . import register
 from ._sharp import (CORNER, CREASE, SMOOTH, LevelSharpness, classify, effective_edge_sharpness,
@@ -387,14 +387,7 @@ def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, normals, v
             pos[q, 1] = p1
             pos[q, 2] = p2
         if normals:
-            n0 = u1 * t2 - u2 * t1
-            n1 = u2 * t0 - u0 * t2
-            n2 = u0 * t1 - u1 * t0
-            length = np.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
-            if length > 0:
-                n0 /= length
-                n1 /= length
-                n2 /= length
+            n0, n1, n2 = _unit_cross(u0, u1, u2, t0, t1, t2)
             nrm[q, 0] = n0
             nrm[q, 1] = n1
             nrm[q, 2] = n2

@@ -37,10 +37,14 @@ def corner_matrix(t, weights_of_size, boundary, n_rows, boundary_weights=None):
     sizes = t.face_sizes
     nh = t.n_halfedges
     nb = len(boundary)
-    nmax = int(sizes.max())
-    W = np.zeros((nmax + 1, nmax, nmax))                      # W[n] = weights_of_size(n)
+    # weights_of_size(n) of the sizes present, flattened: W[w_off[n] + i * n + j]
+    w_off = np.zeros(int(sizes.max()) + 1, dtype=np.int64)
+    blocks, at = [], 0
     for n in np.unique(sizes):
-        W[n, :n, :n] = weights_of_size(int(n))
+        w_off[n] = at
+        blocks.append(np.asarray(weights_of_size(int(n)), dtype=float).ravel())
+        at += int(n) * int(n)
+    W = np.concatenate(blocks)
     nnz = int((sizes.astype(np.int64) ** 2).sum()) + 4 * nb
     I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
     indptr = np.empty(n_rows + 1, dtype=I)
@@ -49,12 +53,13 @@ def corner_matrix(t, weights_of_size, boundary, n_rows, boundary_weights=None):
     # per boundary half-edge u -> w: B0 = a u + b w, B1 = c w + d u (Chaikin: 3/4, 1/4)
     bw = np.tile([0.75, 0.25, 0.75, 0.25], (nb, 1)) if boundary_weights is None \
         else np.asarray(boundary_weights, dtype=float).reshape(nb, 4)
-    _corner_rows(t.face_offsets, t.face_indices, W, boundary, t.he_tip, bw, indptr, idx, val)
+    _corner_rows(t.face_offsets, t.face_indices, W, w_off, boundary, t.he_tip, bw, indptr, idx,
+                 val)
     return sp.csr_matrix((val, idx, indptr), shape=(n_rows, t.n_vertices))
 
 
 @njit
-def _corner_rows(fo, fi, W, boundary, he_tip, bw, indptr, idx, val):
+def _corner_rows(fo, fi, W, w_off, boundary, he_tip, bw, indptr, idx, val):
     """Rows of :func:`corner_matrix`: face after face, ``n`` entries per corner; then two rows
     of two entries per boundary half-edge."""
     k = 0
@@ -64,7 +69,7 @@ def _corner_rows(fo, fi, W, boundary, he_tip, bw, indptr, idx, val):
             indptr[a + i] = k
             for j in range(n):
                 idx[k] = fi[a + j]
-                val[k] = W[n, i, j]
+                val[k] = W[w_off[n] + i * n + j]
                 k += 1
     r = fo[len(fo) - 1]
     for q in range(len(boundary)):
@@ -161,7 +166,8 @@ def _dual_limit_rows(r_off, r_he, fo, he_face, he_tip, he_prev, face_indices, bd
         n = m + (1 if isb else 0)
         others = 0
         for r in range(m):
-            others += fo[he_face[r_he[a + r]] + 1] - fo[he_face[r_he[a + r]]] - 3
+            # (a 2-gon, e.g. the V-face of a valence-2 vertex, has none)
+            others += max(fo[he_face[r_he[a + r]] + 1] - fo[he_face[r_he[a + r]]] - 3, 0)
         start[v] = k
         if count_only:
             k += 1 + n + others
