@@ -1,0 +1,94 @@
+"""B-rep within a tolerance (App layer): the entry point :func:`build_shape_within` that
+``SubdivShape`` calls with its ``Tolerance`` / ``AngularTolerance``.
+
+- Loop: B-spline faces fitted to the limit (:mod:`..core.loop_patches`), refined per triangle
+  until the distance to the core's exact limit points and the normal angles (to the limit normals
+  and between faces across smooth edges) are within the tolerances, or the finest fit is reached;
+  the achieved maxima are reported either way.
+- The other schemes: the exact patches of :mod:`.brep` with the smallest corner-cell ``depth`` (up
+  to ``max_depth``) whose normal deviation along the spokes of the extraordinary corners is within
+  the angular tolerance and whose corner-cell gap is within the positional one.
+"""
+
+import time
+
+from ..core import CageError
+from ..core import loop_patches as lp
+from . import brep
+
+#: default positional tolerance relative to the cage size
+DEFAULT_RELATIVE = 1e-4
+DEFAULT_ANGLE = 0.5
+
+
+def tolerance_of(cage, tolerance):
+    size = max(cage.bounding_size(), 1e-300)
+    return DEFAULT_RELATIVE * size if not tolerance or tolerance <= 0 else float(tolerance)
+
+
+def build_loop_shape(cage, tolerance=None, angular_tolerance=DEFAULT_ANGLE, solid=True,
+                     max_level=1):
+    """``(shape, info)`` of fitted faces on a Loop cage (see the module docstring)."""
+    t0 = time.perf_counter()
+    tol = tolerance_of(cage, tolerance)
+    fs = lp.fit_loop(cage, tol, angular_tolerance, max_level=max_level)
+    t1 = time.perf_counter()
+    shape, info = brep.shape_from_patches(fs, None, solid)
+    r = fs.report
+    size = max(cage.bounding_size(), 1e-300)
+    info.update(cage_faces=cage.n_faces, patches_s=t1 - t0, total_s=time.perf_counter() - t0,
+                summary=f"loop: {cage.n_faces} triangles -> {len(fs.patches)} fitted faces",
+                irregular_vertices=int((cage.valence != 6).sum()),
+                max_gap=0.0, max_angle=max(r.max_angle, r.max_g1), cone_points=0,
+                fitted=len(fs.patches), exact=0, max_dev=r.max_dev, max_dev_rel=r.max_dev / size,
+                fit_angle=r.max_angle, fit_g1=r.max_g1, tolerance_abs=tol,
+                angular_tolerance=float(angular_tolerance), within=bool(r.within),
+                level_counts=r.extra.get("level_counts"), check_level=r.check_level)
+    if not info["valid"]:
+        raise CageError(f"B-rep: the sewn shape is not valid ({info})")
+    return shape, info
+
+
+def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_ANGLE,
+                       max_depth=6, solid=True):
+    """``(shape, info)``: the B-rep of ``cage`` within the tolerances (module docstring);
+    ``info["within"]`` says whether they were met, ``info["regions"]`` the achieved maxima."""
+    if scheme == "loop":
+        shape, info = build_loop_shape(cage, tolerance, angular_tolerance, solid)
+        info["regions"] = {"fitted": {"faces": info["fitted"], "max_dev": info["max_dev"],
+                                      "max_angle": info["fit_angle"], "max_g1": info["fit_g1"]}}
+        return shape, info
+    tol = tolerance_of(cage, tolerance)
+    size = max(cage.bounding_size(), 1e-300)
+    best = None
+    for depth in range(1, max(1, int(max_depth)) + 1):
+        shape, info = brep.build_shape(cage, scheme=scheme, depth=depth, solid=solid)
+        info["depth"] = depth
+        best = (shape, info)
+        ok = info["max_angle"] <= angular_tolerance and info["max_gap"] * size <= tol
+        if ok or info["irregular_vertices"] == 0:
+            break
+    shape, info = best
+    info.update(tolerance_abs=tol, angular_tolerance=float(angular_tolerance),
+                within=bool(info["max_angle"] <= angular_tolerance
+                            and info["max_gap"] * size <= tol),
+                max_dev=info["max_gap"] * size)
+    info["regions"] = {"exact": {"faces": info["faces"]},
+                       "corner cells": {"corners": info["irregular_vertices"],
+                                        "depth": info["depth"],
+                                        "spoke_gap": info["max_gap"] * size,
+                                        "max_angle": info["max_angle"]}}
+    return shape, info
+
+
+def status_text(info, seconds):
+    """One line for ``SubdivShape.Status``: counts, the achieved maxima per region, validity."""
+    head = f"{info['type']}, {info['faces']} B-spline faces from {info['cage_faces']} cage faces"
+    parts = []
+    for name, reg in info.get("regions", {}).items():
+        bits = [f"{k.replace('_', ' ')} {v:.2e}" if isinstance(v, float) else f"{k} {v}"
+                for k, v in reg.items()]
+        parts.append(f"{name}: " + ", ".join(bits))
+    within = "within" if info.get("within") else "NOT within"
+    return (f"{head}; {'; '.join(parts)}; {within} {info['tolerance_abs']:.2e} and "
+            f"{info['angular_tolerance']:g} deg; valid; {seconds:.2f} s")
