@@ -14,6 +14,7 @@ import time
 
 from ..core import CageError
 from ..core import loop_patches as lp
+from ..core import bspline_patches as bp
 from . import brep
 
 #: default positional tolerance relative to the cage size
@@ -60,23 +61,35 @@ def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_A
         return shape, info
     tol = tolerance_of(cage, tolerance)
     size = max(cage.bounding_size(), 1e-300)
-    best = None
-    for depth in range(1, max(1, int(max_depth)) + 1):
-        shape, info = brep.build_shape(cage, scheme=scheme, depth=depth, solid=solid)
-        info["depth"] = depth
-        best = (shape, info)
-        ok = info["max_angle"] <= angular_tolerance and info["max_gap"] * size <= tol
-        if ok or info["irregular_vertices"] == 0:
+    top = max(1, int(max_depth))
+    if scheme not in ("catmull-clark", "nurss-cubic"):
+        top = min(top, 3)                   # biquadratic corner cells: at most depth 3
+    for depth in range(1, top + 1):
+        # measured on the patches (numpy); the B-rep is made once, at the depth chosen
+        ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
+        if not len(ps.irregular_vertices):
+            dev, check = 0.0, 0
             break
-    shape, info = best
+        sc = [(g, a) for g, a, kind in bp.spoke_continuity(ps).values() if kind != "cone"]
+        gap = max([g for g, _ in sc], default=0.0)
+        ang = max([a for _, a in sc], default=0.0)
+        if depth < top and (ang > angular_tolerance or gap > tol):
+            continue
+        dev, check = corner_deviation(ps, scheme)
+        if not dev > tol:                   # within, or not measurable at this depth
+            break
+    shape, info = brep.build_shape(cage, scheme=scheme, depth=depth, solid=solid)
+    info["depth"] = depth
+    info["corner_dev"], info["corner_check_level"] = dev, check
     info.update(tolerance_abs=tol, angular_tolerance=float(angular_tolerance),
                 within=bool(info["max_angle"] <= angular_tolerance
-                            and info["max_gap"] * size <= tol),
-                max_dev=info["max_gap"] * size)
+                            and max(info["max_gap"] * size, dev) <= tol),
+                max_dev=max(info["max_gap"] * size, dev))
     info["regions"] = {"exact": {"faces": info["faces"]},
                        "corner cells": {"corners": info["irregular_vertices"],
                                         "depth": info["depth"],
                                         "spoke_gap": info["max_gap"] * size,
+                                        "max_dev": info["corner_dev"],
                                         "max_angle": info["max_angle"]}}
     return shape, info
 
@@ -92,3 +105,34 @@ def status_text(info, seconds):
     within = "within" if info.get("within") else "NOT within"
     return (f"{head}; {'; '.join(parts)}; {within} {info['tolerance_abs']:.2e} and "
             f"{info['angular_tolerance']:g} deg; valid; {seconds:.2f} s")
+
+
+def corner_deviation(ps, scheme, budget=3e6, extra=2):
+    """Largest distance (absolute) of the corner cells of ``ps`` to the limit surface: each cell
+    sampled at the dyadic parameters ``k / 2^s`` (``s`` = depth + ``extra`` levels below the base,
+    fewer where the refinement would pass ``budget`` faces), where an exact patch has the core's
+    limit points ``s`` levels down; the distance is to the nearest of those. ``(deviation,
+    level)``; 0 without corner cells; ``(nan, level)`` where ``s`` would not pass the depth (the
+    cell corners alone are exact: nothing to measure)."""
+    import numpy as np
+    from scipy.spatial import cKDTree
+
+    from ..core import subdivide
+    cells = [(p, c) for p in ps.patches for c in p.corner_cells]
+    if not cells:
+        return 0.0, 0
+    s = int(ps.depth) + extra
+    while s > int(ps.depth) and ps.base.n_faces * 4.0 ** s > budget:
+        s -= 1
+    if s <= int(ps.depth):
+        return float("nan"), ps.base_level + s
+    step = 2.0 ** -s
+    pts = []
+    for p, ((u0, u1), (v0, v1)) in cells:
+        us = np.arange(np.ceil(u0 / step - 1e-9), np.floor(u1 / step + 1e-9) + 1) * step
+        vs = np.arange(np.ceil(v0 / step - 1e-9), np.floor(v1 / step + 1e-9) + 1) * step
+        if len(us) and len(vs):
+            pts.append(p.evaluate_grid(us, vs).reshape(-1, 3))
+    ref = subdivide(ps.base, scheme, s, limit=True).points
+    d = cKDTree(ref).query(np.concatenate(pts))[0]
+    return float(d.max()), ps.base_level + s

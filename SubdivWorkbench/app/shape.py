@@ -9,6 +9,12 @@ Properties (group):
   CagePoints, CageFaceSizes, CageFaceIndices (Cage)
                              a cage given directly (used when there is no Surface)
   Scheme, BoundaryMode, Depth, MakeSolid (B-rep)
+  Tolerance, AngularTolerance (B-rep)
+                             the largest distance to the limit surface (document units; 0 = 1e-4
+                             of the cage size) and normal deviation (degrees) the faces may have:
+                             the corner cells are made as small as needed (``Depth`` is then the
+                             upper bound), Loop faces are fitted until within (see
+                             :mod:`.brep_fit`); ``Status`` reports the maxima achieved per region
   KnotSpacings, Sharpness (Edges)   ``{"i-j": "value"}`` for the direct cage
   Status (Status)            read-only: counts, time, continuity at irregular vertices, last error
 
@@ -24,12 +30,12 @@ import numpy as np
 import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
-from . import brep, convert, edgedata
+from . import brep, brep_fit, convert, edgedata
 from .proxy import StoredState, set_enum
 
 TYPE = "SubdivShape"
 STATE_VERSION = 1
-SCHEMES = ("catmull-clark", "nurss-cubic", "doo-sabin", "nurss-quadratic")
+SCHEMES = ("catmull-clark", "nurss-cubic", "doo-sabin", "nurss-quadratic", "loop")
 MAX_DEPTH = 6
 
 _T = lambda context, text: text        # noqa: E731 - QT_TRANSLATE_NOOP without the import cost
@@ -47,6 +53,11 @@ PROPERTIES = (
     ("App::PropertyIntegerConstraint", "Depth", "B-rep",
      _T("App::Property", "Levels below the cage at which extraordinary corners are cut off "
                          "(higher: smaller approximated corner cells)")),
+    ("App::PropertyFloat", "Tolerance", "B-rep",
+     _T("App::Property", "Largest distance of the faces to the limit surface (document units; "
+                         "0 = 1e-4 of the cage size)")),
+    ("App::PropertyFloat", "AngularTolerance", "B-rep",
+     _T("App::Property", "Largest normal deviation in degrees (G1 across smooth edges)")),
     ("App::PropertyBool", "MakeSolid", "B-rep",
      _T("App::Property", "Make a solid when the surface is closed")),
     ("App::PropertyMap", "KnotSpacings", "Edges",
@@ -67,6 +78,8 @@ def setup_properties(obj):
                 obj.Depth = (3, 1, MAX_DEPTH, 1)
             elif name == "MakeSolid":
                 obj.MakeSolid = True
+            elif name == "AngularTolerance":
+                obj.AngularTolerance = brep_fit.DEFAULT_ANGLE
     set_enum(obj, "Scheme", SCHEMES, SCHEMES[0])
     set_enum(obj, "BoundaryMode", BOUNDARY_MODES, BOUNDARY_MODES[0])
     obj.setEditorMode("Status", 1)
@@ -104,8 +117,10 @@ class SubdivShape(StoredState):
             if getattr(self, "_state_error", None):
                 raise CageError(f"not recomputed: {self._state_error}; recreate the object")
             cage, scheme = self.cage(obj)
-            shape, info = brep.build_shape(cage, scheme=scheme, depth=int(obj.Depth),
-                                           solid=bool(obj.MakeSolid))
+            shape, info = brep_fit.build_shape_within(
+                cage, scheme, tolerance=float(obj.Tolerance),
+                angular_tolerance=float(obj.AngularTolerance), max_depth=int(obj.Depth),
+                solid=bool(obj.MakeSolid))
         except Exception as exc:
             reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
             text = f"Error: {reason}"
@@ -116,12 +131,7 @@ class SubdivShape(StoredState):
         shape.Placement = obj.Placement
         obj.Shape = shape
         self.info = info
-        text = (f"{info['type']}, {info['faces']} B-spline faces from {info['cage_faces']} cage "
-                f"faces, {info['irregular_vertices']} extraordinary corners (depth {obj.Depth}): "
-                f"spoke gap {info['max_gap']:.1e} x size, normal deviation "
-                f"{info['max_angle']:.3f} deg"
-                f"{', %d cone points' % info['cone_points'] if info['cone_points'] else ''}; "
-                f"valid; {time.perf_counter() - start:.2f} s")
+        text = brep_fit.status_text(info, time.perf_counter() - start)
         if obj.Status != text:
             obj.Status = text
 

@@ -16,12 +16,16 @@ from .shape import SubdivShape, is_subdiv_shape
 
 
 def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-clark", knots=None,
-                      sharpness=None, doc=None, *, depth=3, solid=True, boundary="edge-only",
-                      name="SubdivShape", recompute=True):
+                      sharpness=None, doc=None, *, tolerance=None, angular_tolerance=0.5,
+                      depth=6, solid=True, boundary="edge-only", name="SubdivShape",
+                      recompute=True):
     """A new SubdivShape (``Part::FeaturePython``) whose Shape is the B-rep of the limit surface.
 
     surface : a SubdivSurface to follow, or None to use ``points`` / ``faces`` (with optional
         ``knots`` and ``sharpness`` as ``{(i, j): value}``).
+    tolerance : largest distance of the faces to the limit surface, in document units (None: 1e-4
+        of the cage size); ``angular_tolerance``: largest normal deviation in degrees. ``depth``
+        is the upper bound of the corner-cell depth (exact schemes).
     Returns the object; with ``recompute`` the document is recomputed (check ``obj.isValid()`` and
     ``obj.Status``).
     """
@@ -31,6 +35,8 @@ def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-cla
     obj = doc.addObject("Part::FeaturePython", name)
     SubdivShape(obj)
     obj.Depth = int(depth)
+    obj.Tolerance = float(tolerance or 0.0)
+    obj.AngularTolerance = float(angular_tolerance)
     obj.MakeSolid = bool(solid)
     obj.BoundaryMode = boundary
     if surface is not None:
