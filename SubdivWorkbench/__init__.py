@@ -18,6 +18,8 @@ _API = {name: "app.api" for name in (
 _API["make_subdiv_curve"] = "app.curve"
 _API.update({name: "app.shape_api" for name in (
     "make_subdiv_shape", "continuity_report", "export_shape")})
+_API.update({name: "app.mesh_deviation" for name in (
+    "mesh_by_deviation", "deviation_mesh_feature", "export_mesh_by_deviation")})
 
 
 def __getattr__(name):

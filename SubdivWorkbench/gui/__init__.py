@@ -8,7 +8,7 @@ than ``commands`` are optional (other features add them); a missing one is logge
 import os
 
 #: the workbench's command modules, in toolbar order; all but the first are optional
-COMMAND_MODULES = ("commands", "shape_commands", "curve_commands")
+COMMAND_MODULES = ("commands", "shape_commands", "curve_commands", "mesh_commands")
 
 ICONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
                      "resources", "icons")
