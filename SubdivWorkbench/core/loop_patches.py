@@ -250,7 +250,7 @@ class _Operators:
 
 
 #: weight of the pole-net second differences against the sample rows (unit basis scale)
-SMOOTHING = 1e-3
+SMOOTHING = 1e-4
 CROSS = False
 REPARAM = True
 
@@ -522,7 +522,7 @@ def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level
     size = max(cage.bounding_size(), 1e-300)
     tol = 1e-4 * size if tolerance is None else float(tolerance)
     options = dict(options or {})
-    fit_level = max(3, max_level + 3)          # N = 8 n samples per cage edge
+    fit_level = max(4, max_level + 3)          # N = 8 n samples per cage edge, 16 at least
     check_level = fit_level + 1
     fine = subdivide(cage, "loop", check_level, limit=True, **options)
     nf = cage.n_faces
