@@ -27,10 +27,25 @@ def tolerance_of(cage, tolerance):
     return DEFAULT_RELATIVE * size if not tolerance or tolerance <= 0 else float(tolerance)
 
 
+#: limit-point budget of the Loop fit: the check refinement (``max_level + 4`` levels) stays
+#: under this many faces, which sets how far triangles may be refined (1 to 3 levels)
+LOOP_BUDGET = 2e6
+
+
+def loop_max_level(cage, budget=LOOP_BUDGET):
+    level = 1
+    while level < 3 and cage.n_faces * 4.0 ** (level + 5) <= budget:
+        level += 1
+    return level
+
+
 def build_loop_shape(cage, tolerance=None, angular_tolerance=DEFAULT_ANGLE, solid=True,
-                     max_level=1):
-    """``(shape, info)`` of fitted faces on a Loop cage (see the module docstring)."""
+                     max_level=None):
+    """``(shape, info)`` of fitted faces on a Loop cage (see the module docstring); triangles are
+    refined up to ``max_level`` (default :func:`loop_max_level`)."""
     t0 = time.perf_counter()
+    if max_level is None:
+        max_level = loop_max_level(cage)
     tol = tolerance_of(cage, tolerance)
     fs = lp.fit_loop(cage, tol, angular_tolerance, max_level=max_level)
     t1 = time.perf_counter()
