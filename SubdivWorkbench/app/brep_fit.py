@@ -65,6 +65,31 @@ def build_loop_shape(cage, tolerance=None, angular_tolerance=DEFAULT_ANGLE, soli
     return shape, info
 
 
+def build_fitted_quads(cage, scheme, tolerance, angular_tolerance=DEFAULT_ANGLE, solid=True):
+    """``(shape, info)`` of faces fitted to a primal quad scheme's limit (:mod:`..core.quad_fit`),
+    for cages the exact patches refuse (unequal NURSS intervals at extraordinary vertices,
+    non-tensor interval layouts)."""
+    from ..core import quad_fit
+    t0 = time.perf_counter()
+    fs = quad_fit.fit_quads(cage, scheme, tolerance, angular_tolerance)
+    t1 = time.perf_counter()
+    shape, info = brep.shape_from_patches(fs, None, solid)
+    r = fs.report
+    size = max(cage.bounding_size(), 1e-300)
+    info.update(cage_faces=cage.n_faces, patches_s=t1 - t0, total_s=time.perf_counter() - t0,
+                irregular_vertices=0, max_gap=0.0, max_angle=max(r.max_angle, r.max_g1),
+                cone_points=0, fitted=len(fs.patches), exact=0, max_dev=r.max_dev,
+                max_dev_rel=r.max_dev / size, fit_angle=r.max_angle, fit_g1=r.max_g1,
+                tolerance_abs=tolerance, angular_tolerance=float(angular_tolerance),
+                within=bool(r.within), level_counts=r.extra.get("level_counts"),
+                check_level=r.check_level)
+    info["regions"] = {"fitted": {"faces": len(fs.patches), "max_dev": r.max_dev,
+                                  "max_angle": r.max_angle, "max_g1": r.max_g1}}
+    if not info["valid"]:
+        raise CageError(f"B-rep: the sewn shape is not valid ({info})")
+    return shape, info
+
+
 def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_ANGLE,
                        max_depth=6, solid=True):
     """``(shape, info)``: the B-rep of ``cage`` within the tolerances (module docstring);
@@ -76,6 +101,13 @@ def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_A
         return shape, info
     tol = tolerance_of(cage, tolerance)
     size = max(cage.bounding_size(), 1e-300)
+    if scheme == "nurss-cubic":
+        try:
+            bp.extract_patches(cage, scheme=scheme, depth=1)
+        except CageError as exc:          # no exact patches: fitted faces (core/quad_fit.py)
+            shape, info = build_fitted_quads(cage, scheme, tol, angular_tolerance, solid)
+            info["exact_refused"] = str(exc)
+            return shape, info
     top = max(1, int(max_depth))
     if scheme not in ("catmull-clark", "nurss-cubic"):
         top = min(top, 3)                   # biquadratic corner cells: at most depth 3

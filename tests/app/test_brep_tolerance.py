@@ -164,3 +164,26 @@ def test_mesh_by_deviation_refuses_bad_values(tmp_path):
         sw.export_mesh_by_deviation(box, tmp_path / "a.xyz")
     out = sw.export_mesh_by_deviation(box, tmp_path / "a.stl", deviation=0.01)
     assert os.path.getsize(out) > 0
+
+
+def test_nurss_with_unequal_intervals_at_extraordinary_vertices_gets_fitted_faces(tmp_path):
+    """The exact patches refuse this cage (unequal intervals around the cube's corners); the
+    fitted faces make a valid solid whose reported deviation OCCT confirms against the core's
+    limit points one level below the fit's own check."""
+    from SubdivWorkbench.core import CageError
+    from SubdivWorkbench.core import bspline_patches as bp
+    q = example("cube")
+    rng = np.random.default_rng(3)
+    knots = {(int(a), int(b)): float(rng.uniform(0.5, 2)) for a, b in q.edges.tolist()}
+    cage = Cage(q.points, faces_of(q), knots=knots)
+    with pytest.raises(CageError):
+        bp.extract_patches(cage, "nurss-cubic")
+    shape, info = brep_fit.build_shape_within(cage, "nurss-cubic")
+    assert shape.ShapeType == "Solid" and shape.isValid()
+    assert len(shape.Faces) == 24 and "exact_refused" in info
+    deep = subdivide(cage, "nurss-cubic", info["check_level"] + 1, limit=True).points
+    assert occt_distance(shape, deep, n=300) <= 1.2 * info["max_dev"] + 1e-9
+    assert info["max_dev"] < 1e-2 * cage.bounding_size()
+    back = Part.read(brep.export(shape, tmp_path / "nurss.step"))
+    assert len(back.Faces) == len(shape.Faces)
+    assert abs(back.Volume - shape.Volume) / shape.Volume < 1e-6

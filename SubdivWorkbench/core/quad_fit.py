@@ -1,0 +1,317 @@
+"""B-spline faces fitted to a primal quad scheme's limit (Catmull-Clark, cubic NURSS) where no exact
+patches exist: NURSS with unequal intervals around an extraordinary vertex or intervals that do
+not form a tensor-product grid (which :mod:`.bspline_patches` refuses).
+
+One level of the scheme makes every face a quad (knots carried); each such base face becomes a
+clamped uniform bicubic with ``n = 2^r`` spans each way, fitted by least squares to the core's
+exact limit points on its dyadic grid (face-local parameters ``(i / N, j / N)``, the child
+ordering of :func:`.topology.refine_primal`). As for Loop (:mod:`.loop_patches`): each side is a
+1-D fit to the limit points on it with the exact corners (the face on the other side computes the
+same curve), spoke legs at smooth vertices lie in the exact tangent plane, samples near an
+extraordinary corner are reparameterised by its eigenvalue, faces are refined (neighbours within
+one level) until the distance and normal angle at the limit points one level finer are within
+the tolerances, up to the budget; the report says what was achieved.
+"""
+
+import numpy as np
+
+from .bspline_patches import basis_matrix
+from .errors import CageError
+from .loop_patches import (DEGREE, SMOOTHING, FitReport, FittedPatch, FittedSet, _angle,
+                           _second_differences, refine_1d, uniform_knots)
+
+PRIMAL = ("catmull-clark", "nurss-cubic")
+
+
+def quad_table(n_faces, level, face_indices):
+    """``G`` (n_faces, N+1, N+1): the refined vertex at face-local ``(i, j) / N`` of each base quad
+    (corners 0, 1, 2, 3 at (0,0), (N,0), (N,N), (0,N)); child face ``4 f + k`` of face f is
+    ``c_k, E(c_k c_k+1), F, E(c_k-1 c_k)``."""
+    N = 1 << level
+    root = np.arange(n_faces)
+    corners = np.array([[0, 0], [N, 0], [N, N], [0, N]], dtype=np.int64)
+    xy = np.broadcast_to(corners, (n_faces, 4, 2)).copy()
+    for _ in range(level):
+        c = [xy[:, k] for k in range(4)]
+        centre = (c[0] + c[2]) // 2
+        new = np.empty((len(root), 4, 4, 2), dtype=np.int64)
+        for k in range(4):
+            new[:, k] = np.stack([c[k], (c[k] + c[(k + 1) % 4]) // 2, centre,
+                                  (c[k] + c[(k - 1) % 4]) // 2], axis=1)
+        xy = new.reshape(-1, 4, 2)
+        root = np.repeat(root, 4)
+    fi = np.asarray(face_indices).reshape(-1, 4)
+    if len(fi) != len(root):
+        raise CageError("quad fit: refined faces do not follow the quad split")
+    G = np.full((n_faces, N + 1, N + 1), -1, dtype=np.int64)
+    G[np.repeat(root, 4), xy[:, :, 0].ravel(), xy[:, :, 1].ravel()] = fi.ravel()
+    return G
+
+
+def cc_exponent(valence):
+    """``log2(1 / lambda)``, lambda Catmull-Clark's subdominant eigenvalue at valence n."""
+    n = np.maximum(np.asarray(valence, dtype=float), 3)
+    c = np.cos(2 * np.pi / n)
+    lam = (5 + c + np.cos(np.pi / n) * np.sqrt(2 * (9 + c))) / 16
+    return np.log2(1.0 / lam)
+
+
+def _reparam(s, t, a0, a2):
+    """Samples near extraordinary corners 0 (s = t = 0) and 2 (s = t = 1): the Loop module's
+    blend at each, identity on the sides away from it."""
+    if a0 != 1.0:
+        s, t = s ** (a0 + (1 - a0) * t), t ** (a0 + (1 - a0) * s)
+    if a2 != 1.0:
+        u, v = 1 - s, 1 - t
+        u, v = u ** (a2 + (1 - a2) * v), v ** (a2 + (1 - a2) * u)
+        s, t = 1 - u, 1 - v
+    return s, t
+
+
+class _Ops:
+    def __init__(self, n, N, a0, a2):
+        p = n + 3
+        knots = uniform_knots(n)
+        i, j = np.meshgrid(np.arange(N + 1), np.arange(N + 1), indexing="ij")
+        s, t = _reparam(i.ravel() / N, j.ravel() / N, a0, a2)
+        self.ij = (i.ravel(), j.ravel())
+        Bs, Bt = basis_matrix(knots, DEGREE, s), basis_matrix(knots, DEGREE, t)
+        D = (Bs[:, :, None] * Bt[:, None, :]).reshape(len(s), p * p)
+        inner = np.zeros((p, p), dtype=bool)
+        inner[1:-1, 1:-1] = True
+        R = []
+        for a in range(p - 2):
+            for b in range(p):
+                for (x0, y0), (dx, dy) in (((a, b), (1, 0)), ((b, a), (0, 1))):
+                    row = np.zeros((p, p))
+                    for m, c in enumerate((1.0, -2.0, 1.0)):
+                        row[x0 + m * dx, y0 + m * dy] = c
+                    R.append(row.ravel())
+        R = SMOOTHING * np.array(R)
+        A = np.vstack([D[:, inner.ravel()], R[:, inner.ravel()]])
+        F = np.vstack([D[:, ~inner.ravel()], R[:, ~inner.ravel()]])
+        pinv = np.linalg.pinv(A)
+        self.fit_X = pinv[:, :len(s)]
+        self.fit_F = -pinv @ F
+        self.inner = inner
+        self.m = len(s)
+
+
+_OPS = {}
+
+
+def _ops(n, N, a0, a2):
+    key = (n, N, a0, a2)
+    if key not in _OPS:
+        _OPS[key] = _Ops(n, N, a0, a2)
+    return _OPS[key]
+
+
+def _edge_ops(n, N, alpha):
+    """(interior-from-samples, interior-from-ends) of the 1-D side fit, samples at ``(l/N)^a``."""
+    key = ("edge", n, N, alpha)
+    if key not in _OPS:
+        p = n + 3
+        w = (np.arange(N + 1) / N) ** alpha
+        B = basis_matrix(uniform_knots(n), DEGREE, w)
+        R = SMOOTHING * _second_differences(p)
+        A = np.vstack([B[1:-1, 1:-1], R[:, 1:-1]])
+        pinv = np.linalg.pinv(A)
+        ends = np.vstack([B[1:-1][:, [0, -1]], R[:, [0, -1]]])
+        _OPS[key] = (pinv[:, :N - 1], -pinv @ ends)
+    return _OPS[key]
+
+
+def _side_points(G, k, N):
+    """Grid indices of side k (from corner k to corner k+1)."""
+    l = np.arange(N + 1)
+    if k == 0:
+        return l, 0 * l
+    if k == 1:
+        return N + 0 * l, l
+    if k == 2:
+        return N - l, N + 0 * l
+    return 0 * l, N - l
+
+
+def _boundary_slots(p):
+    """Pole (a, b) of side k at position m (from corner k)."""
+    m = np.arange(p)
+    return [(m, 0 * m), (p - 1 + 0 * m, m), (p - 1 - m, p - 1 + 0 * m), (0 * m, p - 1 - m)]
+
+
+def _neighbours(base):
+    fi = base.face_indices.reshape(-1, 4)
+    a = fi.ravel()
+    b = np.roll(fi, -1, axis=1).ravel()
+    key = np.minimum(a, b) * (base.n_vertices + 1) + np.maximum(a, b)
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    nb = np.full(len(a), -1, dtype=np.int64)
+    same = np.flatnonzero(ks[1:] == ks[:-1])
+    nb[order[same]] = order[same + 1] // 4
+    nb[order[same + 1]] = order[same] // 4
+    return nb.reshape(-1, 4)
+
+
+def fit_faces(P, NRM, G, N, levels, A, nb, smooth_v, fi):
+    """``[(r, a0, a2, faces, poles (F, p, p, 3))]`` fitted on grid ``G``."""
+    out = []
+    keys = np.column_stack([levels, A[:, 0], A[:, 2]])
+    uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+    inv = np.asarray(inv).ravel()
+    for g, (r, a0, a2) in enumerate(uniq):
+        faces = np.flatnonzero(inv == g)
+        r = int(r)
+        n = 1 << r
+        p = n + 3
+        op = _ops(n, N, float(a0), float(a2))
+        GF = G[faces]
+        poles = np.zeros((len(faces), p, p, 3))
+        slots = _boundary_slots(p)
+        for k in range(4):
+            gi, gj = _side_points(G, k, N)
+            pts = P[GF[:, gi, gj]]                               # from corner k to k+1
+            # the side's parameter runs from its extraordinary end: corner 0 or 2 of this face
+            a_start = A[faces, k]
+            a_end = A[faces, (k + 1) % 4]
+            flip = a_end != 1.0
+            pts = np.where(flip[:, None, None], pts[:, ::-1], pts)
+            alpha = np.where(flip, a_end, a_start)
+            nbr = nb[faces, k]
+            r_e = np.where(nbr >= 0, np.minimum(levels[np.maximum(nbr, 0)], r), r)
+            curve = np.empty((len(faces), p, 3))
+            for re, al in {(int(x), float(y)) for x, y in zip(r_e, alpha)}:
+                sel = np.flatnonzero((r_e == re) & (alpha == al))
+                EX, EE = _edge_ops(1 << re, N, al)
+                ends = pts[sel][:, [0, -1]]
+                mid = np.einsum("pi,tic->tpc", EX, pts[sel][:, 1:-1]) + \
+                    np.einsum("pe,tec->tpc", EE, ends)
+                c = np.concatenate([ends[:, :1], mid, ends[:, 1:]], axis=1)
+                # spoke legs in the exact tangent plane at smooth vertices (both ends)
+                for e, leg in ((0, 1), (-1, -2)):
+                    vv = fi[faces[sel], (k + (0 if e == 0 else 1)) % 4]
+                    vv = np.where(flip[sel], fi[faces[sel], (k + (1 if e == 0 else 0)) % 4], vv)
+                    at = GF[sel, gi[0], gj[0]] if e == 0 else GF[sel, gi[-1], gj[-1]]
+                    at = np.where(flip[sel], GF[sel, gi[-1], gj[-1]] if e == 0 else
+                                  GF[sel, gi[0], gj[0]], at)
+                    nv = NRM[at] * smooth_v[vv][:, None]
+                    d = c[:, leg] - c[:, e]
+                    c[:, leg] -= np.einsum("tc,tc->t", d, nv)[:, None] * nv
+                if re != r:
+                    c = np.einsum("ij,tjc->tic", refine_1d(1 << re, n), c)
+                curve[sel] = c
+            curve = np.where(flip[:, None, None], curve[:, ::-1], curve)
+            a, b = slots[k]
+            poles[:, a, b] = curve
+        X = P[GF[:, op.ij[0], op.ij[1]]]
+        fixed = poles[:, ~op.inner]
+        poles[:, op.inner] = np.einsum("ui,tic->tuc", op.fit_X, X) + \
+            np.einsum("uf,tfc->tuc", op.fit_F, fixed)
+        out.append((r, float(a0), float(a2), faces, poles))
+    return out
+
+
+def _measure(groups, Pc, NRMc, Gc, Nc, skip):
+    nf = len(Gc)
+    dev, ang = np.zeros(nf), np.zeros(nf)
+    vids, nrms, owners = [], [], []
+    i, j = np.meshgrid(np.arange(Nc + 1), np.arange(Nc + 1), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+    for r, a0, a2, faces, poles in groups:
+        s, t = _reparam(i / Nc, j / Nc, a0, a2)
+        kn = uniform_knots(1 << r)
+        Bs, Bt = basis_matrix(kn, DEGREE, s), basis_matrix(kn, DEGREE, t)
+        dBs, dBt = basis_matrix(kn, DEGREE, s, 1), basis_matrix(kn, DEGREE, t, 1)
+        flat = poles.reshape(len(faces), -1, 3)
+        m = len(s)
+        X = np.matmul((Bs[:, :, None] * Bt[:, None, :]).reshape(m, -1), flat)
+        Su = np.matmul((dBs[:, :, None] * Bt[:, None, :]).reshape(m, -1), flat)
+        Sv = np.matmul((Bs[:, :, None] * dBt[:, None, :]).reshape(m, -1), flat)
+        nrm = np.cross(Su, Sv)
+        vid = Gc[faces][:, i, j]
+        dev[faces] = np.linalg.norm(X - Pc[vid], axis=-1).max(axis=1)
+        ok = ~skip[vid]
+        a = np.where(ok, _angle(nrm, NRMc[vid]), 0.0)
+        ang[faces] = a.max(axis=1)
+        vids.append(vid[ok])
+        nrms.append(nrm[ok])
+        owners.append(np.broadcast_to(faces[:, None], vid.shape)[ok])
+    vid, nrm, own = np.concatenate(vids), np.concatenate(nrms), np.concatenate(owners)
+    _, first, inv = np.unique(vid, return_index=True, return_inverse=True)
+    g1 = _angle(nrm, nrm[first][inv])
+    tg = np.zeros(nf)
+    np.maximum.at(tg, own, g1)
+    np.maximum.at(tg, own[first][inv], g1)
+    return dev, ang, tg
+
+
+def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5, max_level=1):
+    """:class:`.loop_patches.FittedSet` of bicubic faces fitted to the limit of ``cage`` under a
+    primal quad scheme (module docstring); ``max_level`` bounds the spans (``2^max_level``)."""
+    from . import subdivide
+    from .schemes._sharp import effective_edge_sharpness, effective_vertex_sharpness
+    if scheme not in PRIMAL:
+        raise CageError(f"fitted quad faces are for {', '.join(PRIMAL)}, not {scheme}")
+    size = max(cage.bounding_size(), 1e-300)
+    tol = 1e-4 * size if tolerance is None else float(tolerance)
+    base = subdivide(cage, scheme, 1)
+    fit_level = max(4, max_level + 3)
+    check = fit_level + 1
+    fine = subdivide(base, scheme, check, limit=True)
+    Gc = quad_table(base.n_faces, check, fine.face_indices)
+    G = Gc[:, ::2, ::2]
+    N, Nc = 1 << fit_level, 1 << check
+    P, NRM = np.asarray(fine.points, float), np.asarray(fine.normals, float)
+    fi = base.face_indices.reshape(-1, 4)
+    special = np.zeros(base.n_vertices, dtype=bool)
+    sharp = np.asarray(effective_edge_sharpness(base)) > 0
+    special[base.edges[sharp].ravel()] = True
+    special |= np.asarray(effective_vertex_sharpness(base)) > 0
+    special |= np.asarray(base.topology.boundary_vertex_mask)
+    alpha = np.where(special, 1.0, np.round(cc_exponent(base.valence), 6))
+    A = alpha[fi]
+    A[:, [1, 3]] = 1.0                   # edge points of the first level: valence 4
+    smooth_v = (~special).astype(float)
+    # normals are one-sided on creases: not checked at limit points on sharp vertices/edges
+    skip = np.zeros(len(P), dtype=bool)
+    hard = np.asarray(effective_edge_sharpness(fine)) >= 10
+    hard &= ~fine.topology.boundary_edge_mask
+    skip[fine.edges[hard].ravel()] = True
+    skip[np.asarray(effective_vertex_sharpness(fine)) >= 10] = True
+    if scheme == "nurss-cubic":        # zero intervals: C1 ridges / C0 creases along edges
+        skip[fine.edges[fine.edge_knot() <= 0].ravel()] = True
+    t = base.topology
+    skip[np.flatnonzero(t.boundary_vertex_mask & (t.vertex_face_count == 1))] = True
+    nb = _neighbours(base)
+    holes = np.asarray(base.face_holes)
+    levels = np.zeros(base.n_faces, dtype=np.int64)
+    rounds = 0
+    while True:
+        rounds += 1
+        groups = fit_faces(P, NRM, G, N, levels, A, nb, smooth_v, fi)
+        dev, ang, g1 = _measure(groups, P, NRM, Gc, Nc, skip)
+        dev[holes], ang[holes], g1[holes] = 0, 0, 0
+        bad = ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance)) & (levels < max_level)
+        if not bad.any():
+            break
+        levels[bad] += 1
+        while True:
+            nl = np.where(nb >= 0, levels[np.maximum(nb, 0)], 0).max(axis=1)
+            low = levels < nl - 1
+            if not low.any():
+                break
+            levels[low] = nl[low] - 1
+    patches = []
+    for r, _a0, _a2, faces, poles in groups:
+        kn = uniform_knots(1 << r)
+        for q, f in enumerate(faces.tolist()):
+            if not holes[f]:
+                patches.append(FittedPatch(poles[q], kn, kn, triangle=f, corner=-1))
+    patches.sort(key=lambda q: q.triangle)
+    rep = FitReport(max_dev=float(dev.max(initial=0)), max_angle=float(ang.max(initial=0)),
+                    max_g1=float(g1.max(initial=0)), tri_dev=dev, tri_angle=np.maximum(ang, g1),
+                    levels=levels, fit_level=fit_level, check_level=check + 1, tolerance=tol,
+                    angular_tolerance=float(angular_tolerance), rounds=rounds,
+                    extra={"level_counts": np.bincount(levels[~holes]).tolist()})
+    return FittedSet(patches, scheme, cage, rep)
