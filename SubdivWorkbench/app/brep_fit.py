@@ -12,6 +12,8 @@
 
 import time
 
+import numpy as np
+
 from ..core import CageError
 from ..core import loop_patches as lp
 from ..core import bspline_patches as bp
@@ -111,8 +113,12 @@ def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_A
     top = max(1, int(max_depth))
     if scheme not in ("catmull-clark", "nurss-cubic"):
         top = min(top, 3)                   # biquadratic corner cells: at most depth 3
-    for depth in range(1, top + 1):
-        # measured on the patches (numpy); the B-rep is made once, at the depth chosen
+    # measured on the patches (numpy), the B-rep made once at the depth chosen. The spoke angle
+    # about halves and the corner-cell deviation falls about 4x per level: after depth 1 the
+    # search jumps to the predicted depth, then goes on one level at a time
+    t0 = time.perf_counter()
+    depth, ps, dev, check = 1, None, 0.0, 0
+    while True:
         ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
         if not len(ps.irregular_vertices):
             dev, check = 0.0, 0
@@ -120,12 +126,27 @@ def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_A
         sc = [(g, a) for g, a, kind in bp.spoke_continuity(ps).values() if kind != "cone"]
         gap = max([g for g, _ in sc], default=0.0)
         ang = max([a for _, a in sc], default=0.0)
-        if depth < top and (ang > angular_tolerance or gap > tol):
-            continue
         dev, check = corner_deviation(ps, scheme)
-        if not dev > tol:                   # within, or not measurable at this depth
+        ok = ang <= angular_tolerance and gap <= tol and not dev > tol
+        if ok or depth >= top:
             break
-    shape, info = brep.build_shape(cage, scheme=scheme, depth=depth, solid=solid)
+        want = depth + 1
+        if ang > angular_tolerance:
+            want = max(want, depth + int(np.ceil(np.log2(ang / angular_tolerance))))
+        if dev > tol:
+            want = max(want, depth + int(np.ceil(np.log(dev / tol) / np.log(4.0))))
+        depth = min(want, top)
+    t1 = time.perf_counter()
+    shape, info = brep.shape_from_patches(ps, None, solid)
+    sc = bp.spoke_continuity(ps)
+    smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]
+    info.update(cage_faces=cage.n_faces, patches_s=t1 - t0, total_s=time.perf_counter() - t0,
+                summary=ps.summary(), irregular_vertices=len(ps.irregular_vertices),
+                max_gap=max([g for g, _ in smooth], default=0.0) / size,
+                max_angle=max([a for _, a in smooth], default=0.0),
+                cone_points=sum(1 for *_, kind in sc.values() if kind == "cone"))
+    if not info["valid"]:
+        raise CageError(f"B-rep: the sewn shape is not valid ({info})")
     info["depth"] = depth
     info["corner_dev"], info["corner_check_level"] = dev, check
     info.update(tolerance_abs=tol, angular_tolerance=float(angular_tolerance),
@@ -161,7 +182,6 @@ def corner_deviation(ps, scheme, budget=3e6, extra=2):
     limit points ``s`` levels down; the distance is to the nearest of those. ``(deviation,
     level)``; 0 without corner cells; ``(nan, level)`` where ``s`` would not pass the depth (the
     cell corners alone are exact: nothing to measure)."""
-    import numpy as np
     from scipy.spatial import cKDTree
 
     from ..core import subdivide
