@@ -38,10 +38,8 @@ def _user_home():
 def _start_freecad():
     if "FreeCAD" not in sys.modules:
         os.environ.setdefault("FREECAD_USER_HOME", _user_home())
-        if FREECAD_LIB not in sys.path:
-            sys.path.append(FREECAD_LIB)
-    import FreeCAD
-    return FreeCAD
+    from ..headless import start_freecad
+    return start_freecad(FREECAD_LIB)
 
 
 def variants(cage, schemes):
@@ -159,6 +157,7 @@ def run(outdir, levels=3, cages=None, pictures=True):
     rows = build_documents(target, levels, cages)
     note = screenshots(rows) if pictures else "skipped"
     _log(f"  screenshots: {note}")
-    with open(os.path.join(target, "index.json"), "w") as f:
-        json.dump({"screenshots": note, "documents": rows}, f, indent=1)
+    from ..core.files import write_atomic
+    write_atomic(os.path.join(target, "index.json"),
+                 json.dumps({"screenshots": note, "documents": rows}, indent=1))
     return rows
