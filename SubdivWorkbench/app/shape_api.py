@@ -8,6 +8,8 @@
 """
 
 
+import numpy as np
+
 import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
@@ -33,13 +35,21 @@ def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-cla
         raise CageError("make_subdiv_shape needs a surface, or points and faces")
     from .api import check_choice, check_scheme
     depth = check_depth(depth)
+    for value, what in ((tolerance or 0.0, "tolerance"), (angular_tolerance, "angular_tolerance")):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                not np.isfinite(value) or value < 0 or (what != "tolerance" and value == 0):
+            raise CageError(f"{what} must be a number > 0 (tolerance: >= 0, 0 = 1e-4 of the "
+                            f"cage size), got {value!r}")
     boundary = check_choice(boundary, BOUNDARY_MODES, "boundary")
     if surface is None:
         scheme = check_scheme(scheme, SCHEMES)
         import warnings
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            convert.make_cage(points, faces, sharpness=sharpness, knots=knots)
+            cage = convert.make_cage(points, faces, sharpness=sharpness, knots=knots)
+        if scheme == "loop" and (np.asarray(cage.face_sizes) != 3).any():
+            raise CageError("the loop scheme needs a cage of triangles; use catmull-clark for "
+                            "quads and polygons")
     elif getattr(getattr(surface, "Proxy", None), "Type", None) != "SubdivSurface":
         label = getattr(surface, "Label", surface)
         raise CageError(f"surface must be a SubdivSurface, got {label!r}")

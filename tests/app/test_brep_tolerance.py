@@ -187,3 +187,19 @@ def test_nurss_with_unequal_intervals_at_extraordinary_vertices_gets_fitted_face
     back = Part.read(brep.export(shape, tmp_path / "nurss.step"))
     assert len(back.Faces) == len(shape.Faces)
     assert abs(back.Volume - shape.Volume) / shape.Volume < 1e-6
+
+
+def test_bad_tolerances_and_loop_on_quads_add_nothing():
+    from SubdivWorkbench.core import CageError
+    cage = example("cube")
+    doc = FreeCAD.newDocument("badtol")
+    try:
+        for bad in (dict(tolerance=-1.0), dict(tolerance=float("nan")),
+                    dict(angular_tolerance=0.0), dict(angular_tolerance="x"),
+                    dict(scheme="loop")):
+            with pytest.raises(CageError):
+                sw.make_subdiv_shape(points=cage.points.tolist(), faces=faces_of(cage), doc=doc,
+                                     **bad)
+        assert doc.Objects == []
+    finally:
+        FreeCAD.closeDocument(doc.Name)
