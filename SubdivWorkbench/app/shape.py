@@ -9,6 +9,12 @@ Properties (group):
   CagePoints, CageFaceSizes, CageFaceIndices (Cage)
                              a cage given directly (used when there is no Surface)
   Scheme, BoundaryMode, Depth, MakeSolid (B-rep)
+  Tolerance, AngularTolerance (B-rep)
+                             the largest distance to the limit surface (document units; 0 = 1e-4
+                             of the cage size) and normal deviation (degrees) the faces may have:
+                             the corner cells are made as small as needed (``Depth`` is then the
+                             upper bound), Loop faces are fitted until within (see
+                             :mod:`.brep_fit`); ``Status`` reports the maxima achieved per region
   KnotSpacings, Sharpness (Edges)   ``{"i-j": "value"}`` for the direct cage
   Status (Status)            read-only: counts, time, continuity at irregular vertices, last error
 
@@ -25,12 +31,12 @@ import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
 from ..core.schemes.base import check_levels
-from . import brep, convert, edgedata, proxy as _proxy
+from . import brep, brep_fit, convert, edgedata, proxy as _proxy
 from .proxy import StoredState, set_enum
 
 TYPE = "SubdivShape"
 STATE_VERSION = 1
-SCHEMES = ("catmull-clark", "nurss-cubic", "doo-sabin", "nurss-quadratic")
+SCHEMES = ("catmull-clark", "nurss-cubic", "doo-sabin", "nurss-quadratic", "loop")
 MAX_DEPTH = 6
 
 _T = lambda context, text: text        # noqa: E731 - QT_TRANSLATE_NOOP without the import cost
@@ -48,6 +54,11 @@ PROPERTIES = (
     ("App::PropertyIntegerConstraint", "Depth", "B-rep",
      _T("App::Property", "Levels below the cage at which extraordinary corners are cut off "
                          "(higher: smaller approximated corner cells)")),
+    ("App::PropertyFloat", "Tolerance", "B-rep",
+     _T("App::Property", "Largest distance of the faces to the limit surface (document units; "
+                         "0 = 1e-4 of the cage size)")),
+    ("App::PropertyFloat", "AngularTolerance", "B-rep",
+     _T("App::Property", "Largest normal deviation in degrees (G1 across smooth edges)")),
     ("App::PropertyBool", "MakeSolid", "B-rep",
      _T("App::Property", "Make a solid when the surface is closed")),
     ("App::PropertyMap", "KnotSpacings", "Edges",
@@ -68,6 +79,8 @@ def setup_properties(obj):
                 obj.Depth = (3, 1, MAX_DEPTH, 1)
             elif name == "MakeSolid":
                 obj.MakeSolid = True
+            elif name == "AngularTolerance":
+                obj.AngularTolerance = brep_fit.DEFAULT_ANGLE
     set_enum(obj, "Scheme", SCHEMES, SCHEMES[0])
     set_enum(obj, "BoundaryMode", BOUNDARY_MODES, BOUNDARY_MODES[0])
     obj.setEditorMode("Status", 1)
@@ -149,7 +162,8 @@ class SubdivShape(StoredState):
                 from .surface import check_source_chain
                 check_source_chain(obj)
             cage, scheme = self.cage(obj)
-            shape, info = _build(cage, scheme, depth, bool(obj.MakeSolid))
+            shape, info = _build(cage, scheme, depth, bool(obj.MakeSolid),
+                                 float(obj.Tolerance), float(obj.AngularTolerance))
         except Exception as exc:
             reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
             text = f"Error: {reason}"
@@ -160,12 +174,7 @@ class SubdivShape(StoredState):
         shape.Placement = obj.Placement
         obj.Shape = shape
         self.info = info
-        text = (f"{info['type']}, {info['faces']} B-spline faces from {info['cage_faces']} cage "
-                f"faces, {info['irregular_vertices']} extraordinary corners (depth {obj.Depth}): "
-                f"spoke gap {info['max_gap']:.1e} x size, normal deviation "
-                f"{info['max_angle']:.3f} deg"
-                f"{', %d cone points' % info['cone_points'] if info['cone_points'] else ''}; "
-                f"valid; {time.perf_counter() - start:.2f} s")
+        text = brep_fit.status_text(info, time.perf_counter() - start)
         if obj.Status != text:
             obj.Status = text
 
@@ -205,9 +214,14 @@ class SubdivShape(StoredState):
         return cage, str(obj.Scheme)
 
 
-def _build(cage, scheme, depth, solid):
-    """:func:`brep.build_shape` with clear messages for cages OCCT cannot sew (tiny, flat or
-    degenerate) instead of its internals."""
+def _build(cage, scheme, depth, solid, tolerance=0.0, angular_tolerance=brep_fit.DEFAULT_ANGLE):
+    """:func:`.brep_fit.build_shape_within` (``depth`` the upper bound) with clear messages for
+    cages OCCT cannot sew (tiny, flat or degenerate) instead of its internals."""
+    if not (np.isfinite(tolerance) and tolerance >= 0):
+        raise CageError(f"Tolerance must be a distance >= 0 (0: 1e-4 of the cage size), got "
+                        f"{tolerance}")
+    if not (np.isfinite(angular_tolerance) and angular_tolerance > 0):
+        raise CageError(f"AngularTolerance must be > 0 degrees, got {angular_tolerance}")
     size = cage.bounding_size()
     if not size > MIN_CAGE_SIZE:
         raise CageError(f"the cage is too small for a B-rep (size {size:.3g}; OCCT works to "
@@ -216,7 +230,9 @@ def _build(cage, scheme, depth, solid):
     if np.linalg.matrix_rank(p - p.mean(axis=0), tol=1e-12 * size) < 2:
         raise CageError("the cage is degenerate (all points on a line): no surface to make")
     try:
-        shape, info = brep.build_shape(cage, scheme=scheme, depth=depth, solid=solid)
+        shape, info = brep_fit.build_shape_within(cage, scheme, tolerance=tolerance,
+                                                  angular_tolerance=angular_tolerance,
+                                                  max_depth=depth, solid=solid)
     except CageError as exc:
         text = str(exc)
         if text.startswith("B-rep:"):
