@@ -138,7 +138,8 @@ def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=Tru
         rep = continuity_report(shape)
         info["report"] = {k: v for k, v in rep.items() if k != "edges"}
         cd = bp.corner_deviation(ps)
-        info["corners"] = {int(v): dict(kind=k, deviation=d, angle=a)
+        info["corners"] = {(v if isinstance(v, tuple) else int(v)): dict(kind=k, deviation=d,
+                                                                          angle=a)
                            for v, (d, a, k) in cd.items()}
         info["max_deviation"] = max([d for d, _, _ in cd.values()], default=0.0)
         info["max_corner_angle"] = max([a for _, a, k in cd.values() if k == "smooth"],

@@ -55,6 +55,7 @@ import numpy as np
 from .errors import CageError
 from .schemes import make_subdivider
 from .schemes._sharp import effective_edge_sharpness, effective_holes, effective_vertex_sharpness
+from .schemes._true_limit import ring_crop, undecayed_vertices
 
 DEGREE = 3
 
@@ -168,6 +169,7 @@ class Patch:
     level: int = 0
     halfedges: np.ndarray = None       # (a, b) base half-edge grid (bottom edge of each cell)
     boundary_sides: tuple = ()         # sides (0 bottom, 1 right, 2 top, 3 left) on the boundary
+    deep_halfedges: np.ndarray = None  # irregular bicubic: the grid in ``PatchSet.deep``
 
     def mults(self):
         return unique_knots(self.uknots), unique_knots(self.vknots)
@@ -212,7 +214,9 @@ class PatchSet:
     notes: list = field(default_factory=list)
     spokes: dict = field(default_factory=dict)   # (vertex, base edge) -> shared spoke pole
     spoke_pairs: list = field(default_factory=list)  # biquadratic: (face, side A, side B)
-    deep: object = None                # bicubic: the base cage ``depth`` levels down (corners)
+    deep: object = None                # bicubic: the faces around irregular rectangles, ``depth``
+    #                                    levels down (cropped from the base)
+    parts: list = None                 # semi-sharp cages: the PatchSet of each local level
 
     @property
     def n_patches(self):
@@ -225,15 +229,19 @@ class PatchSet:
 
 
 # ---- base level -------------------------------------------------------------------------------
-def base_cage(cage, scheme, max_levels=8):
-    """``(level, Cage)``: ``cage`` refined until all faces are quads and no finite sharpness is left."""
+def base_cage(cage, scheme, max_levels=8, semi=True):
+    """``(level, Cage)``: ``cage`` refined until all faces are quads and (``semi``) no finite
+    sharpness is left."""
     sub = make_subdivider(scheme)
     current, level = cage, 0
     while True:
-        s = effective_edge_sharpness(current)
-        vs = effective_vertex_sharpness(current)
-        semi = (np.isfinite(s) & (s > 0)).any() or (np.isfinite(vs) & (vs > 0)).any()
-        if current.topology.is_quad and not semi:
+        if semi:
+            s = effective_edge_sharpness(current)
+            vs = effective_vertex_sharpness(current)
+            semi_left = (np.isfinite(s) & (s > 0)).any() or (np.isfinite(vs) & (vs > 0)).any()
+        else:
+            semi_left = False
+        if current.topology.is_quad and not semi_left:
             return level, current
         if level >= max_levels:
             raise CageError(f"B-spline patches: semi-sharp creases still active after {level} "
@@ -375,12 +383,14 @@ def _valid(g, cls, H, taken):
     return True
 
 
-def pack(cage, cls=None, holes=None, accept=None, refused=None):
+def pack(cage, cls=None, holes=None, accept=None, refused=None, gallop=False):
     """Greedy maximal rectangles of faces: a list of (a, b) half-edge grids ``H``.
 
     accept : optional predicate ``accept(H)`` every rectangle must pass as well (non-uniform
         NURSS: tensor-product knot intervals); faces whose own 1x1 rectangle fails it are left out
-        and appended to the list ``refused``."""
+        and appended to the list ``refused``.
+    gallop : grow each side by as many rows at once as stay valid (long strips along semi-sharp
+        creases; ``accept`` is not used then)."""
     t = cage.topology
     cls = cls or _Classes(cage)
     g = _Grid(t)
@@ -399,6 +409,11 @@ def pack(cage, cls=None, holes=None, accept=None, refused=None):
         while grown:
             grown = False
             for d in range(4):
+                if gallop:
+                    H2 = _gallop(g, cls, H, d, taken)
+                    if H2 is not None:
+                        H, grown = H2, True
+                    continue
                 H2 = _step(g, cls, H, d)
                 if H2 is not None and _valid(g, cls, H2, taken) and (accept is None or
                                                                       accept(H2)):
@@ -407,6 +422,36 @@ def pack(cage, cls=None, holes=None, accept=None, refused=None):
         taken[g.face[H].ravel()] = True
         rects.append(H)
     return rects
+
+
+def _gallop(g, cls, H, d, taken):
+    """``H`` grown in direction ``d`` by as many rows as stay valid (doubling, then bisection:
+    a sub-rectangle of a valid rectangle is valid), or None."""
+    def grow(H, k):
+        for _ in range(k):
+            H = _step(g, cls, H, d)
+            if H is None:
+                return None
+        return H
+
+    best, k = None, 1
+    while True:
+        H2 = grow(H, k) if best is None else grow(best[1], k - best[0])
+        if H2 is None or not _valid(g, cls, H2, taken):
+            break
+        best = (k, H2)
+        k *= 2
+    if best is None:
+        return None
+    lo, hi, Hlo = best[0], k, best[1]        # lo valid, hi not
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        H2 = grow(Hlo, mid - lo)
+        if H2 is not None and _valid(g, cls, H2, taken):
+            lo, Hlo = mid, H2
+        else:
+            hi = mid
+    return Hlo
 
 
 def refine_grid(H):
@@ -673,8 +718,22 @@ def _reduction(n_level_cells, scale, depth, lo, hi):
     return _frozen(*_reduction_uncached(n_level_cells, scale, depth, bool(lo), bool(hi)))
 
 
+#: uniform clamps longer than this many cells are the short clamp's end rows around an identity
+_LONG = 12
+
+
 def _reduction_uncached(n_level_cells, scale, depth, lo, hi):
     N = n_level_cells
+    if N > _LONG and (not (lo or hi) or depth == 0):
+        # clamping changes the three poles at each end only (knot insertion at 0 and N)
+        t_s, C_s = _reduction_uncached(_LONG, 1, 0, False, False)
+        if not np.allclose(C_s[3:-3, 3:-3], np.eye(_LONG - 3), rtol=0, atol=1e-14):
+            raise AssertionError("clamp of a uniform cubic is not local")
+        C = np.eye(N + 3)
+        C[:3], C[-3:] = 0.0, 0.0
+        C[:3, :_LONG + 3] = C_s[:3]
+        C[-3:, N - _LONG:] = C_s[-3:]
+        return np.concatenate([[0.0] * 4, np.arange(1, N, dtype=float), [float(N)] * 4]), C
     t_uniform = np.arange(-3, N + 4, dtype=float)
     t_c, C = clamp_matrix(t_uniform, DEGREE, 0.0, float(N))
     if not (lo or hi) or depth == 0:
@@ -744,15 +803,26 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
         if not cage.topology.is_quad:
             k0, base = 1, make_subdivider("nurss-cubic").refine(cage, 1)
     else:
-        k0, base = base_cage(cage, scheme_key)
+        k0, base = base_cage(cage, scheme_key, semi=False)
+        if len(undecayed_vertices(base)):
+            return _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces)
+    return _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform)
+
+
+def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, only=None):
+    """:func:`extract_patches` on a quad ``base`` (level ``k0``) with no finite sharpness at the
+    corners of its faces; ``only``: a mask of the faces to convert (the others are left out)."""
     cls = _Classes(base)
     t = base.topology
     g = _Grid(t)
     holes = effective_holes(base)
+    if only is not None:
+        holes = holes | ~only
     tensor = _TensorIntervals(base, cls, g) if nonuniform else None
     refused = []
     if pack_faces:
-        rects = pack(base, cls, holes, accept=tensor.accept if tensor else None, refused=refused)
+        rects = pack(base, cls, holes, accept=tensor.accept if tensor else None, refused=refused,
+                     gallop=only is not None and tensor is None)
     else:
         # one 1 x 1 half-edge grid per visible face
         rects = list(t.face_offsets[:-1][~holes].astype(np.int64).reshape(-1, 1, 1))
@@ -767,10 +837,23 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
             "where every interval within two rings is the same; not so at cage faces "
             f"{', '.join(map(str, faces[:16]))}{' ...' if len(faces) > 16 else ''} "
             f"({len(faces)} faces)")
+    rects = [piece for H in rects for piece in _split_irregular(g, cls, H)]
     irregular_rect = [not all(cls.corner_regular[h] for h in g.corner_halfedges(H)) for H in rects]
     deep = None
     if any(irregular_rect):
-        deep = sub.refine(base, depth)
+        # only the irregular rectangles go deeper: their windows' faces are cropped (the crop's
+        # boundary never reaches a window) and refined ``depth`` levels
+        irr_faces = np.unique(np.concatenate([g.face[H].ravel() for H, irr in
+                                              zip(rects, irregular_rect) if irr]))
+        crop_cage, _, crop_faces = ring_crop(
+            base, np.unique(t.face_indices[np.isin(t.he_face, irr_faces)]), with_faces=True)
+        crop_off = crop_cage.topology.face_offsets
+
+        def to_crop(H):
+            f = g.face[H]
+            return crop_off[np.searchsorted(crop_faces, f)] + (H - t.face_offsets[f])
+
+        deep = sub.refine(crop_cage, depth)
         gd = _Grid(deep.topology)
         sharp_d = np.isinf(effective_edge_sharpness(deep))
     sharp_b = cls.sharp
@@ -783,7 +866,7 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
         ok = [bool(cls.corner_regular[h]) for h in ch]
         corners = tuple(int(g.org[h]) for h in ch)
         if irr:
-            Hd = H
+            Hd = to_crop(H)
             for _ in range(depth):
                 Hd = refine_grid(Hd)
             W = window(gd, sharp_d, deep.points, Hd, ok)
@@ -818,7 +901,8 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
             tv, Q = _drop_excess_knots(tv, Q, DEGREE, 1, sc)
         patch = Patch(poles=Q, uknots=tu, vknots=tv, degree=(DEGREE, DEGREE), size=size,
                       faces=g.face[H], corners=corners, irregular=tuple(not x for x in ok),
-                      corner_cells=cells, level=k0 + (depth if irr else 0), halfedges=H)
+                      corner_cells=cells, level=k0 + (depth if irr else 0), halfedges=H,
+                      deep_halfedges=Hd if irr else None)
         patches.append(patch)
         if irr:
             sides = g.sides(H)
@@ -834,6 +918,108 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
         np.zeros(0, dtype=np.int64)
     return PatchSet(patches=patches, scheme=str(scheme), base_level=k0, depth=depth, base=base,
                     irregular_vertices=irregular, spokes=spokes, deep=deep)
+
+
+# ---- semi-sharp creases: local refinement ---------------------------------------------------------
+#
+# The surface over a quad face depends on the rules at its four corners only (its children's
+# windows use the vertex points of its corners, the edge points of the edges at them and face
+# points): a face none of whose corners has a finite sharpness left (on the vertex or an edge at
+# it) is converted at its level like any face. The others ("live" faces) are refined on, locally:
+# their face rings are cropped (:func:`~.schemes._true_limit.ring_crop`; the crop's own boundary
+# never reaches a child's window) and refined one level; their children that are no longer live
+# are converted at that level, the live ones go on, until every sharpness has decayed. The work
+# and the patch count grow with the length of the semi-sharp features and their sharpness
+# (a band of faces per level along each one), not with the cage; every patch is exact as before
+# (corner cells at irregular corners).
+
+#: at most this many local levels below the base (sharpness >= 10 is infinite)
+MAX_SEMI_LEVELS = 10
+
+
+def _live_faces(cage, among=None):
+    """Mask of the faces (of ``among``) with a corner where a finite sharpness is left, grown by
+    every face around an irregular vertex that a live face touches: the corner cells around one
+    vertex share their spoke poles, so they are made at one level."""
+    t = cage.topology
+    live_v = np.zeros(t.n_vertices, dtype=bool)
+    live_v[undecayed_vertices(cage)] = True
+    live = np.bincount(t.he_face, weights=live_v[t.face_indices], minlength=t.n_faces) > 0
+    if among is not None:
+        live &= among
+    if not live.any():
+        return live
+    irregular = np.zeros(t.n_vertices, dtype=bool)
+    irregular[t.face_indices[~_Classes(cage).corner_regular]] = True
+    while True:
+        touched = np.zeros(t.n_vertices, dtype=bool)
+        touched[t.face_indices[live[t.he_face]]] = True
+        grow = np.bincount(t.he_face, weights=(touched & irregular)[t.face_indices],
+                           minlength=t.n_faces) > 0
+        if among is not None:
+            grow &= among
+        if not (grow & ~live).any():
+            return live
+        live |= grow
+
+
+def _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces):
+    live = _live_faces(base)
+    parts = [_cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, False, only=~live)]
+    current, level = base, k0
+    while live.any():
+        if level - k0 >= MAX_SEMI_LEVELS:
+            raise CageError(f"B-spline patches: semi-sharp creases still active after "
+                            f"{MAX_SEMI_LEVELS} local levels")
+        t = current.topology
+        lf = np.flatnonzero(live)
+        corners = np.unique(t.face_indices[np.isin(t.he_face, lf)])
+        crop_cage, _, faces = ring_crop(current, corners, with_faces=True)
+        child = sub.refine(crop_cage, 1)
+        level += 1
+        pos = np.searchsorted(faces, lf)                     # live faces in the crop
+        kids = np.zeros(child.n_faces, dtype=bool)
+        kids[(4 * pos[:, None] + np.arange(4)).ravel()] = True   # children of a quad: 4f .. 4f+3
+        live = _live_faces(child, among=kids)
+        done = kids & ~live
+        if done.any():
+            parts.append(_cubic_patches(cage, scheme, sub, level, child, depth, pack_faces,
+                                        False, only=done))
+        current = child
+    main = parts[0]
+    patches = [p for ps in parts for p in ps.patches]
+    irregular = np.concatenate([ps.irregular_vertices for ps in parts]) if parts else \
+        np.zeros(0, dtype=np.int64)
+    return PatchSet(patches=patches, scheme=str(scheme), base_level=k0, depth=depth,
+                    base=main.base, irregular_vertices=irregular, spokes=main.spokes,
+                    deep=main.deep, parts=parts,
+                    notes=[f"semi-sharp features refined locally to level {level}"])
+
+
+_SPLIT = 8
+
+
+def _split_irregular(g, cls, H):
+    """A rectangle with an irregular corner and more than ``_SPLIT`` cells along a side split into
+    a one-cell strip at each irregular end and the regular rest, so that the graded reductions
+    (a pseudo-inverse of ``2^depth`` times the side) stay small (long strips along semi-sharp
+    creases)."""
+    ok = [bool(cls.corner_regular[h]) for h in g.corner_halfedges(H)]
+    if all(ok):
+        return [H]
+    A, B = H.shape
+    if A > _SPLIT:
+        lo, hi = not (ok[0] and ok[3]), not (ok[1] and ok[2])
+        cuts = [0] + ([1] if lo else []) + ([A - 1] if hi else []) + [A]
+        if len(cuts) > 2:
+            return [p for i, j in zip(cuts[:-1], cuts[1:]) for p in _split_irregular(g, cls, H[i:j])]
+    if B > _SPLIT:
+        lo, hi = not (ok[0] and ok[1]), not (ok[3] and ok[2])
+        cuts = [0] + ([1] if lo else []) + ([B - 1] if hi else []) + [B]
+        if len(cuts) > 2:
+            return [p for i, j in zip(cuts[:-1], cuts[1:])
+                    for p in _split_irregular(g, cls, H[:, i:j])]
+    return [H]
 
 
 def _quad_next(h):
@@ -973,6 +1159,8 @@ def spoke_continuity(ps, samples=9, reach=2.0):
     ``"cone"`` (a sharp vertex without sharp edges: no tangent plane there, large by nature)."""
     if ps.patches and ps.patches[0].degree[0] != DEGREE:
         return _spoke_continuity_quadratic(ps, samples * 4, reach)
+    if ps.parts:
+        return _by_part(ps, lambda part: spoke_continuity(part, samples, reach))
     h = 2.0 ** -ps.depth
     t = np.linspace(h / samples, reach * h, samples)
     by_spoke = {}
@@ -1049,7 +1237,8 @@ def corner_deviation(ps, levels=3):
     ``(2^levels + 1)^2`` vertices of each cell are compared with the patch at their parameters.
     ``kind`` as :func:`spoke_continuity`; at crease and cone vertices the samples on the two spokes
     of the cell (where the core's normal is the mean of both sides) are left out of the angle."""
-    from .schemes._true_limit import ring_crop
+    if ps.parts:
+        return _by_part(ps, lambda part: corner_deviation(part, levels))
     if ps.deep is None or not ps.patches or ps.patches[0].degree[0] != DEGREE:
         return {}
     sub = make_subdivider("catmull-clark")
@@ -1065,9 +1254,7 @@ def corner_deviation(ps, levels=3):
     for i, patch in enumerate(ps.patches):
         if not any(patch.irregular):
             continue
-        Hd = patch.halfedges
-        for _ in range(ps.depth):
-            Hd = refine_grid(Hd)
+        Hd = patch.deep_halfedges
         for k in range(4):
             if patch.irregular[k]:
                 cells.append((i, k, int(Hd[(0, -1, -1, 0)[k], (0, 0, -1, -1)[k]])))
@@ -1106,6 +1293,16 @@ def corner_deviation(ps, levels=3):
             ang[:, 0 if k in (0, 1) else m] = 0.0
         d0, a0, _ = out.get(v, (0.0, 0.0, kind))
         out[v] = (max(d0, dev), max(a0, float(ang.max())), kind)
+    return out
+
+
+def _by_part(ps, measure):
+    """A per-vertex measure over the local levels of a semi-sharp set: keys ``(level, vertex)``
+    below the base level, ``vertex`` at it."""
+    out = {}
+    for part in ps.parts:
+        for v, value in measure(part).items():
+            out[v if part.base_level == ps.base_level else (part.base_level, v)] = value
     return out
 
 

@@ -46,8 +46,13 @@ def dyadic(p, s):
 
 
 def dyadic_errors(cage, ps, s=3):
-    ref = make_subdivider("catmull-clark").refine(cage, ps.base_level + s, limit=True).points
-    return patch_errors(cage, ps, ref, lambda p: dyadic(p, s))
+    """:func:`patch_errors` at the dyadic points ``s`` levels below each patch's level (semi-sharp
+    sets: patches of several levels, ``ps.parts``)."""
+    errors = []
+    for part in ps.parts or [ps]:
+        ref = make_subdivider("catmull-clark").refine(cage, part.base_level + s, limit=True).points
+        errors.append(patch_errors(cage, part, ref, lambda p: dyadic(p, s)))
+    return tuple(max(e[i] for e in errors) for i in (0, 1))
 
 
 @pytest.mark.parametrize("name", ["cube", "torus", "cross", "grid_open", "crease_cube"])
