@@ -389,3 +389,20 @@ def test_max_angle_is_about_smooth_extraordinary_vertices_and_corners_are_report
     assert len(corners) == info["irregular_vertices"]
     assert {c["kind"] for c in corners.values()} <= {"smooth", "crease", "cone"}
     assert info["max_deviation"] == max(c["deviation"] for c in corners.values()) < 1e-2
+
+
+def test_semi_sharp_cube_is_a_valid_solid_with_the_limit_volume():
+    """Issue 15, item 2: semi-sharp creases refined locally give a closed solid (patches of
+    several levels sewn with T-junctions) whose volume is the limit surface's."""
+    from SubdivWorkbench.core import Cage
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    s = 3.5
+    cage = Cage(CUBE_POINTS, CUBE_FACES,
+                sharpness={(0, 1): s, (1, 3): s, (3, 2): s, (2, 0): s, (4, 5): 1.5})
+    shape, info = brep.build_shape(cage)
+    assert shape.ShapeType == "Solid" and shape.isValid() and shape.isClosed()
+    assert len(shape.Faces) == info["patches"]
+    ref, _ = limit_volume(cage)
+    assert abs(brep.precise_volume(shape) - ref) / ref < 2e-4
+    smooth, _ = limit_volume(Cage(CUBE_POINTS, CUBE_FACES))
+    assert brep.precise_volume(shape) > smooth * (1 + 1e-2)      # the creases are there

@@ -639,3 +639,21 @@ def test_corner_deviation_is_measured_against_the_limit_inside_the_cell():
                                                       levels=2).values())
     assert deeper < worst / 4
     assert bp.corner_deviation(bp.extract_patches(example("torus"))) == {}
+
+
+@pytest.mark.parametrize("sharpness", [2.5, 4.5])
+def test_semi_sharp_creases_are_refined_locally_and_exact(sharpness):
+    """Issue 15, item 2: the faces at semi-sharp creases are refined on locally until the
+    sharpness has decayed (the rest stays at the base level); every patch outside its corner cells
+    is the limit surface (dyadic points are limit vertices of a deep refinement), the corner
+    cells' corners too."""
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    s = sharpness
+    cage = Cage(CUBE_POINTS, CUBE_FACES,
+                sharpness={(0, 1): s, (1, 3): s, (3, 2): s, (2, 0): s, (4, 5): 1.5})
+    ps = bp.extract_patches(cage)
+    levels = [part.base_level for part in ps.parts]
+    assert levels == list(range(int(np.ceil(s)) + 1))
+    assert ps.n_patches < 10 * (len(levels) + 1)          # strips along the creases per level
+    exact, corner = dyadic_errors(cage, ps, s=2)
+    assert exact < 1e-9 and corner < 1e-9
