@@ -20,7 +20,7 @@ def key(i, j):
 def parse_key(text):
     """``"i-j"`` -> ``(i, j)``; raises :class:`CageError` on anything else."""
     parts = str(text).split("-")
-    if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+    if len(parts) != 2 or not all(p.strip().isdecimal() for p in parts):
         raise CageError(f"edge key {text!r} is not of the form 'i-j' (two vertex numbers)")
     i, j = int(parts[0]), int(parts[1])
     if i == j:
@@ -52,10 +52,13 @@ def edge_pairs(edges):
         if isinstance(e, str):
             out.append(parse_key(e))
         else:
-            try:
-                i, j = (int(v) for v in e)
-            except (TypeError, ValueError):
-                raise CageError(f"edge {e!r} is not a vertex pair (i, j)") from None
+            if isinstance(e, np.ndarray):
+                e = e.tolist()
+            if not isinstance(e, (tuple, list)) or len(e) != 2 or not all(
+                    isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+                    and v >= 0 for v in e):
+                raise CageError(f"edge {e!r} is not a vertex pair (i, j) of ints >= 0")
+            i, j = int(e[0]), int(e[1])
             if i == j:
                 raise CageError(f"edge {e!r} joins a vertex to itself")
             out.append((i, j))
@@ -113,7 +116,7 @@ def resolve(mapping, cage, what):
 # ---- per-vertex values (corner sharpness): {"i": "value"} ----------------------------------------
 def parse_vertex_key(text):
     """``"i"`` -> ``i``; raises :class:`CageError` on anything else."""
-    if not str(text).strip().isdigit():
+    if not str(text).strip().isdecimal():
         raise CageError(f"vertex key {text!r} is not a vertex number")
     return int(str(text).strip())
 
@@ -158,3 +161,66 @@ def resolve_vertices(mapping, cage, what):
         else:
             stale.append(k)
     return values, stale
+
+
+# ---- following values across a renumbering: by geometry ------------------------------------------
+def _match_points(old_points, new_points, tolerance):
+    """For each old point the new point within ``tolerance`` (nearest), or -1."""
+    from scipy.spatial import cKDTree
+    old = np.asarray(old_points, dtype=float).reshape(-1, 3)
+    new = np.asarray(new_points, dtype=float).reshape(-1, 3)
+    if len(old) == 0 or len(new) == 0:
+        return np.full(len(old), -1, dtype=np.int64)
+    dist, idx = cKDTree(new).query(old, distance_upper_bound=float(tolerance))
+    return np.where(np.isfinite(dist), idx, -1).astype(np.int64)
+
+
+def remap(old_points, old_faces, new_points, new_faces, values, tolerance):
+    """Per-edge, per-vertex and per-face values moved from one cage numbering to another by
+    geometry: a key follows the cage element that lies at the same place (within
+    ``tolerance``) in the new cage. Nothing is guessed: a value whose element has no match
+    (moved, split, removed) is returned as lost, never put on another element.
+
+    ``values``: ``{name: (kind, mapping)}`` with kind ``"edge"`` (``{"i-j": v}``, directed or not:
+    the direction is kept), ``"vertex"`` (``{"i": v}``) or ``"face"`` (a list of face numbers).
+    Returns ``({name: new mapping or list}, {name: [lost keys]})``.
+    """
+    old_points = np.asarray(old_points, dtype=float).reshape(-1, 3)
+    to_new = _match_points(old_points, new_points, tolerance)
+    new_edges = {(a, b) for f in new_faces for a, b in zip(f, tuple(f[1:]) + tuple(f[:1]))}
+    new_edges |= {(b, a) for a, b in new_edges}
+    face_of = {frozenset(int(v) for v in f): k for k, f in enumerate(new_faces)}
+    out, lost = {}, {}
+    for name, (kind, mapping) in values.items():
+        moved, gone = ({} if kind != "face" else []), []
+        items = list(mapping) if kind == "face" else list(dict(mapping).items())
+        for item in items:
+            if kind == "edge":
+                k, v = item
+                i, j = parse_key(k)
+                a = int(to_new[i]) if i < len(to_new) else -1
+                b = int(to_new[j]) if j < len(to_new) else -1
+                if a >= 0 and b >= 0 and (a, b) in new_edges:
+                    moved[key(a, b)] = v
+                else:
+                    gone.append(k)
+            elif kind == "vertex":
+                k, v = item
+                i = parse_vertex_key(k)
+                a = int(to_new[i]) if i < len(to_new) else -1
+                if a >= 0:
+                    moved[str(a)] = v
+                else:
+                    gone.append(k)
+            else:
+                f = int(item)
+                ids = [int(to_new[v]) if 0 <= v < len(to_new) else -1
+                       for v in (old_faces[f] if 0 <= f < len(old_faces) else [-1])]
+                target = face_of.get(frozenset(ids), -1) if min(ids) >= 0 else -1
+                if target >= 0:
+                    moved.append(target)
+                else:
+                    gone.append(str(f))
+        out[name] = sorted(moved) if kind == "face" else moved
+        lost[name] = gone
+    return out, lost
