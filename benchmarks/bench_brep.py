@@ -35,5 +35,26 @@ def run(names=("rook", "bracket"), depth=3, schemes=("catmull-clark", "doo-sabin
     return rows
 
 
+def run_semi_sharp(sharpness=(2.5, 5.0, 7.9), depth=3):
+    """A cube whose top rim is semi-sharp (issue 15: refined locally until the sharpness has
+    decayed; the cost follows the creases' length and sharpness)."""
+    from SubdivWorkbench.app import brep
+    from SubdivWorkbench.core import Cage
+    pts = [[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    rows = []
+    for s in sharpness:
+        cage = Cage(pts, faces, sharpness={(0, 1): s, (1, 3): s, (3, 2): s, (2, 0): s})
+        t0 = time.perf_counter()
+        shape, info = brep.build_shape(cage, depth=depth)
+        took = time.perf_counter() - t0
+        rows.append(dict(name=f"cube, rim sharpness {s}", faces=len(shape.Faces),
+                         type=shape.ShapeType, valid=shape.isValid(), seconds=took))
+        print(f"brep cube with a semi-sharp rim ({s}): {len(shape.Faces)} B-spline faces "
+              f"({shape.ShapeType}, valid {shape.isValid()}) in {took:.2f} s")
+    return rows
+
+
 if __name__ == "__main__":
     run()
+    run_semi_sharp()
