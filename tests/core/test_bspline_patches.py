@@ -657,3 +657,24 @@ def test_semi_sharp_creases_are_refined_locally_and_exact(sharpness):
     assert ps.n_patches < 10 * (len(levels) + 1)          # strips along the creases per level
     exact, corner = dyadic_errors(cage, ps, s=2)
     assert exact < 1e-9 and corner < 1e-9
+
+
+@pytest.mark.parametrize("case", ["crease ends inside", "semi-sharp corner", "mixed cage"])
+def test_semi_sharp_features_with_ends_corners_and_extraordinary_vertices_are_exact(case):
+    """Semi-sharp chains that end inside an open grid, a semi-sharp vertex, and semi-sharp edges
+    at extraordinary vertices of a cage with a triangle and pentagons: exact outside the corner
+    cells, the cells' corners the limit points."""
+    from tests.core.shapes import mixed_cage, open_grid
+    if case == "mixed cage":
+        P, F = mixed_cage()
+        cage = Cage(P, F, sharpness={(0, 1): 3.3, (1, 2): 3.3, (2, 3): 1.2, (5, 6): 0.5,
+                                     (0, 5): 2.0}, corner_sharpness={7: 1.7})
+    else:
+        P, F = open_grid(6, 5)
+        kw = (dict(sharpness={(6, 7): 2.3, (7, 8): 2.3, (8, 9): 1.1}) if case.startswith("crease")
+              else dict(corner_sharpness={12: 2.2}))
+        cage = Cage(P, F, **kw)
+    ps = bp.extract_patches(cage)
+    assert len(ps.parts) >= 3
+    exact, corner = dyadic_errors(cage, ps, s=2)
+    assert exact < 1e-9 and corner < 1e-9
