@@ -983,8 +983,15 @@ def _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces):
         live = _live_faces(child, among=kids)
         done = kids & ~live
         if done.any():
-            parts.append(_cubic_patches(cage, scheme, sub, level, child, depth, pack_faces,
-                                        False, only=done))
+            # converted in a crop of their windows (the crop's boundary never reaches one)
+            df = np.flatnonzero(done)
+            dt = child.topology
+            part_cage, _, part_faces = ring_crop(
+                child, np.unique(dt.face_indices[np.isin(dt.he_face, df)]), with_faces=True)
+            only = np.zeros(part_cage.n_faces, dtype=bool)
+            only[np.searchsorted(part_faces, df)] = True
+            parts.append(_cubic_patches(cage, scheme, sub, level, part_cage, depth, pack_faces,
+                                        False, only=only))
         current = child
     main = parts[0]
     patches = [p for ps in parts for p in ps.patches]
