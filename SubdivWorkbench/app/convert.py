@@ -21,6 +21,7 @@ import tempfile
 import numpy as np
 
 from ..core import Cage, CageError
+from ..core._jit import njit
 
 ROUTES = ("bms", "stl", "lists")
 DEFAULT_ROUTE = "bms"
@@ -34,28 +35,39 @@ def check_mesh_arrays(points, triangles):
 
     Raises :class:`CageError` on a wrong shape, NaN or infinite coordinates, or indices out of range.
     """
-    pts = np.asarray(points, dtype=float)
+    pts = _check_points(points)
+    return pts, _check_triangles(triangles, len(pts))
+
+
+def _check_triangles(triangles, n_points):
+    """(t, 3) uint32 triangles, or :class:`CageError` (shape, type, indices out of range)."""
     tri = np.asarray(triangles)
-    if pts.ndim != 2 or pts.shape[1] != 3:
-        raise CageError(f"mesh points must be an (n, 3) array, got shape {pts.shape}")
     if tri.size == 0:
         tri = tri.reshape(0, 3)
     if tri.ndim != 2 or tri.shape[1] != 3:
         raise CageError(f"mesh triangles must be a (t, 3) array, got shape {tri.shape}")
     if tri.size and not np.issubdtype(tri.dtype, np.integer):
         raise CageError(f"mesh triangles must be integers, got {tri.dtype}")
+    if tri.size:
+        out = np.flatnonzero(((tri < 0) | (tri >= n_points)).any(axis=1))
+        if len(out):
+            raise CageError(f"mesh triangles with indices out of range 0..{n_points - 1}: "
+                            f"{out[:8].tolist()}", out)
+    return np.ascontiguousarray(tri, dtype=np.uint32)
+
+
+def _check_points(points):
+    """(n, 3) float32 points, or :class:`CageError` (shape, NaN or infinite, too large)."""
+    pts = np.asarray(points, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 3:
+        raise CageError(f"mesh points must be an (n, 3) array, got shape {pts.shape}")
     bad = np.flatnonzero(~np.isfinite(pts).all(axis=1))
     if len(bad):
         raise CageError(f"NaN or infinite mesh points: {bad[:8].tolist()}", bad)
-    if tri.size:
-        out = np.flatnonzero(((tri < 0) | (tri >= len(pts))).any(axis=1))
-        if len(out):
-            raise CageError(f"mesh triangles with indices out of range 0..{len(pts) - 1}: "
-                            f"{out[:8].tolist()}", out)
     f32 = pts.astype(np.float32)
     if not np.isfinite(f32).all():
         raise CageError("mesh points too large for single precision")
-    return np.ascontiguousarray(f32), np.ascontiguousarray(tri, dtype=np.uint32)
+    return np.ascontiguousarray(f32)
 
 
 def triangle_neighbours(triangles, n_points=None):
@@ -88,28 +100,34 @@ def fan_neighbours(topology):
     ``k`` of an n-gon lies in fan triangle ``max(0, min(k - 1, n - 3))``, and its neighbour is the
     triangle holding the twin half-edge; the diagonals join consecutive triangles of one fan.
     """
-    fo = np.asarray(topology.face_offsets, dtype=np.int64)
-    sizes = np.diff(fo)
-    n_tri = sizes - 2
-    first = np.zeros(len(sizes) + 1, dtype=np.int64)
-    np.cumsum(n_tri, out=first[1:])
-    t = int(first[-1])
-    he_face = np.repeat(np.arange(len(sizes), dtype=np.int64), sizes)
-    k = np.arange(len(he_face), dtype=np.int64) - fo[he_face]
-    n = sizes[he_face]
-    he_tri = first[he_face] + np.clip(k - 1, 0, n - 3)
-    he_slot = np.where(k == 0, 0, np.where(k == n - 1, 2, 1))
-    nb = np.full((t, 3), -1, dtype=np.int64)
-    twin = np.asarray(topology.he_twin, dtype=np.int64)
-    nb[he_tri, he_slot] = np.where(twin >= 0, he_tri[np.maximum(twin, 0)], -1)
-    # diagonals: slot 2 of triangle j and slot 0 of triangle j + 1 in the same fan
-    tri_face = np.repeat(np.arange(len(sizes), dtype=np.int64), n_tri)
-    j = np.arange(t, dtype=np.int64)
-    inner_next = j + 1 < first[tri_face + 1]
-    nb[j[inner_next], 2] = j[inner_next] + 1
-    inner_prev = j > first[tri_face]
-    nb[j[inner_prev], 0] = j[inner_prev] - 1
-    return np.where(nb < 0, _OPEN, nb).astype(np.uint32)
+    fo = np.asarray(topology.face_offsets)
+    n_tri = int(fo[-1]) - 2 * (len(fo) - 1)
+    out = np.empty((n_tri, 3), dtype=np.uint32)
+    _fan_neighbours(fo, np.asarray(topology.he_twin), np.empty(int(fo[-1]), dtype=np.int64), out)
+    return out
+
+
+@njit
+def _fan_neighbours(fo, twin, he_tri, out):
+    t = 0
+    for f in range(len(fo) - 1):              # the fan triangle of every face half-edge
+        a, n = fo[f], fo[f + 1] - fo[f]
+        for k in range(n):
+            he_tri[a + k] = t + min(max(k - 1, 0), n - 3)
+        t += n - 2
+    t = 0
+    for f in range(len(fo) - 1):
+        a, n = fo[f], fo[f + 1] - fo[f]
+        for k in range(n):
+            slot = 0 if k == 0 else (2 if k == n - 1 else 1)
+            tw = twin[a + k]
+            out[he_tri[a + k], slot] = he_tri[tw] if tw >= 0 else 0xFFFFFFFF
+        for j in range(t, t + n - 2):          # diagonals join consecutive triangles of a fan
+            if j + 1 < t + n - 2:
+                out[j, 2] = j + 1
+            if j > t:
+                out[j, 0] = j - 1
+        t += n - 2
 
 
 def drop_faces(topology, triangles, neighbours, keep):
@@ -150,20 +168,44 @@ def mesh_from_arrays(points, triangles, route=None, neighbours=None):
         return _mesh_via_lists(pts, tri)
     if route == "stl":
         return _mesh_via_stl(pts, tri)
-    if neighbours is None:
-        neighbours = triangle_neighbours(tri, len(pts))
-    else:
-        neighbours = np.asarray(neighbours)
-        if neighbours.shape != tri.shape:
-            raise CageError(f"neighbours shape {neighbours.shape} != triangles {tri.shape}")
-        neighbours = np.ascontiguousarray(neighbours, dtype=np.uint32)
-        bad = (neighbours != _OPEN) & (neighbours >= len(tri))
-        if bad.any():
-            raise CageError("facet neighbours out of range")
-    mesh = _mesh_via_bms(pts, tri, neighbours)
-    if mesh.CountPoints != len(pts) or mesh.CountFacets != len(tri):   # another BMS layout
-        mesh = _mesh_via_lists(pts, tri)
-    return mesh
+    return MeshHandover(tri, neighbours, len(pts)).mesh(pts)
+
+
+class MeshHandover:
+    """Triangles and facet neighbours of one output topology, checked and packed once into the
+    facet block of FreeCAD's binary mesh format (:func:`write_bms`), so a cage-point edit only
+    converts and writes the points: :meth:`mesh` gives the ``Mesh.Mesh`` for new points.
+
+    ``neighbours``: (t, 3) facet neighbours (e.g. :func:`fan_neighbours`), computed when None.
+    """
+
+    def __init__(self, triangles, neighbours, n_points):
+        tri = _check_triangles(triangles, n_points)
+        if neighbours is None:
+            neighbours = triangle_neighbours(tri, n_points)
+        else:
+            neighbours = np.asarray(neighbours)
+            if neighbours.shape != tri.shape:
+                raise CageError(f"neighbours shape {neighbours.shape} != triangles {tri.shape}")
+            neighbours = np.ascontiguousarray(neighbours, dtype=np.uint32)
+            bad = (neighbours != _OPEN) & (neighbours >= len(tri))
+            if bad.any():
+                raise CageError("facet neighbours out of range")
+        self.n_points = int(n_points)
+        self.triangles = tri
+        self.neighbours = neighbours
+        self.facets = bms_facets(tri, neighbours)
+
+    def mesh(self, points):
+        """The ``Mesh.Mesh`` of these points (checked: shape, finite, single precision)."""
+        pts = _check_points(points)
+        if len(pts) != self.n_points:
+            raise CageError(f"{len(pts)} mesh points for a topology of {self.n_points}")
+        mesh = _read_temp(".bms", lambda path: write_bms(path, pts, self.triangles, None,
+                                                         facets=self.facets))
+        if mesh.CountPoints != len(pts) or mesh.CountFacets != len(self.triangles):
+            mesh = _mesh_via_lists(pts, self.triangles)     # another BMS layout
+        return mesh
 
 
 def _mesh_via_lists(pts, tri):
@@ -206,10 +248,6 @@ def _read_temp(suffix, writer):
         return Mesh.Mesh(path)
     finally:
         os.unlink(path)
-
-
-def _mesh_via_bms(pts, tri, neighbours):
-    return _read_temp(".bms", lambda path: write_bms(path, pts, tri, neighbours))
 
 
 def write_binary_stl(path, pts, tri):

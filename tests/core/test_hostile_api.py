@@ -225,9 +225,10 @@ def test_the_memory_model_is_an_upper_bound_of_the_measured_peak():
     for scheme in SCHEMES:
         for cage, levels, limit in ((cube(), 5, True), (pillow(300), 1, True), (cube(), 5, False)):
             sub = make_subdivider(scheme)
-            tracemalloc.start()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
+                sub.refine(cage, 1, limit=limit)     # compiled kernels loaded once, not traced
+                tracemalloc.start()
                 sub.refine(cage, levels, limit=limit)
             peak = tracemalloc.get_traced_memory()[1]
             tracemalloc.stop()

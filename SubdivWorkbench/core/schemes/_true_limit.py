@@ -125,7 +125,7 @@ def local_limit_rows(sub, cage, vertices):
 
 
 def exact_limit_masks(sub, cage, masks):
-    """``masks`` (L, T1, T2 of ``cage``) with the rows of the vertices whose semi-sharpness has not
+    """``masks`` (L, T1, T2 of ``cage``, or an operator with ``matrices()``) with the rows of the vertices whose semi-sharpness has not
     decayed replaced by their true limit (:func:`local_limit_rows`). Other schemes, and cages
     without such vertices, are returned unchanged."""
     if masks is None or getattr(sub, "name", None) not in PRIMAL:
@@ -134,6 +134,8 @@ def exact_limit_masks(sub, cage, masks):
     if not len(vertices):
         return masks
     rows = local_limit_rows(sub, cage, vertices)[:3]
+    if hasattr(masks, "matrices"):          # an operator (Subdivider.limit_operator)
+        masks = masks.matrices()
     out = []
     n = cage.n_vertices
     keep = np.ones(n)

@@ -181,22 +181,51 @@ class Subdivider:
                             f"(core.set_output_limit(bytes=...) or SUBDIV_MAX_BYTES)")
         return levels
 
+    def limit_operator(self, cage):
+        """What :class:`Plan` applies for the limit: the ``(L, T1, T2)`` of :meth:`limit_masks`,
+        or an object with ``apply(points, normals=True) -> (positions, normals)`` and
+        ``matrices()`` (the same masks as sparse matrices), for a scheme that applies its masks
+        without building them."""
+        return self.limit_masks(cage)
+
     def plan(self, cage, levels, limit=False, progress=None):
         """A :class:`Plan` for ``levels`` levels (and the limit projection)."""
+        steps = []
+        current, masks = self._levels(cage, levels, limit, progress, steps.append)
+        return Plan(steps, current, masks, n_in=cage.n_vertices)
+
+    def refine(self, cage, levels, limit=False, progress=None):
+        """The cage after ``levels`` levels (points on the limit surface with ``limit``).
+
+        Each level's :class:`Step` is applied as soon as it is made and then dropped (a
+        :meth:`plan` keeps them all), so the memory in use is about one level's."""
+        points = [np.asarray(cage.points, dtype=float)]
+
+        def apply(step):
+            points[0] = step.apply(points[0])
+
+        current, masks = self._levels(cage, levels, limit, progress, apply)
+        return Plan([], current, masks, n_in=len(points[0])).output(points[0])
+
+    def _levels(self, cage, levels, limit, progress, take):
+        """Guarded refinement: each level's :class:`Step` given to ``take``; returns the last
+        level (points None) and its limit masks (:meth:`limit_operator`) or None."""
         levels = self._guard(cage, levels, bool(limit))
         scaled, exponent = _normalised_knots(cage)
-        steps = []
         current = scaled
         try:
             for k in range(levels):
                 step, current = self.step(current)
-                steps.append(step)
+                take(step)
+                del step
                 if progress is not None:
                     progress(k + 1, levels)
             masks = None
             if limit:
-                # true limits where semi-sharpness has not decayed yet (local refinement there)
-                masks = exact_limit_masks(self, current, self.limit_masks(current))
+                masks = self.limit_operator(current)
+                if current._edge_sharpness is not None or current._vertex_sharpness is not None:
+                    # true limits where semi-sharpness has not decayed yet (local refinement)
+                    masks = exact_limit_masks(self, current, masks)
         except np.linalg.LinAlgError as exc:
             raise CageError(f"{self.name}: the limit masks cannot be computed for this cage "
                             f"({exc}); check for extreme coordinates or knot intervals") from None
@@ -207,12 +236,7 @@ class Subdivider:
                             f"up front") from None
         if exponent:
             _scale_knots(current, exponent)
-        return Plan(steps, current, masks, n_in=cage.n_vertices)
-
-    def refine(self, cage, levels, limit=False, progress=None):
-        """The cage after ``levels`` levels (points on the limit surface with ``limit``)."""
-        plan = self.plan(cage, levels, limit=limit, progress=progress)
-        return plan.output(cage.points)
+        return current, masks
 
     def stencils(self, cage, levels, limit=False):
         """The composed sparse matrix of all levels (rows: output points, columns: cage points)."""
