@@ -46,8 +46,13 @@ def dyadic(p, s):
 
 
 def dyadic_errors(cage, ps, s=3):
-    ref = make_subdivider("catmull-clark").refine(cage, ps.base_level + s, limit=True).points
-    return patch_errors(cage, ps, ref, lambda p: dyadic(p, s))
+    """:func:`patch_errors` at the dyadic points ``s`` levels below each patch's level (semi-sharp
+    sets: patches of several levels, ``ps.parts``)."""
+    errors = []
+    for part in ps.parts or [ps]:
+        ref = make_subdivider("catmull-clark").refine(cage, part.base_level + s, limit=True).points
+        errors.append(patch_errors(cage, part, ref, lambda p: dyadic(p, s)))
+    return tuple(max(e[i] for e in errors) for i in (0, 1))
 
 
 @pytest.mark.parametrize("name", ["cube", "torus", "cross", "grid_open", "crease_cube"])
@@ -634,3 +639,42 @@ def test_corner_deviation_is_measured_against_the_limit_inside_the_cell():
                                                       levels=2).values())
     assert deeper < worst / 4
     assert bp.corner_deviation(bp.extract_patches(example("torus"))) == {}
+
+
+@pytest.mark.parametrize("sharpness", [2.5, 4.5])
+def test_semi_sharp_creases_are_refined_locally_and_exact(sharpness):
+    """Issue 15, item 2: the faces at semi-sharp creases are refined on locally until the
+    sharpness has decayed (the rest stays at the base level); every patch outside its corner cells
+    is the limit surface (dyadic points are limit vertices of a deep refinement), the corner
+    cells' corners too."""
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    s = sharpness
+    cage = Cage(CUBE_POINTS, CUBE_FACES,
+                sharpness={(0, 1): s, (1, 3): s, (3, 2): s, (2, 0): s, (4, 5): 1.5})
+    ps = bp.extract_patches(cage)
+    levels = [part.base_level for part in ps.parts]
+    assert levels == list(range(int(np.ceil(s)) + 1))
+    assert ps.n_patches < 10 * (len(levels) + 1)          # strips along the creases per level
+    exact, corner = dyadic_errors(cage, ps, s=2)
+    assert exact < 1e-9 and corner < 1e-9
+
+
+@pytest.mark.parametrize("case", ["crease ends inside", "semi-sharp corner", "mixed cage"])
+def test_semi_sharp_features_with_ends_corners_and_extraordinary_vertices_are_exact(case):
+    """Semi-sharp chains that end inside an open grid, a semi-sharp vertex, and semi-sharp edges
+    at extraordinary vertices of a cage with a triangle and pentagons: exact outside the corner
+    cells, the cells' corners the limit points."""
+    from tests.core.shapes import mixed_cage, open_grid
+    if case == "mixed cage":
+        P, F = mixed_cage()
+        cage = Cage(P, F, sharpness={(0, 1): 3.3, (1, 2): 3.3, (2, 3): 1.2, (5, 6): 0.5,
+                                     (0, 5): 2.0}, corner_sharpness={7: 1.7})
+    else:
+        P, F = open_grid(6, 5)
+        kw = (dict(sharpness={(6, 7): 2.3, (7, 8): 2.3, (8, 9): 1.1}) if case.startswith("crease")
+              else dict(corner_sharpness={12: 2.2}))
+        cage = Cage(P, F, **kw)
+    ps = bp.extract_patches(cage)
+    assert len(ps.parts) >= 3
+    exact, corner = dyadic_errors(cage, ps, s=2)
+    assert exact < 1e-9 and corner < 1e-9
