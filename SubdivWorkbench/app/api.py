@@ -11,7 +11,7 @@ import numpy as np
 import FreeCAD
 
 from ..core import CageError
-from . import compat, convert, edgedata, primitives
+from . import convert, edgedata, primitives, viewing
 from .surface import SubdivSurface, is_subdiv_surface
 
 
@@ -46,11 +46,8 @@ def make_subdiv_surface(source=None, points=None, faces=None, scheme="catmull-cl
         obj.Source = source
     else:
         set_cage(obj, points, faces, recompute=False)
-    if compat.gui_up():
-        from ..gui.view_surface import ViewProviderSubdivSurface
-        ViewProviderSubdivSurface(obj.ViewObject)
-        if source is not None and getattr(source, "ViewObject", None) is not None:
-            source.ViewObject.Visibility = False
+    viewing.attach(obj, "SubdivSurface")
+    viewing.hide_source_after_success(obj.Proxy, source)   # a failed surface leaves it shown
     if recompute:
         doc.recompute()
     return obj

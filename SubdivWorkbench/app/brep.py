@@ -33,16 +33,28 @@ def surface_of(patch):
     return s
 
 
-def faces_of(patchset):
-    return [Part.Face(surface_of(p)) for p in patchset.patches]
+def faces_of(patchset, progress=None, start=0, total=None):
+    """One face per patch; ``progress(done, total)`` (may raise ``Cancelled``) every 64 faces."""
+    if progress is None:
+        return [Part.Face(surface_of(p)) for p in patchset.patches]
+    faces = []
+    for k, p in enumerate(patchset.patches):       # OCCT builds one face per call anyway
+        if k % 64 == 0:
+            progress(start + k, total)
+        faces.append(Part.Face(surface_of(p)))
+    return faces
 
 
-def shape_from_patches(patchset, tolerance=None, solid=True):
-    """``(shape, info)``: the sewn shell (or solid when closed and ``solid``) of the patches."""
+def shape_from_patches(patchset, tolerance=None, solid=True, progress=None):
+    """``(shape, info)``: the sewn shell (or solid when closed and ``solid``) of the patches.
+    ``progress(done, total)`` counts the faces, then the sewing (it may raise ``Cancelled``)."""
     size = max(patchset.base.bounding_size(), 1e-300)
     tol = SEW_TOLERANCE * size if tolerance is None else float(tolerance)
     t0 = time.perf_counter()
-    faces = faces_of(patchset)
+    n = len(patchset.patches)
+    faces = faces_of(patchset, progress, 0, 2 * n)
+    if progress is not None:
+        progress(n, 2 * n)                # sewing: about as long as the faces, not cancellable
     t1 = time.perf_counter()
     if len(faces) == 1:
         sewn = Part.Shell(faces)
@@ -71,18 +83,22 @@ def shape_from_patches(patchset, tolerance=None, solid=True):
     return shape, info
 
 
-def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=True, report=False):
+def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=True, report=False,
+                progress=None):
     """``(shape, info)``: the limit surface of ``cage`` as a valid B-rep (see the module docstring).
 
     ``info`` has counts, times, the patch summary and the spoke continuity measured on the patches
     (``max_gap``, ``max_angle`` in degrees over smooth irregular vertices, ``cone_points``; numpy,
     along every spoke of every extraordinary point, where the only G1 defect is). ``report=True``
     adds :func:`continuity_report` of the B-rep (every shared edge, evaluated by OCCT; seconds on
-    big shapes) as ``info["report"]`` and takes the larger of both."""
+    big shapes) as ``info["report"]`` and takes the larger of both. ``progress(done, total)``
+    is called along the way and may raise ``Cancelled`` (see :mod:`.progress`)."""
     t0 = time.perf_counter()
+    if progress is not None:
+        progress(0, 1)
     ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
     t1 = time.perf_counter()
-    shape, info = shape_from_patches(ps, tolerance, solid)
+    shape, info = shape_from_patches(ps, tolerance, solid, progress)
     sc = bp.spoke_continuity(ps)
     size = max(cage.bounding_size(), 1e-300)
     smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]

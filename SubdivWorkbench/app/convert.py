@@ -299,12 +299,14 @@ def cage_data_from_shape(shape, tolerance=None):
     if not faces:
         raise CageError("the shape has no faces (a cage needs planar polygon faces)")
     corners, corner_faces, curved, holes, nonplanar = [], [], [], [], []
+    curved_faces = []
     for i, face in enumerate(faces):
+        if any(not _is_line(e) for e in face.Edges):
+            # a sphere, a cylinder's side: no polygon at all; a plane with arcs: curved edges
+            (curved if _is_plane(face) else curved_faces).append(i)
+            continue
         if len(face.Wires) != 1:
             holes.append(i)
-            continue
-        if any(not isinstance(e.Curve, (Part.Line, Part.LineSegment)) for e in face.Edges):
-            curved.append(i)
             continue
         poly = np.array([tuple(v.Point) for v in face.OuterWire.OrderedVertexes], dtype=float)
         if len(poly) < 3:
@@ -325,6 +327,9 @@ def cage_data_from_shape(shape, tolerance=None):
         corner_faces.append(range(len(corners), len(corners) + len(poly)))
         corners.extend(poly.tolist())
     problems = []
+    if curved_faces:
+        problems.append(f"curved faces cannot be a cage (a cage needs planar polygon faces): "
+                        f"{_names(curved_faces)}")
     if curved:
         problems.append(f"faces with curved edges: {_names(curved)}")
     if holes:
@@ -333,10 +338,27 @@ def cage_data_from_shape(shape, tolerance=None):
         problems.append(f"faces that are not planar: {_names(nonplanar)}")
     if problems:
         raise CageError("the shape is not a polygon cage; " + "; ".join(problems),
-                        curved + holes + nonplanar)
+                        curved_faces + curved + holes + nonplanar)
     tol = default_tolerance(corners) if tolerance is None else float(tolerance)
     points, index = weld(corners, tol)
     return points, _faces_after_weld(corner_faces, index)
+
+
+def _is_plane(face):
+    try:
+        surface = face.Surface
+    except Exception:               # a surface type Part has no Python class for
+        return False
+    import Part
+    return isinstance(surface, Part.Plane)
+
+
+def _is_line(edge):
+    import Part
+    try:
+        return isinstance(edge.Curve, (Part.Line, Part.LineSegment))
+    except Exception:               # "undefined curve type": a degenerate (seam) edge
+        return False
 
 
 def _names(ids):

@@ -32,7 +32,7 @@ import FreeCAD
 import Part
 
 from ..core import CageError, curves
-from . import compat, convert
+from . import compat, convert, failure, viewing
 from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivCurve"
@@ -126,8 +126,9 @@ class SubdivCurve(StoredState):
         self._state_error = error
         setup_properties(obj)
         if error:
-            obj.Status = f"Error: {error}"
+            set_if_changed(obj, "Status", f"Error: {error}")
             FreeCAD.Console.PrintError(f"{obj.Label}: {obj.Status}\n")
+        viewing.attach(obj, TYPE, deferred=True)
 
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
@@ -138,15 +139,16 @@ class SubdivCurve(StoredState):
             points, closed = self.polygon(obj)
             shape, text = build_shape(points, closed, degree_of(obj), list(obj.Intervals),
                                       obj.Output, int(obj.Levels), bool(obj.PinEnds))
+            error = None
         except Exception as exc:
-            reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
-            set_if_changed(obj, "Status", f"Error: {reason}")
-            FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
-            raise
+            error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
+        if error is not None:
+            raise error from None          # one frame of traceback (see app/failure.py)
         shape.Placement = obj.Placement
         obj.Shape = shape
         set_if_changed(obj, "Status", f"{obj.Scheme}, {text} in "
                                        f"{time.perf_counter() - start:.3f} s")
+        viewing.succeeded(self)
 
     def polygon(self, obj):
         """``(points (n, 3) local, closed)`` from the Source (stored into Points) or Points."""
@@ -238,10 +240,10 @@ def make_subdiv_curve(source=None, points=None, scheme="cubic", levels=3, doc=No
     obj.Output = output
     obj.PinEnds = bool(pin_ends)
     obj.Intervals = [] if intervals is None else [float(v) for v in intervals]
+    viewing.attach(obj, TYPE)
     if source is not None:
         obj.Source = source
-        if compat.gui_up() and getattr(source, "ViewObject", None) is not None:
-            source.ViewObject.Visibility = False
+        viewing.hide_source_after_success(obj.Proxy, source)   # a failed curve leaves it shown
     else:
         pts = np.asarray(points, dtype=float)
         if pts.ndim != 2 or pts.shape[1] not in (2, 3) or not np.isfinite(pts).all():

@@ -24,8 +24,8 @@ import numpy as np
 import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
-from . import brep, convert, edgedata
-from .proxy import StoredState, set_enum
+from . import brep, compat, convert, edgedata, failure, preferences, progress, viewing
+from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivShape"
 STATE_VERSION = 1
@@ -64,12 +64,26 @@ def setup_properties(obj):
         if name not in have:
             obj.addProperty(kind, name, group, tip)
             if name == "Depth":
-                obj.Depth = (3, 1, MAX_DEPTH, 1)
+                obj.Depth = (preferences.get("BrepDepth"), 1, MAX_DEPTH, 1)
             elif name == "MakeSolid":
                 obj.MakeSolid = True
     set_enum(obj, "Scheme", SCHEMES, SCHEMES[0])
     set_enum(obj, "BoundaryMode", BOUNDARY_MODES, BOUNDARY_MODES[0])
     obj.setEditorMode("Status", 1)
+    show_used_properties(obj)
+
+
+#: what a SubdivShape linked to a surface takes from it (hidden in the property view then)
+FROM_SURFACE = ("CagePoints", "CageFaceSizes", "CageFaceIndices", "Scheme", "BoundaryMode",
+                "KnotSpacings", "Sharpness")
+
+
+def show_used_properties(obj):
+    """Hide the direct-cage properties while a Surface is linked (2 = hidden), show them else."""
+    mode = 2 if getattr(obj, "Surface", None) is not None else 0
+    for name in FROM_SURFACE:
+        if name in obj.PropertiesList and obj.getEditorMode(name) != (["Hidden"] if mode else []):
+            obj.setEditorMode(name, mode)
 
 
 class SubdivShape(StoredState):
@@ -94,8 +108,13 @@ class SubdivShape(StoredState):
         self.info = None
         setup_properties(obj)
         if error:
-            obj.Status = f"Error: {error}"
+            set_if_changed(obj, "Status", f"Error: {error}")
             FreeCAD.Console.PrintError(f"{obj.Label}: {error}\n")
+        viewing.attach(obj, TYPE, deferred=True)
+
+    def onChanged(self, obj, prop):
+        if prop == "Surface":
+            show_used_properties(obj)
 
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
@@ -104,15 +123,15 @@ class SubdivShape(StoredState):
             if getattr(self, "_state_error", None):
                 raise CageError(f"not recomputed: {self._state_error}; recreate the object")
             cage, scheme = self.cage(obj)
-            shape, info = brep.build_shape(cage, scheme=scheme, depth=int(obj.Depth),
-                                           solid=bool(obj.MakeSolid))
+            text = compat.translate("SubdivWorkbench", "B-rep of") + f" {obj.Label}"
+            with progress.task(text, 1, show=cage.n_faces * 4 ** int(obj.Depth) > 2000) as step:
+                shape, info = brep.build_shape(cage, scheme=scheme, depth=int(obj.Depth),
+                                               solid=bool(obj.MakeSolid), progress=step)
+            error = None
         except Exception as exc:
-            reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
-            text = f"Error: {reason}"
-            if obj.Status != text:
-                obj.Status = text
-            FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
-            raise
+            error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
+        if error is not None:
+            raise error from None          # one frame of traceback (see app/failure.py)
         shape.Placement = obj.Placement
         obj.Shape = shape
         self.info = info
@@ -122,8 +141,8 @@ class SubdivShape(StoredState):
                 f"{info['max_angle']:.3f} deg"
                 f"{', %d cone points' % info['cone_points'] if info['cone_points'] else ''}; "
                 f"valid; {time.perf_counter() - start:.2f} s")
-        if obj.Status != text:
-            obj.Status = text
+        set_if_changed(obj, "Status", text)
+        viewing.succeeded(self)
 
     def cage(self, obj):
         """``(Cage in document coordinates, scheme)`` from the linked surface or the stored cage."""

@@ -11,7 +11,7 @@
 import FreeCAD
 
 from ..core import CageError
-from . import brep, convert, edgedata
+from . import brep, convert, edgedata, viewing
 from .shape import SubdivShape, is_subdiv_shape
 
 
@@ -44,8 +44,8 @@ def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-cla
             for (i, j), value in dict(values or {}).items():
                 mapping = edgedata.set_values(mapping, [(i, j)], value, directed)
             setattr(obj, prop, mapping)
-    if FreeCAD.GuiUp and surface is not None and getattr(surface, "ViewObject", None):
-        surface.ViewObject.Visibility = False
+    viewing.attach(obj, "SubdivShape")
+    viewing.hide_source_after_success(obj.Proxy, surface)   # a failed shape leaves it shown
     if recompute:
         doc.recompute()
     return obj

@@ -24,6 +24,7 @@ and the cached triangles to ``Mesh.Mesh``. A failure keeps the previous Mesh, wr
 import hashlib
 import json
 import time
+import warnings
 
 import numpy as np
 
@@ -31,16 +32,36 @@ import FreeCAD
 
 from ..core import BOUNDARY_MODES, CREASE_METHODS, CageError, available_schemes, make_subdivider
 from ..core.schemes._sharp import visible_faces
-from . import compat, convert, edgedata
+from . import compat, convert, edgedata, failure, preferences, progress, viewing
 from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivSurface"
 STATE_VERSION = 1
-MAX_LEVELS = 12
-#: the largest output a recompute makes (points); the core's own limit applies too
-MAX_OUTPUT_POINTS = 6_000_000
-#: show a progress bar above this many output points
-PROGRESS_POINTS = 200_000
+#: the default of the MaxLevels preference (:func:`max_levels` is the limit in force)
+MAX_LEVELS = preferences.DEFAULTS["MaxLevels"][1]
+#: the default of the OutputPointLimit preference (the largest output a recompute makes, points;
+#: the core's own limit applies too)
+MAX_OUTPUT_POINTS = preferences.DEFAULTS["OutputPointLimit"][1]
+#: the default of the ProgressPoints preference (show progress above this many output points)
+PROGRESS_POINTS = preferences.DEFAULTS["ProgressPoints"][1]
+
+#: schemes that read knot spacings, and those that read edge / corner sharpness; the other
+#: values are ignored (a note in Status says so, the view colours only what is used)
+KNOT_SCHEMES = ("nurss-quadratic", "nurss-cubic")
+SHARPNESS_SCHEMES = ("catmull-clark", "loop")
+
+
+def max_levels():
+    """The highest Levels a surface accepts (the MaxLevels preference)."""
+    return preferences.max_levels()
+
+
+def uses_knots(scheme):
+    return str(scheme) in KNOT_SCHEMES
+
+
+def uses_sharpness(scheme):
+    return str(scheme) in SHARPNESS_SCHEMES
 
 _T = compat.QT_TRANSLATE_NOOP
 PROPERTIES = (
@@ -89,7 +110,7 @@ def setup_properties(obj, defaults=None):
             if name in defaults:
                 continue
             if name == "Levels":
-                obj.Levels = (2, 0, MAX_LEVELS, 1)
+                obj.Levels = (2, 0, max_levels(), 1)
             elif name == "Limit":
                 obj.Limit = True
             elif name == "DefaultKnotSpacing":
@@ -97,8 +118,8 @@ def setup_properties(obj, defaults=None):
     set_enum(obj, "Scheme", available_schemes(), "catmull-clark")
     set_enum(obj, "BoundaryMode", list(BOUNDARY_MODES), BOUNDARY_MODES[0])
     set_enum(obj, "CreaseMethod", list(CREASE_METHODS), CREASE_METHODS[0])
-    level = int(obj.Levels)
-    obj.Levels = (min(max(level, 0), MAX_LEVELS), 0, MAX_LEVELS, 1)
+    level, top = int(obj.Levels), max_levels()
+    obj.Levels = (min(max(level, 0), top), 0, top, 1)
     obj.setEditorMode("Status", 1)          # read-only
     for name, value in defaults.items():
         setattr(obj, name, value)
@@ -137,8 +158,8 @@ class SubdivSurface(StoredState):
         level = int(obj.Levels) if "Levels" in obj.PropertiesList else 0
         setup_properties(obj)
         problems = [error] if error else []
-        if not 0 <= level <= MAX_LEVELS:
-            problems.append(f"Levels {level} in the file is outside 0..{MAX_LEVELS}; "
+        if not 0 <= level <= max_levels():
+            problems.append(f"Levels {level} in the file is outside 0..{max_levels()}; "
                             f"set to {obj.Levels}")
         if problems:
             text = "Error: " + "; ".join(problems)
@@ -153,13 +174,14 @@ class SubdivSurface(StoredState):
             if getattr(self, "_state_error", None):
                 raise CageError(f"not recomputed: {self._state_error}; recreate the object")
             cage, notes = self.build_cage(obj)
+            notes += self._ignored_notes(obj, cage)
             pos, reused = self._compute(obj, cage)
             mesh = convert.mesh_from_arrays(pos, self._triangles, neighbours=self._neighbours)
+            error = None
         except Exception as exc:
-            reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
-            set_if_changed(obj, "Status", f"Error: {reason}")
-            FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
-            raise
+            error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
+        if error is not None:
+            raise error from None          # one frame of traceback (see app/failure.py)
         self._positions = pos
         mesh.Placement = obj.Placement
         obj.Mesh = mesh
@@ -170,6 +192,27 @@ class SubdivSurface(StoredState):
                 f"{f' ({self._hidden_faces} hole faces left out)' if self._hidden_faces else ''}"
                 f"{' (stencils reused)' if reused else ''}")
         set_if_changed(obj, "Status", "; ".join([text] + notes))
+        viewing.succeeded(self)
+
+    def _ignored_notes(self, obj, cage):
+        """Notes on per-edge values the scheme does not read; each new one goes to the report
+        view once (not at every recompute), all of them to Status."""
+        notes = []
+        scheme = str(obj.Scheme)
+        if not uses_knots(scheme) and len(obj.KnotSpacings):
+            notes.append(f"{len(obj.KnotSpacings)} knot spacings are ignored by {scheme} "
+                         f"(only {' and '.join(KNOT_SCHEMES)} read them)")
+        sharp = len(obj.Sharpness) + len(obj.CornerSharpness)
+        if not uses_sharpness(scheme) and sharp:
+            notes.append(f"{sharp} sharpness values are ignored by {scheme} (only "
+                         f"{' and '.join(SHARPNESS_SCHEMES)} read them"
+                         f"{'; use zero knot spacings for creases' if uses_knots(scheme) else ''})")
+        told = getattr(self, "_told", set())
+        for note in notes:
+            if note not in told:
+                FreeCAD.Console.PrintWarning(f"{obj.Label}: {note}\n")
+        self._told = set(notes)
+        return notes
 
     def build_cage(self, obj):
         """``(Cage, notes)`` from the Source or the stored cage with the per-edge values."""
@@ -183,7 +226,6 @@ class SubdivSurface(StoredState):
             points, faces = stored_cage(obj)
         base = dict(boundary=obj.BoundaryMode, crease_method=obj.CreaseMethod,
                     default_knot=obj.DefaultKnotSpacing)
-        import warnings
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             bare = convert.make_cage(points, faces, **base)
@@ -229,35 +271,34 @@ class SubdivSurface(StoredState):
 
     def _compute(self, obj, cage):
         """Output points (and whether the cached plan was reused)."""
-        levels = int(obj.Levels)
-        if not 0 <= levels <= MAX_LEVELS:
-            raise CageError(f"Levels must be in 0..{MAX_LEVELS}, got {levels}")
+        levels, top = int(obj.Levels), max_levels()
+        if not 0 <= levels <= top:
+            raise CageError(f"Levels must be in 0..{top}, got {levels}")
         key = topology_key(obj, cage)
         reused = key == self._cache_key and self._plan is not None
         if not reused:
-            self._plan = None
+            # the previous plan stays until the new one is complete: a cancel keeps it usable
             sub = make_subdivider(obj.Scheme)
             n = sub.estimate(cage, levels)
-            if n > MAX_OUTPUT_POINTS:
+            limit = preferences.output_point_limit()
+            if n > limit:
                 raise CageError(f"output size: {levels} levels would make {n:,} points, above "
-                                f"the workbench limit of {MAX_OUTPUT_POINTS:,}; lower Levels")
-            progress = None
-            bar = None
-            if n > PROGRESS_POINTS:
-                bar = compat.progress_indicator()
-                bar.start(compat.translate("SubdivWorkbench", "Subdividing"), levels + 2)
-                progress = lambda k, total: bar.next()     # noqa: E731
-            try:
-                plan = sub.plan(cage, levels, limit=bool(obj.Limit), progress=progress)
+                                f"the workbench limit of {limit:,} (Edit > Preferences > "
+                                f"Subdivision); lower Levels")
+            text = compat.translate("SubdivWorkbench", "Subdividing") + f" {obj.Label}"
+            with progress.task(text, levels + 1,
+                               show=n > preferences.get("ProgressPoints")) as step, \
+                    warnings.catch_warnings():
+                warnings.simplefilter("ignore")       # the core's notes: _ignored_notes says them
+                plan = sub.plan(cage, levels, limit=bool(obj.Limit), progress=step)
                 result = plan.result
                 visible = visible_faces(result)           # holes and boundary mode "none"
-                self._triangles, self._neighbours = convert.drop_faces(
+                step(levels + 1)
+                triangles, neighbours = convert.drop_faces(
                     result.topology, result.triangles(), convert.fan_neighbours(result.topology),
                     visible)
-                self._hidden_faces = int(len(visible) - visible.sum())
-            finally:
-                if bar is not None:
-                    bar.stop()
+            self._triangles, self._neighbours = triangles, neighbours
+            self._hidden_faces = int(len(visible) - visible.sum())
             self._plan = plan
             self._cache_key = key
             self.plan_builds += 1
@@ -279,29 +320,8 @@ class SubdivSurface(StoredState):
 
 def attach_view_provider(obj):
     """Give ``obj`` the cage view provider when the GUI is up and it has none (documents made
-    headless have no saved view provider). Deferred until the restore has finished: the GUI
-    document is restored after the objects, and a proxy set meanwhile hides the object."""
-    if not compat.gui_up():
-        return
-    from PySide import QtCore
-    QtCore.QTimer.singleShot(0, lambda: _attach_now(obj))
-
-
-def _attach_now(obj):
-    try:
-        vobj = obj.ViewObject
-    except Exception:            # the object was deleted in the meantime
-        return
-    from ..gui.view_surface import ViewProviderSubdivSurface
-    # without a saved view provider 0.20 leaves a placeholder (not None) in Proxy
-    if vobj is not None and not isinstance(getattr(vobj, "Proxy", None),
-                                           ViewProviderSubdivSurface):
-        visible = bool(vobj.Visibility)
-        ViewProviderSubdivSurface(vobj)
-        vobj.Visibility = visible
-    proxy = getattr(vobj, "Proxy", None) if vobj is not None else None
-    if isinstance(proxy, ViewProviderSubdivSurface) and not hasattr(proxy, "switch"):
-        proxy.attach(vobj)                   # 0.20 does not attach a proxy set after restore
+    headless have no saved view provider); deferred until the restore has finished."""
+    viewing.attach(obj, TYPE, deferred=True)
 
 
 def stored_cage(obj):

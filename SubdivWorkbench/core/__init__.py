@@ -8,7 +8,7 @@ Pure numpy/scipy (+ openmesh for file I/O); never imports FreeCAD.
 """
 
 from .cage import BOUNDARY_MODES, CREASE_METHODS, Cage
-from .errors import CageError
+from .errors import CageError, Cancelled
 from .schemes import available_schemes, make_subdivider, set_output_limit
 from .stencils import Plan, Step
 
@@ -19,5 +19,5 @@ def subdivide(cage, scheme="catmull-clark", levels=1, limit=False, **options):
     return make_subdivider(scheme, **options).refine(cage, levels, limit=limit)
 
 
-__all__ = ["Cage", "CageError", "BOUNDARY_MODES", "CREASE_METHODS", "available_schemes",
+__all__ = ["Cage", "CageError", "Cancelled", "BOUNDARY_MODES", "CREASE_METHODS", "available_schemes",
            "make_subdivider", "set_output_limit", "subdivide", "Plan", "Step"]

@@ -12,6 +12,11 @@ class CageError(ValueError):
         self.indices = indices
 
 
+class Cancelled(Exception):
+    """Long work stopped on request: a progress callable (``progress(done, total)``, called by
+    the core between steps) raises it to cancel. Nothing the work was making is kept."""
+
+
 def _short(items, limit=8):
     """``items`` as a short text: the first ``limit`` of them and how many more."""
     items = [tuple(int(v) for v in x) if hasattr(x, "__len__") else int(x) for x in items]
