@@ -19,22 +19,55 @@ class SubdivWorkbenchGui(Workbench):  # noqa: F821 - Workbench is given by FreeC
 
     def Initialize(self):
         import FreeCAD
-        from SubdivWorkbench.gui import collect_commands
+        from SubdivWorkbench.gui import collect_commands, setup_gui
+        setup_gui()            # translations, preferences page, progress dialog, icon path
         tr = FreeCAD.Qt.translate
-        groups = collect_commands()
-        for module, names in groups:
-            title = tr("Workbench", "Subdivision") if module == "commands" else \
-                tr("Workbench", "Subdivision " + module.replace("_commands", ""))
-            self.appendToolbar(title, names)
-            self.appendMenu(tr("Workbench", "&Subdivision"), names)
-        FreeCAD.Console.PrintLog(f"SubdivWorkbench: {sum(len(n) for _, n in groups)} commands "
-                                 f"from {[m for m, _ in groups]}\n")
+        # The menu, one list per group ("Separator" draws a line); a command module's commands
+        # not named here go to a last group "More". Add a command: one name in its group's list.
+        groups = [
+            (tr("Workbench", "Create"), ["Subdiv_SurfaceFromSelection",
+                                         "Subdiv_CurveFromSelection"]),
+            (tr("Workbench", "Cage primitives"), ["Subdiv_CageCube", "Subdiv_CageCylinder",
+                                                  "Subdiv_CageTorus", "Subdiv_CagePlane"]),
+            (tr("Workbench", "Edit"), ["Subdiv_EditEdges", "Separator", "Subdiv_LevelUp",
+                                       "Subdiv_LevelDown", "Separator", "Subdiv_ToggleCage"]),
+            (tr("Workbench", "Convert"), ["Subdiv_ToMesh", "Subdiv_ToShape"]),
+            (tr("Workbench", "Export"), ["Subdiv_Export", "Subdiv_ExportShape"]),
+            (tr("Workbench", "Analysis"), ["Subdiv_AnalyseScheme"]),
+        ]
+        registered = [name for _module, names in collect_commands() for name in names]
+        listed = {name for _title, names in groups for name in names}
+        extra = [name for name in registered if name not in listed]
+        if extra:
+            groups.append((tr("Workbench", "More"), extra))
+        menu = tr("Workbench", "&Subdivision")
+        for k, (title, names) in enumerate(groups):
+            names = [n for n in names if n == "Separator" or n in registered]
+            if not names:
+                continue
+            self.appendToolbar(tr("Workbench", "Subdivision") + " " + title.lower(),
+                               [n for n in names if n != "Separator"])
+            if title == tr("Workbench", "Cage primitives"):
+                self.appendMenu([menu, title], names)       # a sub-menu
+            else:
+                if k:
+                    self.appendMenu(menu, ["Separator"])
+                self.appendMenu(menu, names)
+        FreeCAD.Console.PrintLog(f"SubdivWorkbench: {len(registered)} commands\n")
 
     def Activated(self):
         pass
 
     def Deactivated(self):
         pass
+
+    def ContextMenu(self, recipient):
+        if recipient == "Tree":
+            import FreeCADGui
+            from SubdivWorkbench.app.surface import is_subdiv_surface
+            if any(is_subdiv_surface(o) for o in FreeCADGui.Selection.getSelection()):
+                self.appendContextMenu("", ["Subdiv_LevelUp", "Subdiv_LevelDown",
+                                            "Subdiv_ToggleCage"])
 
     def GetClassName(self):
         return "Gui::PythonWorkbench"

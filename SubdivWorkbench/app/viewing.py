@@ -43,6 +43,22 @@ def _attach_now(obj, type_name):
         return
     if vobj is None:
         return
+    # giving a view provider is not an edit of the document: "NoModify" while it is set
+    _set_status(vobj, "Proxy", "NoModify")
+    try:
+        _give(vobj, type_name)
+    finally:
+        _set_status(vobj, "Proxy", "-NoModify")
+
+
+def _set_status(vobj, name, status):
+    try:
+        vobj.setPropertyStatus(name, status)
+    except Exception:            # a version without the status: the document shows modified
+        pass
+
+
+def _give(vobj, type_name):
     cls = _class(type_name)
     # without a saved view provider 0.20 leaves a placeholder (not None) in Proxy
     if not isinstance(getattr(vobj, "Proxy", None), cls):

@@ -463,10 +463,14 @@ def characteristic_map(scheme, valence, levels=4, **kw):
 
 
 # ---- reports ------------------------------------------------------------------------------
-def scheme_table(scheme, valences=range(3, 13), **kw):
-    """Rows (dicts) of the spectrum and checks per valence."""
+def scheme_table(scheme, valences=range(3, 13), progress=None, **kw):
+    """Rows (dicts) of the spectrum and checks per valence (``progress(done, total)`` after each
+    valence; it may raise to stop)."""
     rows = []
-    for n in valences:
+    valences = list(valences)
+    for done, n in enumerate(valences):
+        if progress is not None:
+            progress(done, len(valences))
         values = eigenvalues(scheme, n, **kw)
         chk = check_spectrum(values, surface=True)
         closed = closed_form_subdominant(scheme, n) if not kw.get("intervals") else None
@@ -524,19 +528,28 @@ def format_curve_table(rows):
     return "\n".join(lines)
 
 
-def report(scheme, out_dir, valences=range(3, 13), plots=True, map_levels=4, **kw):
+def report(scheme, out_dir, valences=range(3, 13), plots=True, map_levels=4, progress=None,
+           **kw):
     """Spectra and checks of ``scheme`` for ``valences``; writes ``<scheme>-spectrum.png``,
     ``<scheme>-characteristic-maps.png``, ``<scheme>.json`` and ``<scheme>.txt`` into
-    ``out_dir``. Returns ``{"rows": ..., "files": [...], "text": ...}``."""
+    ``out_dir``. Returns ``{"rows": ..., "files": [...], "text": ...}``. ``progress(done,
+    total)`` is called between steps and may raise (e.g. ``Cancelled``) to stop before any file
+    is written."""
     os.makedirs(out_dir, exist_ok=True)
     valences = list(valences)
-    rows = scheme_table(scheme, valences, **kw)
+    total = len(valences) * (2 if plots else 1) + 1
+    step = (lambda done, _n: progress(done, total)) if progress is not None else None
+    rows = scheme_table(scheme, valences, progress=step, **kw)
     text = format_scheme_table(scheme, rows)
     files = []
     maps = {}
     if plots:
-        for n in valences:
+        for k, n in enumerate(valences):
+            if progress is not None:
+                progress(len(valences) + k, total)
             maps[n] = characteristic_map(scheme, n, levels=map_levels, **kw)
+        if progress is not None:
+            progress(total - 1, total)
         for r in rows:
             r["map_folds"] = maps[r["valence"]]["folds"]
         files += _plot_scheme(scheme, rows, maps, out_dir)

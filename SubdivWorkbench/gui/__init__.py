@@ -10,13 +10,36 @@ import os
 #: the workbench's command modules, in toolbar order; all but the first are optional
 COMMAND_MODULES = ("commands", "shape_commands", "curve_commands")
 
-ICONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
-                     "resources", "icons")
+RESOURCES = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "resources")
+ICONS = os.path.join(RESOURCES, "icons")
+#: SubdivWorkbench_<lang>.qm files (and the SubdivWorkbench.ts template they come from)
+TRANSLATIONS = os.path.join(RESOURCES, "translations")
 
 
 def icon_path(name):
     """Full path of ``resources/icons/<name>`` (found from this module, not from Init files)."""
     return os.path.join(ICONS, name)
+
+
+def setup_gui():
+    """What the workbench sets up once in the GUI: translations (as FreeCAD's own Python
+    workbenches: ``addLanguagePath`` + ``updateLocale``), the icon path (the preferences page
+    finds ``preferences-subdivision.svg`` there), the preferences page, the progress dialog."""
+    import FreeCADGui
+    global _set_up
+    if _set_up:
+        return
+    _set_up = True
+    FreeCADGui.addLanguagePath(TRANSLATIONS)
+    FreeCADGui.updateLocale()
+    FreeCADGui.addIconPath(ICONS)
+    from . import preferences_page, progress_dialog
+    preferences_page.register()
+    progress_dialog.install()
+
+
+_set_up = False
 
 
 def collect_commands():

@@ -5,27 +5,72 @@ transaction, so every action is one undo step. Menu texts and tooltips are marke
 ``QT_TRANSLATE_NOOP`` in the command's own context, as FreeCAD translates them.
 """
 
+import os
+
 import FreeCAD
 import FreeCADGui
 
-from ..app import api
+from ..app import api, preferences, progress
 from ..app.compat import QT_TRANSLATE_NOOP, translate
-from ..app.surface import MAX_LEVELS, is_subdiv_surface
+from ..app.surface import is_subdiv_surface, max_levels
 from . import icon_path
 from .panels import PrimitivePanel, transaction
+
+#: where FreeCAD keeps the folder of its last file dialog (its own import/export use it)
+FILE_DIALOG_PARAM = ("User parameter:BaseApp/Preferences/General", "FileOpenSavePath")
 
 
 def selected_surfaces():
     return [o for o in FreeCADGui.Selection.getSelection() if is_subdiv_surface(o)]
 
 
-def ask_export_path(obj):
-    """The file to export ``obj`` to (a save dialog; tests replace this function)."""
+def last_folder():
+    """FreeCAD's last-used file dialog folder (the home folder when there is none)."""
+    path = FreeCAD.ParamGet(FILE_DIALOG_PARAM[0]).GetString(FILE_DIALOG_PARAM[1], "")
+    return path if path and os.path.isdir(path) else os.path.expanduser("~")
+
+
+def remember_folder(path):
+    if path:
+        FreeCAD.ParamGet(FILE_DIALOG_PARAM[0]).SetString(FILE_DIALOG_PARAM[1],
+                                                         os.path.dirname(os.path.abspath(path)))
+
+
+def save_dialog(title, name, filters):
+    """A save dialog opening in FreeCAD's last-used folder; the chosen folder becomes it."""
     from PySide import QtGui
     path, _ = QtGui.QFileDialog.getSaveFileName(
-        FreeCADGui.getMainWindow(), translate("Subdiv_Export", "Export subdivision mesh"),
-        f"{obj.Label}.stl", "STL (*.stl);;OBJ (*.obj);;PLY (*.ply)")
+        FreeCADGui.getMainWindow(), title, os.path.join(last_folder(), name), filters)
+    remember_folder(path)
     return path or None
+
+
+def ask_export_path(obj):
+    """The file to export ``obj`` to (a save dialog; tests replace this function)."""
+    return save_dialog(translate("Subdiv_Export", "Export subdivision mesh"), f"{obj.Label}.stl",
+                       "STL (*.stl);;OBJ (*.obj);;PLY (*.ply)")
+
+
+def cancellable_step(doc, name, fn):
+    """``fn()`` as one undo step, taken back when the user cancels the long work inside (a cancel
+    inside ``execute`` never reaches the caller of ``recompute``: the progress module counts it):
+    new objects go, changed properties come back, the features keep their previous results.
+    Returns ``(result, cancelled)``."""
+    before = progress.cancel_count()
+    doc.openTransaction(name)
+    try:
+        result = fn()
+    except Exception as exc:
+        doc.abortTransaction()
+        FreeCAD.Console.PrintError(f"SubdivWorkbench: {name}: {exc}\n")
+        raise
+    if progress.cancel_count() == before:
+        doc.commitTransaction()
+        return result, False
+    doc.abortTransaction()
+    doc.recompute()             # the kept plans make this a quick re-apply
+    FreeCAD.Console.PrintMessage(translate("SubdivWorkbench", "Cancelled") + f": {name}\n")
+    return None, True
 
 
 class _Command:
@@ -55,11 +100,14 @@ class SurfaceFromSelection(_Command):
         sources = FreeCADGui.Selection.getSelection()
 
         def make():
-            return [api.make_subdiv_surface(source=s, doc=doc) for s in sources]
-        made = transaction(doc, translate("Subdiv_SurfaceFromSelection", "Subdivision surface"),
-                           make)
+            return [api.make_subdiv_surface(
+                source=s, doc=doc, scheme=preferences.get("DefaultScheme"),
+                levels=min(preferences.get("DefaultLevels"), max_levels()),
+                boundary=preferences.get("DefaultBoundary")) for s in sources]
+        made, _ = cancellable_step(doc, translate("Subdiv_SurfaceFromSelection",
+                                                  "Subdivision surface"), make)
         FreeCADGui.Selection.clearSelection()
-        for obj in made:
+        for obj in made or []:
             FreeCADGui.Selection.addSelection(obj)
 
 
@@ -101,7 +149,8 @@ class _OnSelectedSurfaces(_Command):
     def Activated(self):
         surfaces = selected_surfaces()
         doc = surfaces[0].Document
-        transaction(doc, translate(self.context, self.undo), lambda: self.act(surfaces, doc))
+        return cancellable_step(doc, translate(self.context, self.undo),
+                                lambda: self.act(surfaces, doc))[0]
 
     def act(self, surfaces, doc):
         raise NotImplementedError
@@ -115,7 +164,7 @@ class ChangeLevel(_OnSelectedSurfaces):
 
     def act(self, surfaces, doc):
         for obj in surfaces:
-            obj.Levels = max(0, min(obj.Levels + self.step, MAX_LEVELS))
+            obj.Levels = max(0, min(obj.Levels + self.step, max_levels()))
         doc.recompute()
 
 
@@ -143,7 +192,7 @@ class ToMesh(_OnSelectedSurfaces):
 
 
 class Export(_Command):
-    icon = "Export.svg"
+    icon = "ExportMesh.svg"
     menu = QT_TRANSLATE_NOOP("Subdiv_Export", "Export mesh...")
     tip = QT_TRANSLATE_NOOP("Subdiv_Export", "Write the selected surface's mesh as STL, OBJ or "
                             "PLY")

@@ -98,11 +98,20 @@ class AnalyseScheme(_Command):
         scheme = ask_scheme(choices)
         if not scheme:
             return None
+        from ..app import progress
+        from ..core import Cancelled
         folder = report_folder()
-        if scheme == CURVES:
-            result = analysis.curve_report(folder)
-        else:
-            result = analysis.report(scheme, folder)
+        try:
+            if scheme == CURVES:
+                result = analysis.curve_report(folder)
+            else:
+                with progress.task(translate("Subdiv_AnalyseScheme", "Scheme analysis") +
+                                   f": {scheme}", 1) as step:
+                    result = analysis.report(scheme, folder, progress=step)
+        except Cancelled:
+            FreeCAD.Console.PrintMessage(translate("SubdivWorkbench", "Cancelled") +
+                                         f": {scheme}\n")
+            return None
         FreeCAD.Console.PrintMessage(result["text"] + "\n" + "wrote " +
                                      ", ".join(result["files"]) + "\n")
         show_images([p for p in result["files"] if p.endswith(".png")])

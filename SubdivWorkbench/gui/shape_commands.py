@@ -4,26 +4,23 @@ export (registered on import; ``COMMANDS`` lists them in toolbar order)."""
 import FreeCAD
 import FreeCADGui
 
-from ..app import shape_api
+from ..app import preferences, shape_api
 from ..app.compat import QT_TRANSLATE_NOOP, translate
 from ..app.shape import is_subdiv_shape
 from ..app.surface import is_subdiv_surface
 from . import icon_path
-from .panels import transaction
+from .commands import cancellable_step, save_dialog
 
 
 def ask_export_path(obj):
     """The file to export ``obj`` to (a save dialog; tests replace this function)."""
-    from PySide import QtGui
-    path, _ = QtGui.QFileDialog.getSaveFileName(
-        FreeCADGui.getMainWindow(), translate("Subdiv_ExportShape", "Export B-rep"),
-        f"{obj.Label}.step", "STEP (*.step *.stp);;IGES (*.iges *.igs);;BREP (*.brep *.brp)")
-    return path or None
+    return save_dialog(translate("Subdiv_ExportShape", "Export B-rep"), f"{obj.Label}.step",
+                       "STEP (*.step *.stp);;IGES (*.iges *.igs);;BREP (*.brep *.brp)")
 
 
 class ToShape:
     def GetResources(self):
-        return {"Pixmap": icon_path("SubdivSurface.svg"),
+        return {"Pixmap": icon_path("ToShape.svg"),
                 "MenuText": QT_TRANSLATE_NOOP("Subdiv_ToShape", "Convert to B-rep solid"),
                 "ToolTip": QT_TRANSLATE_NOOP("Subdiv_ToShape", "Make a B-spline shape (a solid "
                                              "for closed cages) that follows each selected "
@@ -35,13 +32,17 @@ class ToShape:
     def Activated(self):
         surfaces = [o for o in FreeCADGui.Selection.getSelection() if is_subdiv_surface(o)]
         doc = surfaces[0].Document
-        transaction(doc, translate("Subdiv_ToShape", "Convert to B-rep"),
-                    lambda: [shape_api.make_subdiv_shape(surface=s, doc=doc) for s in surfaces])
+        depth = preferences.get("BrepDepth")
+        made, _ = cancellable_step(
+            doc, translate("Subdiv_ToShape", "Convert to B-rep"),
+            lambda: [shape_api.make_subdiv_shape(surface=s, doc=doc, depth=depth)
+                     for s in surfaces])
+        return made
 
 
 class ExportShape:
     def GetResources(self):
-        return {"Pixmap": icon_path("Export.svg"),
+        return {"Pixmap": icon_path("ExportBrep.svg"),
                 "MenuText": QT_TRANSLATE_NOOP("Subdiv_ExportShape", "Export B-rep..."),
                 "ToolTip": QT_TRANSLATE_NOOP("Subdiv_ExportShape", "Write the selected B-rep "
                                              "shape as STEP, IGES or BREP")}

@@ -16,8 +16,22 @@ import numpy as np
 from ..app import compat, edgedata
 from . import icon_path
 
-COLOURS = {"plain": (0.15, 0.15, 0.2), "crease": (0.9, 0.1, 0.1), "semi": (1.0, 0.55, 0.0),
-           "knot": (0.1, 0.35, 0.95), "picked": (1.0, 0.9, 0.0)}
+class _Colours(dict):
+    """Edge colours by kind; "plain" and "crease" follow the CageColour / CreaseColour
+    preferences (read at each lookup, so a change shows at the next cage update)."""
+
+    PREFERENCES = {"plain": "CageColour", "crease": "CreaseColour"}
+
+    def __getitem__(self, kind):
+        if kind in self.PREFERENCES:
+            from ..app import preferences
+            return preferences.colour(self.PREFERENCES[kind])
+        return dict.__getitem__(self, kind)
+
+
+COLOURS = _Colours({"plain": (0.15, 0.15, 0.2), "crease": (0.9, 0.1, 0.1),
+                    "semi": (1.0, 0.55, 0.0), "knot": (0.1, 0.35, 0.95),
+                    "picked": (1.0, 0.9, 0.0)})
 
 
 def stored_edges(obj):
@@ -34,7 +48,12 @@ def stored_edges(obj):
 
 
 def edge_kinds(obj, edges):
-    """A colour name per edge from the Sharpness and KnotSpacings maps (bad values: plain)."""
+    """A colour name per edge from the values the scheme reads (bad values: plain): under the
+    NURSS schemes knot spacings ("knot", zero = "crease"), under the others sharpness ("crease",
+    "semi"); values the scheme ignores are not coloured (Status notes them)."""
+    from ..app.surface import uses_knots, uses_sharpness
+    scheme = getattr(obj, "Scheme", "catmull-clark")
+    use_knots, use_sharp = uses_knots(scheme), uses_sharpness(scheme)
     sharp, knots = {}, {}
     for name, out in (("Sharpness", sharp), ("KnotSpacings", knots)):
         for k, v in dict(getattr(obj, name)).items():
@@ -45,8 +64,8 @@ def edge_kinds(obj, edges):
                 continue
     kinds = []
     for i, j in edges.tolist():
-        s = max(sharp.get((i, j), [0.0]))
-        d = knots.get((i, j))
+        s = max(sharp.get((i, j), [0.0])) if use_sharp else 0.0
+        d = knots.get((i, j)) if use_knots else None
         if s >= 10 or math.isinf(s) or (d is not None and min(d) == 0):
             kinds.append("crease")
         elif s > 0:
@@ -129,7 +148,7 @@ class ViewProviderSubdivSurface:
 
     def updateData(self, obj, prop):
         if prop in ("CagePoints", "CageFaceSizes", "CageFaceIndices", "Sharpness",
-                    "KnotSpacings"):
+                    "KnotSpacings", "Scheme"):
             self.update_cage(obj)
 
     def _show(self, vobj):

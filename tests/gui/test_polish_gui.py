@@ -1,0 +1,45 @@
+"""Issue 11 in a real FreeCAD window under Xvfb (polish_gui_script.py): visible B-rep and curve
+results, failures that keep their source and say why in one line, scheme-aware notes and colours,
+progress with cancel, the preferences page, the menu, export folders, the primitive panel,
+documents that open unmodified."""
+
+import os
+import shutil
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from test_gui import run_gui_script  # noqa: E402
+
+EXPECTED = [
+    "B-rep and curve results are visible, with icons; sources hidden and nested",
+    "a failed surface keeps its source visible and says why in one line",
+    "DebugTracebacks shows the full traceback",
+    "ignored values: one note in Status and the report view; colours follow the scheme",
+    "a long recompute shows progress; Cancel keeps the previous result",
+    "Edit > Preferences > Subdivision shows and saves the preferences",
+    "menu: groups with separators and a primitives sub-menu; distinct icons",
+    "export dialogs open in FreeCAD's last-used folder",
+    "primitive panel: Quantity fields, scheme choice, tooltips, fits the combo view",
+    "opening a saved document does not mark it modified; results stay visible",
+]
+
+
+class TestPolishGui(unittest.TestCase):
+    def test_what_the_user_sees(self):
+        tmp = tempfile.mkdtemp(prefix="subdiv-polish-gui-")
+        try:
+            results = run_gui_script(os.path.join(HERE, "polish_gui_script.py"),
+                                     os.path.join(tmp, "result.json"), shots=tmp, timeout=400)
+        finally:
+            shutil.rmtree(tmp, True)
+        failed = {k: v[1].strip().splitlines()[-8:] for k, v in results.items() if not v[0]}
+        self.maxDiff = None
+        self.assertEqual(failed, {})
+        self.assertEqual(sorted(results), sorted(EXPECTED))
+
+
+if __name__ == "__main__":
+    unittest.main()
