@@ -15,6 +15,7 @@ import numpy as np
 
 from ..app import compat, edgedata
 from . import icon_path
+from .view_polygons import attach_polygon_edges
 
 class _Colours(dict):
     """Edge colours by kind; "plain" and "crease" follow the CageColour / CreaseColour
@@ -122,6 +123,7 @@ class ViewProviderSubdivSurface:
         self._show(vobj)
         vobj.RootNode.addChild(self.switch)
         self.update_cage(vobj.Object)
+        self.polygons = attach_polygon_edges(vobj)      # Flat Lines: refined polygons
 
     def update_cage(self, obj):
         if not hasattr(self, "coords"):

@@ -373,6 +373,41 @@ try:
         assert max(abs(p.x) for p in obj.CagePoints) > 13.9      # 12 + 2
         return {"width": width, "need": need, "text": text}
 
+    @check("Flat Lines draws the refined quads, not the triangle split")
+    def _():
+        import SubdivWorkbench as sw
+        from SubdivWorkbench.app import primitives
+        pts, faces = primitives.cube(10.0)
+        cube = sw.make_subdiv_surface(points=pts, faces=faces, levels=1, doc=doc)
+        vobj = cube.ViewObject
+        vobj.ShowCage = False
+        vobj.DisplayMode = "Flat Lines"          # what the user picks (View > Draw style)
+        process()
+        node = vobj.Proxy.polygons
+        assert node is not None and node.switch.whichChild.getValue() == 1
+
+        def edge_count():
+            return len(node.lines.coordIndex.getValues()) // 3
+        # level 1: 24 quads, 48 edges (the Mesh has 48 triangles, 72 triangle edges)
+        assert edge_count() == 48 and cube.Mesh.CountFacets == 48, edge_count()
+        for o in doc.Objects:
+            if o != cube:
+                o.ViewObject.Visibility = False
+        path, drawn = shot("flat_lines_quads")
+        cube.Levels = 2
+        doc.recompute()
+        assert edge_count() == 192, edge_count()            # 96 quads
+        cube.Scheme = "doo-sabin"
+        doc.recompute()
+        # Doo-Sabin: every refined vertex of a closed cage has valence 4, so E = 2 V
+        n_v = cube.Mesh.CountPoints
+        assert edge_count() == 2 * n_v, (edge_count(), n_v)
+        for o in doc.Objects:
+            o.ViewObject.Visibility = o.Name in (state["shape"].Name, state["curve"].Name)
+        doc.removeObject(cube.Name)
+        doc.recompute()
+        return [path, drawn]
+
     @check("opening a saved document does not mark it modified; results stay visible")
     def _():
         path = os.path.join(tempfile.mkdtemp(), "polish.FCStd")

@@ -23,6 +23,7 @@ EXPECTED = [
     "menu: groups with separators and a primitives sub-menu; distinct icons",
     "export dialogs open in FreeCAD's last-used folder",
     "primitive panel: Quantity fields, scheme choice, tooltips, fits the combo view",
+    "Flat Lines draws the refined quads, not the triangle split",
     "opening a saved document does not mark it modified; results stay visible",
 ]
 
