@@ -12,22 +12,30 @@ The cage-edit mode reads ``PreviewLevel`` (levels shown while dragging cage poin
 
 import FreeCAD
 
+from .compat import QT_TRANSLATE_NOOP as _T
+
 PATH = "User parameter:BaseApp/Preferences/Mod/SubdivWorkbench"
 
 #: name: (parameter type, default, tooltip). Colours are packed 0xRRGGBBAA (as FreeCAD stores
 #: colours, e.g. by Gui::PrefColorButton).
 DEFAULTS = {
-    "OutputPointLimit": ("Int", 6_000_000, "Largest output of a surface recompute (points)"),
-    "MaxLevels": ("Int", 12, "Highest subdivision level a surface accepts"),
-    "PreviewLevel": ("Int", 2, "Subdivision level shown while editing the cage live"),
-    "DefaultScheme": ("String", "catmull-clark", "Scheme of new surfaces made in the GUI"),
-    "DefaultLevels": ("Int", 3, "Levels of new surfaces made in the GUI"),
-    "DefaultBoundary": ("String", "edge-only", "Boundary mode of new surfaces made in the GUI"),
-    "BrepDepth": ("Int", 3, "Depth of new B-rep shapes (Convert to B-rep)"),
-    "CageColour": ("Unsigned", 0x262633FF, "Colour of plain cage edges"),
-    "CreaseColour": ("Unsigned", 0xE61A1AFF, "Colour of crease cage edges"),
-    "ProgressPoints": ("Int", 200_000, "Show a progress dialog above this many output points"),
-    "DebugTracebacks": ("Bool", False, "Print the full Python traceback of a failed recompute"),
+    "OutputPointLimit": ("Int", 6_000_000, _T(
+        "SubdivWorkbench", "Largest output of a surface recompute (points)")),
+    "MaxLevels": ("Int", 12, _T("SubdivWorkbench", "Highest subdivision level a surface accepts")),
+    "PreviewLevel": ("Int", 2, _T(
+        "SubdivWorkbench", "Subdivision level shown while editing the cage live")),
+    "DefaultScheme": ("String", "catmull-clark", _T(
+        "SubdivWorkbench", "Scheme of new surfaces made in the GUI")),
+    "DefaultLevels": ("Int", 3, _T("SubdivWorkbench", "Levels of new surfaces made in the GUI")),
+    "DefaultBoundary": ("String", "edge-only", _T(
+        "SubdivWorkbench", "Boundary mode of new surfaces made in the GUI")),
+    "BrepDepth": ("Int", 3, _T("SubdivWorkbench", "Depth of new B-rep shapes (Convert to B-rep)")),
+    "CageColour": ("Unsigned", 0x262633FF, _T("SubdivWorkbench", "Colour of plain cage edges")),
+    "CreaseColour": ("Unsigned", 0xE61A1AFF, _T("SubdivWorkbench", "Colour of crease cage edges")),
+    "ProgressPoints": ("Int", 200_000, _T(
+        "SubdivWorkbench", "Show a progress dialog above this many output points")),
+    "DebugTracebacks": ("Bool", False, _T(
+        "SubdivWorkbench", "Print the full Python traceback of a failed recompute")),
 }
 
 #: bounds of the integer preferences (the page's spin boxes use them; reads are clamped)

@@ -3,10 +3,12 @@ the n-gons of Doo-Sabin), not the triangles the Mesh is split into.
 
 The Mesh view provider's *Flat Lines* mode is a group of a wire part (draw style, light model,
 colour, the mesh shape), a polygon offset and the shaded faces; :func:`attach_polygon_edges`
-(called from the surface view provider's ``attach``) puts a switch in place of the wire part: child 0 is the original triangle wireframe, child 1 the refined
-polygon edges (an ``SoIndexedLineSet`` sharing the wire group's line style and colour, so
-``LineColor`` and ``LineWidth`` still apply). A document observer updates the lines when the
-surface's Mesh changes. Where the group is not found (another FreeCAD layout), the triangles stay.
+(called from the surface view provider's ``attach``) puts a switch in place of the wire part:
+child 0 is the original triangle wireframe, child 1 the refined polygon edges (an
+``SoIndexedLineSet`` sharing the wire part's line style and colour, so ``LineColor`` and
+``LineWidth`` still apply). A document observer updates the lines when the surface's Mesh
+changes; a document just opened shows the triangles until its next recompute (nothing is
+computed on opening). Where the group is not found (another FreeCAD layout), the triangles stay.
 """
 
 import numpy as np
