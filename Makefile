@@ -1,7 +1,7 @@
 # SubdivWorkbench. `make demo` is the main job, `make test` the tests; both set the machine up first.
 PYTHON := /usr/bin/python3
 
-.PHONY: setup test demo bench examples readme lint
+.PHONY: setup test demo bench examples readme readme-gui lint
 
 setup:
 	bash scripts/setup.sh
@@ -21,6 +21,11 @@ examples:
 
 readme:
 	$(PYTHON) examples/demo.py --readme
+
+# the README's FreeCAD screenshot (resources/readme/freecad.png): the GUI under a virtual display
+readme-gui:
+	QTWEBENGINE_CHROMIUM_FLAGS=--no-sandbox xvfb-run -a -s "-screen 0 1600x1000x24" \
+		freecad $(CURDIR)/scripts/readme_screenshot.py
 
 lint:
 	ruff check .

@@ -324,6 +324,11 @@ def attach_view_provider(obj):
     viewing.attach(obj, TYPE, deferred=True)
 
 
+def _attach_now(obj):
+    """Attach at once (a restored document whose deferred attach has not run yet)."""
+    viewing.attach(obj, TYPE)
+
+
 def stored_cage(obj):
     """``(points (n, 3), faces)`` of the stored cage; raises :class:`CageError` when broken."""
     points = np.array([tuple(p) for p in obj.CagePoints], dtype=float).reshape(-1, 3)
