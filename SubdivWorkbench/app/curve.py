@@ -142,8 +142,8 @@ class SubdivCurve(StoredState):
             error = None
         except Exception as exc:
             error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
-        if error is not None:
-            raise error from None          # one frame of traceback (see app/failure.py)
+        if error is not None:          # reported; FreeCAD shows one frame (see app/failure.py)
+            raise error from None
         shape.Placement = obj.Placement
         obj.Shape = shape
         set_if_changed(obj, "Status", f"{obj.Scheme}, {text} in "

@@ -124,14 +124,14 @@ class SubdivShape(StoredState):
                 raise CageError(f"not recomputed: {self._state_error}; recreate the object")
             cage, scheme = self.cage(obj)
             text = compat.translate("SubdivWorkbench", "B-rep of") + f" {obj.Label}"
-            with progress.task(text, 1, show=cage.n_faces * 4 ** int(obj.Depth) > 2000) as step:
+            with progress.task(text, 1) as step:      # the dialog shows after ~1 s only
                 shape, info = brep.build_shape(cage, scheme=scheme, depth=int(obj.Depth),
                                                solid=bool(obj.MakeSolid), progress=step)
             error = None
         except Exception as exc:
             error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
-        if error is not None:
-            raise error from None          # one frame of traceback (see app/failure.py)
+        if error is not None:          # reported; FreeCAD shows one frame (see app/failure.py)
+            raise error from None
         shape.Placement = obj.Placement
         obj.Shape = shape
         self.info = info

@@ -180,8 +180,8 @@ class SubdivSurface(StoredState):
             error = None
         except Exception as exc:
             error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
-        if error is not None:
-            raise error from None          # one frame of traceback (see app/failure.py)
+        if error is not None:          # reported; FreeCAD shows one frame (see app/failure.py)
+            raise error from None
         self._positions = pos
         mesh.Placement = obj.Placement
         obj.Mesh = mesh

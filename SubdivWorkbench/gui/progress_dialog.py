@@ -34,6 +34,9 @@ class Reporter:
         if total and self.dialog.maximum() != total:
             self.dialog.setMaximum(max(int(total), 1))
         self.dialog.setValue(min(int(done), self.dialog.maximum()))
+        if not self.dialog.isVisible() and \
+                (time.perf_counter() - self.start) * 1000 >= SHOW_AFTER_MS:
+            self.dialog.show()             # also when the value did not move (one long step)
         bar = FreeCADGui.getMainWindow().statusBar()
         bar.showMessage(f"{self.text}: {done}/{total}")
         QtGui.QApplication.processEvents()

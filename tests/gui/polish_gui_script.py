@@ -234,19 +234,29 @@ try:
         sw.set_sharpness(surf, [e], None)
         return surf.Status
 
-    @check("a long recompute shows progress; Cancel keeps the previous result")
+    @check("long work shows progress; Cancel keeps the previous result")
     def _():
         surf = state["surf"]
         prefs.set("ProgressPoints", 0)
         progress_dialog.SHOW_AFTER_MS = 0
         seen = {}
 
-        def press_cancel():
+        def press_cancel(tries=[0]):
             rep = progress_dialog.ACTIVE
-            if rep is None:
-                QtCore.QTimer.singleShot(5, press_cancel)
+            if rep is None or not rep.dialog.isVisible():
+                tries[0] += 1
+                if tries[0] < 2000:
+                    QtCore.QTimer.singleShot(5, press_cancel)
                 return
+            tries[0] = 0
             dlg = rep.dialog
+            if SHOTS and dlg.labelText().startswith("Scheme analysis") and "shot" not in seen:
+                if "waited" not in seen:           # let the dialog paint (analysis: seconds)
+                    seen["waited"] = True
+                    QtCore.QTimer.singleShot(300, press_cancel)
+                    return
+                seen["shot"] = os.path.join(SHOTS, "progress.png")
+                QtGui.QApplication.primaryScreen().grabWindow(0).save(seen["shot"])
             seen["visible"] = dlg.isVisible()
             seen["label"] = dlg.labelText()
             button = [b for b in dlg.findChildren(QtGui.QPushButton)][0]
@@ -269,6 +279,24 @@ try:
             assert surf.Levels == level + 1 and surf.Mesh.CountFacets == 4 * facets
             doc.undo()
             doc.recompute()
+            # Convert to B-rep, cancelled: no new object, the surface stays as it was shown
+            shown, n_objects, undo = surf.ViewObject.Visibility, len(doc.Objects), doc.UndoCount
+            seen.clear()
+            select(surf)
+            QtCore.QTimer.singleShot(0, press_cancel)
+            run("Subdiv_ToShape")
+            assert seen.get("visible"), seen
+            assert len(doc.Objects) == n_objects and doc.UndoCount == undo, \
+                [o.Name for o in doc.Objects]
+            assert surf.ViewObject.Visibility == shown
+            # Scheme analysis, cancelled: no report
+            from SubdivWorkbench.gui import curve_commands
+            curve_commands.ask_scheme = lambda choices: "catmull-clark"
+            seen.clear()
+            QtCore.QTimer.singleShot(0, press_cancel)
+            result = curve_commands._COMMANDS["Subdiv_AnalyseScheme"].Activated()
+            assert seen.get("visible") and result is None, (seen, result)
+            assert "Cancelled: catmull-clark" in report_text()
         finally:
             prefs.reset("ProgressPoints")
             progress_dialog.SHOW_AFTER_MS = 800

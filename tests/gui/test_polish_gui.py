@@ -18,7 +18,7 @@ EXPECTED = [
     "a failed surface keeps its source visible and says why in one line",
     "DebugTracebacks shows the full traceback",
     "ignored values: one note in Status and the report view; colours follow the scheme",
-    "a long recompute shows progress; Cancel keeps the previous result",
+    "long work shows progress; Cancel keeps the previous result",
     "Edit > Preferences > Subdivision shows and saves the preferences",
     "menu: groups with separators and a primitives sub-menu; distinct icons",
     "export dialogs open in FreeCAD's last-used folder",
