@@ -253,9 +253,11 @@ class SubdivSurface(StoredState):
             FreeCAD.Console.PrintWarning(f"{obj.Label}: {note}\n")
         if bare.point_map is not None and (bare.point_map < 0).any():
             notes.append(f"{int((bare.point_map < 0).sum())} unused cage points ignored")
-        cage = convert.make_cage(points, faces, sharpness=sharp, knots=knots,
-                                 corner_sharpness=corners, holes=holes, **base) \
-            if (sharp or knots or corners or holes) else bare
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")       # unused points: the note above says so
+            cage = convert.make_cage(points, faces, sharpness=sharp, knots=knots,
+                                     corner_sharpness=corners, holes=holes, **base) \
+                if (sharp or knots or corners or holes) else bare
         return cage, notes
 
     def _store_cage(self, obj, points, faces):
