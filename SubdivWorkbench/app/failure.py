@@ -31,10 +31,10 @@ def report(obj, exc, set_status):
         text = "Cancelled: the previous result is kept; recompute to try again"
         set_status(text)
         FreeCAD.Console.PrintWarning(f"{obj.Label}: {text}\n")
-        return RecomputeFailed(f"{obj.Label}: cancelled")
+        return RecomputeFailed("cancelled")
     why = reason(exc)
     set_status(f"Error: {why}")
     FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {why}\n")
     if preferences.debug():
         return exc                  # FreeCAD prints its whole traceback
-    return RecomputeFailed(f"{obj.Label}: {why}")
+    return RecomputeFailed(why)         # FreeCAD 1.0 puts the label in front itself

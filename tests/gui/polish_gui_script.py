@@ -315,9 +315,16 @@ try:
                 for i in range(lst.count()):
                     if lst.item(i).text() == "Subdivision":
                         lst.setCurrentRow(i)
-            for tree in dlg.findChildren(QtGui.QTreeWidget):
-                for item in tree.findItems("Subdivision", QtCore.Qt.MatchRecursive):
-                    tree.setCurrentItem(item)
+            for view in dlg.findChildren(QtGui.QAbstractItemView):     # FreeCAD 1.0: a tree
+                model = view.model()
+                if model is None or isinstance(view, QtGui.QListWidget) or \
+                        model.rowCount() == 0:
+                    continue
+                hits = model.match(model.index(0, 0), QtCore.Qt.DisplayRole, "Subdivision", 1,
+                                   QtCore.Qt.MatchRecursive | QtCore.Qt.MatchExactly)
+                if hits:
+                    view.setCurrentIndex(hits[0])
+                    view.clicked.emit(hits[0])
             process()
             info = {"value": box.value(), "visible": box.isVisible(),
                     "fields": sorted(w.objectName() for w in page.findChildren(QtGui.QWidget)
