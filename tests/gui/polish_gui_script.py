@@ -480,6 +480,29 @@ try:
         assert not FreeCADGui.getDocument(other.Name).Modified, "headless document modified"
         FreeCAD.closeDocument(other.Name)
         return [path, headless, modes]
+
+    @check("translations in resources/translations are loaded for the user's language")
+    def _():
+        # FreeCAD (re)loads <name>_<language>.qm of every language path for the active language
+        # (English here: "en"); a made-up English "translation" shows the path is read
+        import sys
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from qm_writer import write_qm
+        from SubdivWorkbench.gui import TRANSLATIONS
+        path = os.path.join(TRANSLATIONS, "SubdivWorkbench_en.qm")
+        assert not os.path.exists(path), path
+        write_qm(path, {("Subdiv_SurfaceFromSelection", "Subdivision surface"):
+                        "Subdivision surface (en.qm)"}, "en")
+        try:
+            FreeCADGui.updateLocale()
+            process()
+            text = FreeCAD.Qt.translate("Subdiv_SurfaceFromSelection", "Subdivision surface")
+        finally:
+            os.remove(path)
+            FreeCADGui.updateLocale()
+            process()
+        assert text == "Subdivision surface (en.qm)", text
+        return text       # (Qt keeps a loaded translator: this check runs last)
 except Exception:
     results["script"] = [False, traceback.format_exc()]
 finally:

@@ -24,6 +24,7 @@ EXPECTED = [
     "export dialogs open in FreeCAD's last-used folder",
     "primitive panel: Quantity fields, scheme choice, tooltips, fits the combo view",
     "Flat Lines draws the refined quads, not the triangle split",
+    "translations in resources/translations are loaded for the user's language",
     "opening a saved document does not mark it modified; results stay visible",
 ]
 
