@@ -40,22 +40,3 @@ def translate(context, text):
 def QT_TRANSLATE_NOOP(context, text):   # noqa: N802 - Qt's name
     """Marks ``text`` for translation (lupdate reads it) and returns it unchanged."""
     return text
-
-
-def progress_indicator():
-    """A ``Base.ProgressIndicator`` or a stand-in with the same three methods."""
-    base = getattr(FreeCAD, "Base", None)
-    if base is not None and hasattr(base, "ProgressIndicator"):
-        return base.ProgressIndicator()
-    return _NoProgress()
-
-
-class _NoProgress:
-    def start(self, text, steps):
-        pass
-
-    def next(self, *args):
-        pass
-
-    def stop(self):
-        pass
