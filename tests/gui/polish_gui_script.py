@@ -157,6 +157,25 @@ try:
         state["shape"], state["curve"] = shp, curve
         return [path, drawn, vp.DisplayMode, cvp.DisplayMode]
 
+    @check("deleting a B-rep result shows its surface again")
+    def _():
+        import SubdivWorkbench as sw
+        from SubdivWorkbench.app import primitives
+        pts, faces = primitives.cube(4.0)
+        surf = sw.make_subdiv_surface(points=pts, faces=faces, levels=1, doc=doc)
+        shp = sw.make_subdiv_shape(surface=surf, doc=doc)
+        assert not surf.ViewObject.Visibility and shp.ViewObject.Visibility
+        name = shp.Name
+        select(shp)
+        out = modal_later(lambda w: w.reject() if w is not None else None, 500)
+        run("Std_Delete")
+        process()
+        assert out.get("value") is None and "error" not in out, out
+        assert name not in [o.Name for o in doc.Objects]
+        assert surf.ViewObject.Visibility
+        doc.removeObject(surf.Name)
+        doc.recompute()
+
     @check("a failed surface keeps its source visible and says why in one line")
     def _():
         sphere = doc.addObject("Part::Sphere", "Sphere")
