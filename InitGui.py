@@ -20,7 +20,7 @@ class SubdivWorkbenchGui(Workbench):  # noqa: F821 - Workbench is given by FreeC
     def Initialize(self):
         import FreeCAD
         from SubdivWorkbench.gui import collect_commands, setup_gui
-        setup_gui()            # translations, preferences page, progress dialog, icon path
+        setup_gui()            # (translations, preferences page: at start-up) progress dialog
         tr = FreeCAD.Qt.translate
         # The menu, one list per group ("Separator" draws a line); a command module's commands
         # not named here go to a last group "More". Add a command: one name in its group's list.
@@ -74,3 +74,8 @@ class SubdivWorkbenchGui(Workbench):  # noqa: F821 - Workbench is given by FreeC
 
 
 Gui.addWorkbench(SubdivWorkbenchGui())  # noqa: F821 - Gui is given by FreeCAD
+
+# translations and Edit > Preferences > Subdivision from start-up, before the workbench is picked
+from SubdivWorkbench.gui import setup_start  # noqa: E402
+
+setup_start()

@@ -22,24 +22,32 @@ def icon_path(name):
     return os.path.join(ICONS, name)
 
 
-def setup_gui():
-    """What the workbench sets up once in the GUI: translations (as FreeCAD's own Python
-    workbenches: ``addLanguagePath`` + ``updateLocale``), the icon path (the preferences page
-    finds ``preferences-subdivision.svg`` there), the preferences page, the progress dialog."""
+def setup_start():
+    """What FreeCAD sets up at start-up, before the workbench is first picked (cheap: no numpy):
+    translations (as FreeCAD's own Python workbenches: ``addLanguagePath`` + ``updateLocale``),
+    the icon path (the preferences page finds ``preferences-subdivision.svg`` there) and
+    Edit > Preferences > Subdivision."""
     import FreeCADGui
-    global _set_up
-    if _set_up:
+    global _started
+    if _started:
         return
-    _set_up = True
+    _started = True
     FreeCADGui.addLanguagePath(TRANSLATIONS)
     FreeCADGui.updateLocale()
     FreeCADGui.addIconPath(ICONS)
-    from . import preferences_page, progress_dialog
+    from . import preferences_page
     preferences_page.register()
+
+
+def setup_gui():
+    """What the workbench sets up when it is first picked: the above, and the progress dialog
+    for long work."""
+    setup_start()
+    from . import progress_dialog
     progress_dialog.install()
 
 
-_set_up = False
+_started = False
 
 
 def collect_commands():

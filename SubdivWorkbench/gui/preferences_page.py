@@ -6,7 +6,6 @@ from PySide import QtGui
 
 from ..app import preferences as prefs
 from ..app.compat import QT_TRANSLATE_NOOP, translate
-from ..core import BOUNDARY_MODES, available_schemes
 
 GROUP = "Subdivision"        # the page's group in the preferences dialog (icon
 #                              preferences-subdivision.svg on the icon path)
@@ -32,7 +31,19 @@ LAYOUT = (
                                               "Python tracebacks of failed recomputes")),)),
 )
 
-CHOICES = {"DefaultScheme": available_schemes, "DefaultBoundary": lambda: list(BOUNDARY_MODES)}
+
+
+def _schemes():
+    from ..core import available_schemes        # numpy: only when the page is shown
+    return available_schemes()
+
+
+def _boundary_modes():
+    from ..core import BOUNDARY_MODES
+    return list(BOUNDARY_MODES)
+
+
+CHOICES = {"DefaultScheme": _schemes, "DefaultBoundary": _boundary_modes}
 
 
 class ColourButton(QtGui.QPushButton):
