@@ -33,28 +33,28 @@ def surface_of(patch):
     return s
 
 
-def faces_of(patchset, progress=None, start=0, total=None):
+def faces_of(patchset, progress=None):
     """One face per patch; ``progress(done, total)`` (may raise ``Cancelled``) every 64 faces."""
     if progress is None:
         return [Part.Face(surface_of(p)) for p in patchset.patches]
     faces = []
     for k, p in enumerate(patchset.patches):       # OCCT builds one face per call anyway
         if k % 64 == 0:
-            progress(start + k, total)
+            progress(k, len(patchset.patches))
         faces.append(Part.Face(surface_of(p)))
     return faces
 
 
 def shape_from_patches(patchset, tolerance=None, solid=True, progress=None):
     """``(shape, info)``: the sewn shell (or solid when closed and ``solid``) of the patches.
-    ``progress(done, total)`` counts the faces, then the sewing (it may raise ``Cancelled``)."""
+    ``progress(done, total)`` counts the faces, then once before the sewing (OCCT's sewing
+    cannot be stopped); it may raise ``Cancelled``."""
     size = max(patchset.base.bounding_size(), 1e-300)
     tol = SEW_TOLERANCE * size if tolerance is None else float(tolerance)
     t0 = time.perf_counter()
-    n = len(patchset.patches)
-    faces = faces_of(patchset, progress, 0, 2 * n)
+    faces = faces_of(patchset, progress)
     if progress is not None:
-        progress(n, 2 * n)                # sewing: about as long as the faces, not cancellable
+        progress(len(faces), len(faces))
     t1 = time.perf_counter()
     if len(faces) == 1:
         sewn = Part.Shell(faces)
@@ -94,11 +94,17 @@ def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=Tru
     big shapes) as ``info["report"]`` and takes the larger of both. ``progress(done, total)``
     is called along the way and may raise ``Cancelled`` (see :mod:`.progress`)."""
     t0 = time.perf_counter()
+    # stages on one bar of 100: patches 0-45, faces 45-50, sewing 50-100 (measured on the
+    # rook cage: patches 8.7 s, faces 0.2 s, sewing 6.9 s)
+    stage = None
     if progress is not None:
-        progress(0, 1)
-    ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
+        def stage(lo, hi):
+            return lambda done, total: progress(lo + (hi - lo) * done // max(total, 1), 100)
+        progress(0, 100)
+    ps = bp.extract_patches(cage, scheme=scheme, depth=depth,
+                            progress=stage(0, 45) if stage else None)
     t1 = time.perf_counter()
-    shape, info = shape_from_patches(ps, tolerance, solid, progress)
+    shape, info = shape_from_patches(ps, tolerance, solid, stage(45, 50) if stage else None)
     sc = bp.spoke_continuity(ps)
     size = max(cage.bounding_size(), 1e-300)
     smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]

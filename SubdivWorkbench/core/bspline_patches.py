@@ -686,12 +686,13 @@ _CORNER_POLES = (((0, 0), (1, 0), (0, 1), (1, 1)),
                  ((0, -1), (0, -2), (1, -1), (1, -2)))
 
 
-def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
+def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, progress=None):
     """B-spline patches of the limit surface of ``cage`` (see the module docstring).
 
     depth : levels below the base level at which irregular corners are cut off (their corner
         cell is ``2^-depth`` of a base face; the G1 defect shrinks with it).
     pack_faces : merge rectangles of faces into one patch each (else one patch per base face).
+    progress : ``progress(done, total)`` over the patches (cubic schemes), may raise to stop.
     """
     scheme_key = str(scheme).strip().lower().replace("_", "-")
     if scheme_key in ("doo-sabin", "nurss-quadratic"):
@@ -750,7 +751,9 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
     limit_pos, limit_nrm = _limit(sub, base)
     patches, records = [], []
     scale = 2 ** depth
-    for H, irr in zip(rects, irregular_rect):
+    for i, (H, irr) in enumerate(zip(rects, irregular_rect)):
+        if progress is not None and i % 16 == 0:
+            progress(i, len(rects))
         a, b = H.shape
         ch = g.corner_halfedges(H)
         ok = [bool(cls.corner_regular[h]) for h in ch]
