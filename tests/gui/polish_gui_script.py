@@ -485,8 +485,11 @@ try:
         with open(maker, "w") as f:
             f.write(HEADLESS.format(path=headless))
         import subprocess
+        # a plain environment: what FreeCAD's GUI sets for itself makes freecadcmd 1.0 crash
+        env = {k: v for k, v in os.environ.items()
+               if k in ("PATH", "HOME", "FREECAD_USER_HOME", "LANG", "TMPDIR")}
         run_ = subprocess.run(["freecadcmd", maker], capture_output=True, text=True,
-                              timeout=120)
+                              timeout=120, env=env)
         assert os.path.exists(headless), run_.stdout + run_.stderr
         other = FreeCAD.openDocument(headless)
         for _ in range(5):
