@@ -19,5 +19,6 @@ def subdivide(cage, scheme="catmull-clark", levels=1, limit=False, **options):
     return make_subdivider(scheme, **options).refine(cage, levels, limit=limit)
 
 
-__all__ = ["Cage", "CageError", "Cancelled", "BOUNDARY_MODES", "CREASE_METHODS", "available_schemes",
-           "make_subdivider", "set_output_limit", "subdivide", "Plan", "Step"]
+__all__ = ["Cage", "CageError", "Cancelled", "BOUNDARY_MODES", "CREASE_METHODS",
+           "available_schemes", "make_subdivider", "set_output_limit", "subdivide", "Plan",
+           "Step"]

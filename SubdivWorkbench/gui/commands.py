@@ -14,7 +14,7 @@ from ..app import api, preferences, progress
 from ..app.compat import QT_TRANSLATE_NOOP, translate
 from ..app.surface import is_subdiv_surface, max_levels
 from . import icon_path
-from .panels import PrimitivePanel, transaction
+from .panels import PrimitivePanel
 
 #: where FreeCAD keeps the folder of its last file dialog (its own import/export use it)
 FILE_DIALOG_PARAM = ("User parameter:BaseApp/Preferences/General", "FileOpenSavePath")

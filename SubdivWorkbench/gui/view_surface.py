@@ -17,6 +17,7 @@ from ..app import compat, edgedata
 from . import icon_path
 from .view_polygons import attach_polygon_edges
 
+
 class _Colours(dict):
     """Edge colours by kind; "plain" and "crease" follow the CageColour / CreaseColour
     preferences (read at each lookup, so a change shows at the next cage update)."""
