@@ -24,22 +24,27 @@ class SubdivWorkbenchGui(Workbench):  # noqa: F821 - Workbench is given by FreeC
         tr = FreeCAD.Qt.translate
         # The menu, one list per group ("Separator" draws a line); a command module's commands
         # not named here go to a last group "More". Add a command: one name in its group's list.
+        # Each group is a toolbar; the groups in `submenus` are sub-menus, the others menu sections.
         groups = [
             (tr("Workbench", "Create"), ["Subdiv_SurfaceFromSelection",
                                          "Subdiv_CurveFromSelection"]),
             (tr("Workbench", "Cage primitives"), ["Subdiv_CageCube", "Subdiv_CageCylinder",
                                                   "Subdiv_CageTorus", "Subdiv_CagePlane"]),
-            (tr("Workbench", "Edit"), ["Subdiv_EditEdges", "Separator", "Subdiv_LevelUp",
-                                       "Subdiv_LevelDown", "Separator", "Subdiv_ToggleCage"]),
+            (tr("Workbench", "Cage files"), ["Subdiv_ImportCage", "Subdiv_ExportCage"]),
+            (tr("Workbench", "Edit"), ["Subdiv_EditEdges", "Subdiv_DetachSource", "Separator",
+                                       "Subdiv_LevelUp", "Subdiv_LevelDown", "Separator",
+                                       "Subdiv_ToggleCage"]),
             (tr("Workbench", "Convert"), ["Subdiv_ToMesh", "Subdiv_ToShape"]),
             (tr("Workbench", "Export"), ["Subdiv_Export", "Subdiv_ExportShape"]),
             (tr("Workbench", "Analysis"), ["Subdiv_AnalyseScheme"]),
         ]
-        registered = [name for _module, names in collect_commands() for name in names]
+        modules = collect_commands()
+        registered = [name for _module, names in modules for name in names]
         listed = {name for _title, names in groups for name in names}
         extra = [name for name in registered if name not in listed]
         if extra:
             groups.append((tr("Workbench", "More"), extra))
+        submenus = {tr("Workbench", "Cage primitives"), tr("Workbench", "Cage files")}
         menu = tr("Workbench", "&Subdivision")
         for k, (title, names) in enumerate(groups):
             names = [n for n in names if n == "Separator" or n in registered]
@@ -47,13 +52,14 @@ class SubdivWorkbenchGui(Workbench):  # noqa: F821 - Workbench is given by FreeC
                 continue
             self.appendToolbar(tr("Workbench", "Subdivision") + " " + title.lower(),
                                [n for n in names if n != "Separator"])
-            if title == tr("Workbench", "Cage primitives"):
+            if title in submenus:
                 self.appendMenu([menu, title], names)       # a sub-menu
             else:
                 if k:
                     self.appendMenu(menu, ["Separator"])
                 self.appendMenu(menu, names)
-        FreeCAD.Console.PrintLog(f"SubdivWorkbench: {len(registered)} commands\n")
+        FreeCAD.Console.PrintLog(f"SubdivWorkbench: {len(registered)} commands "
+                                 f"from {[m for m, _ in modules]}\n")
 
     def Activated(self):
         pass

@@ -1,7 +1,7 @@
 """A runnable macro: subdivision surfaces from a Part::Box and from a cage primitive.
 
     freecadcmd examples/macro_example.py            (or Macro > Macros... in FreeCAD)
-    /usr/bin/python3 examples/macro_example.py      (with FreeCAD on sys.path, see below)
+    /usr/bin/python3 examples/macro_example.py      (SubdivWorkbench.headless sets FreeCAD up)
 
 Saves ``macro_example.FCStd`` and ``macro_example.stl`` in the current folder.
 """
@@ -9,9 +9,10 @@ Saves ``macro_example.FCStd`` and ``macro_example.stl`` in the current folder.
 import os
 import sys
 
-if "FreeCAD" not in sys.modules:                    # plain /usr/bin/python3
-    sys.path.append("/usr/lib/freecad-python3/lib")
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+if "FreeCAD" not in sys.modules:                    # plain /usr/bin/python3: FreeCAD's paths
+    from SubdivWorkbench.headless import start_freecad
+    start_freecad()
 
 import FreeCAD  # noqa: E402
 
@@ -25,12 +26,14 @@ box.Length, box.Width, box.Height = 20, 10, 10
 surf = sw.make_subdiv_surface(source=box, scheme="catmull-clark", levels=3, doc=doc)
 print(surf.Status)
 
-# 2. a crease: the three cage edges at vertex 0 infinitely sharp, a semi-sharp edge (1, 2)
-corner = [tuple(e) for e in sw.cage_edges(surf).tolist() if 0 in e]
+# 2. a crease: the three cage edges at vertex 0 infinitely sharp, a semi-sharp edge elsewhere
+edges = [tuple(e) for e in sw.cage_edges(surf).tolist()]
+corner = [e for e in edges if 0 in e]
+others = [e for e in edges if 0 not in e]
 sw.set_sharpness(surf, corner, float("inf"))
-sw.set_sharpness(surf, [(1, 2)], 2.0)
+sw.set_sharpness(surf, others[:1], 2.0)
 # knot spacings (read by the NURSS schemes): 0 is a crease
-sw.set_knot_spacing(surf, [(4, 5)], 0.5)
+sw.set_knot_spacing(surf, others[-1:], 0.5)
 
 # 3. the Box changes, the surface follows
 box.Height = 15

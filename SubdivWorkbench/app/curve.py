@@ -123,6 +123,12 @@ class SubdivCurve(StoredState):
     def onDocumentRestored(self, obj):
         """Checks and migrations of restored documents live here, in one place."""
         error = getattr(self, "_state_error", "the stored proxy state could not be read")
+        from .proxy import report_state_error, wrong_type
+        wrong = wrong_type(obj, "Part::FeaturePython")
+        if wrong:                                # a tampered file: not ours to set up
+            self._state_error = wrong
+            report_state_error(obj, f"Error: {wrong}")
+            return
         self._state_error = error
         setup_properties(obj)
         if error:
@@ -228,8 +234,16 @@ def make_subdiv_curve(source=None, points=None, scheme="cubic", levels=3, doc=No
     """
     if source is None and points is None:
         raise CageError("make_subdiv_curve needs a source object, or points")
-    if scheme not in SCHEMES:
+    if not isinstance(scheme, str) or scheme not in SCHEMES:
         raise CageError(f"unknown curve scheme {scheme!r}; use one of {SCHEMES}")
+    from ..core.schemes.base import check_levels
+    levels = check_levels(levels, MAX_LEVELS, "levels")          # before an object is added
+    if degree is not None:
+        degree = check_levels(degree, MAX_DEGREE, "degree")
+        if degree < 1:
+            raise CageError(f"degree must be in 1..{MAX_DEGREE}, got {degree}")
+    if output not in OUTPUTS:
+        raise CageError(f"unknown output {output!r}; use one of {OUTPUTS}")
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
     obj = doc.addObject("Part::FeaturePython", name)
     SubdivCurve(obj)

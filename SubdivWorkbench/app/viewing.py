@@ -58,6 +58,17 @@ def _set_status(vobj, name, status):
         pass
 
 
+def set_quietly(vobj, name, value):
+    """``vobj.<name> = value`` without marking the document modified (property status
+    ``NoModify`` around the assignment): a default given by a view provider, not a user's edit
+    (a document made headless gets its view properties when it is opened)."""
+    _set_status(vobj, name, "NoModify")
+    try:
+        setattr(vobj, name, value)
+    finally:
+        _set_status(vobj, name, "-NoModify")
+
+
 def _give(vobj, type_name):
     cls = _class(type_name)
     # without a saved view provider 0.20 leaves a placeholder (not None) in Proxy

@@ -10,9 +10,10 @@ import os
 import FreeCAD
 import FreeCADGui
 
-from ..app import api, preferences, progress
+from ..app import api, failure, preferences, progress
 from ..app.compat import QT_TRANSLATE_NOOP, translate
 from ..app.surface import is_subdiv_surface, max_levels
+from ..core import CageError
 from . import icon_path
 from .panels import PrimitivePanel
 
@@ -55,14 +56,19 @@ def cancellable_step(doc, name, fn):
     """``fn()`` as one undo step, taken back when the user cancels the long work inside (a cancel
     inside ``execute`` never reaches the caller of ``recompute``: the progress module counts it):
     new objects go, changed properties come back, the features keep their previous results.
-    Returns ``(result, cancelled)``."""
+    Returns ``(result, cancelled)``; a refusal (``CageError``) is reported in one line and gives
+    ``(None, False)``, another error is reported and raised."""
     before = progress.cancel_count()
     doc.openTransaction(name)
     try:
         result = fn()
+    except CageError as exc:            # a refusal (checked before anything was added)
+        doc.abortTransaction()
+        failure.refused(name, exc)
+        return None, False
     except Exception as exc:
         doc.abortTransaction()
-        FreeCAD.Console.PrintError(f"SubdivWorkbench: {name}: {exc}\n")
+        failure.refused(name, exc)
         raise
     if progress.cancel_count() == before:
         doc.commitTransaction()
@@ -204,7 +210,11 @@ class Export(_Command):
         obj = selected_surfaces()[0]
         path = ask_export_path(obj)
         if path:
-            api.export_mesh(obj, path)
+            try:
+                api.export_mesh(obj, path)
+            except (ValueError, OSError) as exc:     # a missing folder, a bad extension
+                failure.refused(translate("Subdiv_Export", "not written"), exc)
+                return
             FreeCAD.Console.PrintMessage(f"SubdivWorkbench: wrote {path}\n")
 
 

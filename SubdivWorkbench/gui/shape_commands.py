@@ -4,7 +4,7 @@ export (registered on import; ``COMMANDS`` lists them in toolbar order)."""
 import FreeCAD
 import FreeCADGui
 
-from ..app import preferences, shape_api
+from ..app import failure, preferences, shape_api
 from ..app.compat import QT_TRANSLATE_NOOP, translate
 from ..app.shape import is_subdiv_shape
 from ..app.surface import is_subdiv_surface
@@ -55,7 +55,11 @@ class ExportShape:
         obj = FreeCADGui.Selection.getSelection()[0]
         path = ask_export_path(obj)
         if path:
-            shape_api.export_shape(obj, path)
+            try:
+                shape_api.export_shape(obj, path)
+            except (ValueError, OSError) as exc:     # a missing folder, a bad extension
+                failure.refused(translate("Subdiv_ExportShape", "not written"), exc)
+                return
             FreeCAD.Console.PrintMessage(f"SubdivWorkbench: wrote {path}\n")
 
 

@@ -71,6 +71,11 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/app/surface.py"/>
+        <source>How the cage from a Source is numbered (empty: before 'vertexes')</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/app/curve.py"/>
         <source>Knot intervals (empty: uniform): per point for chaikin, per segment for cubic; 0 makes a multiple knot</source>
         <translation type="unfinished"></translation>
@@ -182,6 +187,46 @@
 <context>
     <name>SubdivWorkbench</name>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Along X</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Along Y</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Along Z</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Angle</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Apply</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>At (0..1)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Attributes</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Axis</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/gui/preferences_page.py"/>
         <source>B-rep depth</source>
         <translation type="unfinished"></translation>
@@ -202,12 +247,17 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Box select</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/gui/preferences_page.py"/>
         <source>Cage colour</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Cage edges</source>
         <translation type="unfinished"></translation>
     </message>
@@ -228,6 +278,21 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Clear</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Clear the selection</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Click, Ctrl-click to add or remove; Box / Lasso, then drag in the 3D view</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/app/preferences.py"/>
         <source>Colour of crease cage edges</source>
         <translation type="unfinished"></translation>
@@ -238,13 +303,28 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Copy the Source's cage into the surface and remove the link</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Corner</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Corner sharpness of the selected vertices</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/gui/preferences_page.py"/>
         <source>Crease colour</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
-        <source>Crease sharpness</source>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Crease sharpness of the selected edges</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -253,13 +333,38 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Delete faces</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Delete the selected faces (they become boundary)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/app/preferences.py"/>
         <source>Depth of new B-rep shapes (Convert to B-rep)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Detach cage from source</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Detach from source</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/gui/preferences_page.py"/>
         <source>Display</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Distance</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -273,18 +378,64 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Drag a rectangle in the 3D view: the cage elements of the chosen kind inside it are selected (Ctrl: added)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Dragger</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Draw a closed path in the 3D view: the cage elements of the chosen kind inside it are selected (Ctrl: added)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/gui/panels.py"/>
         <source>Edge length of the cube cage</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Edges</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <location filename="../../SubdivWorkbench/gui/view_surface.py"/>
-        <source>Edit cage edges</source>
+        <source>Edit cage</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
         <location filename="../../SubdivWorkbench/gui/preferences_page.py"/>
         <source>Errors</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Extrude</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Extrude faces</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Extrude the selected faces along their normals by Distance</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Faces</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Free (dragger)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -303,18 +454,68 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>In XY plane</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>In YZ plane</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>In ZX plane</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Insert an edge loop across the quad ring of the selected edge</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Inset</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Inset faces</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Inset the selected faces by Distance</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Knot spacing</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Knot spacing (0 = crease)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Knot spacing of the selected edges (NURSS)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Knot spacings apply under NURSS schemes only</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
         <location filename="../../SubdivWorkbench/app/preferences.py"/>
         <source>Largest output of a surface recompute (points)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Lasso</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -339,8 +540,23 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Linked to a source</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Loop cut</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/gui/panels.py"/>
         <source>Major radius</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Make the selected faces holes (or show them again)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -349,18 +565,58 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Merge</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Merge the two selected vertices</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Merge vertices</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/gui/panels.py"/>
         <source>Minor radius</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/preferences_page.py"/>
-        <source>New surfaces</source>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Move</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
-        <source>No cage edges selected</source>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Move by</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Move cage points</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Move the selection by X, Y, Z</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Move the selection's centroid to X, Y, Z</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Move to</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/preferences_page.py"/>
+        <source>New surfaces</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -449,18 +705,38 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
-        <source>Reset cage edges</source>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Remove sharpness and knot spacing of the selected edges</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
-        <source>Reset to default</source>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Reset edges</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Reshape</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
         <location filename="../../SubdivWorkbench/gui/panels.py"/>
         <source>Rings</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Scale</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Scale / rotate about the centroid</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Scale and rotate the selection about its centroid</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -480,33 +756,58 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
-        <source>Select edges here or click cage edges in the 3D view.</source>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Selection</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Set corner sharpness</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Set edge sharpness</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Set holes</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Set knot spacing</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
-        <source>Set sharpness</source>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Sharp corner (inf)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
-        <source>Set spacing</source>
-        <translation type="unfinished"></translation>
-    </message>
-    <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Sharp crease (inf)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Sharpness</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Sharpness and corners are not used by NURSS schemes</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Sharpness of the selected edges (0: smooth)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Sharpness, corners and knot spacings are not used by this scheme</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -532,6 +833,16 @@
     <message>
         <location filename="../../SubdivWorkbench/gui/panels.py"/>
         <source>Size along y</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Split edge</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Split the selected edge at At</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -561,18 +872,58 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>The cage follows the Source object. Detach it to edit the cage here (the link is removed, one undo step).</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Toggle hole</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Transform cage points</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Vertices</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Where a loop cut or split crosses the edge (0..1)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
         <location filename="../../SubdivWorkbench/gui/panels.py"/>
         <source>Width</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
-        <source>sharpness</source>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>edges</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../SubdivWorkbench/gui/panels.py"/>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>faces</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>sharp</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>spacing</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>vertices</source>
         <translation type="unfinished"></translation>
     </message>
 </context>
@@ -660,6 +1011,19 @@
     </message>
 </context>
 <context>
+    <name>Subdiv_DetachSource</name>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_file_commands.py"/>
+        <source>Copy the cage of each selected surface's Source into the surface and remove the link, so the cage can be edited (the surface stays the same)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_file_commands.py"/>
+        <source>Detach cage from source</source>
+        <translation type="unfinished"></translation>
+    </message>
+</context>
+<context>
     <name>Subdiv_EditEdges</name>
     <message>
         <location filename="../../SubdivWorkbench/gui/commands.py"/>
@@ -689,6 +1053,29 @@
         <source>Write the selected surface's mesh as STL, OBJ or PLY</source>
         <translation type="unfinished"></translation>
     </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/commands.py"/>
+        <source>not written</source>
+        <translation type="unfinished"></translation>
+    </message>
+</context>
+<context>
+    <name>Subdiv_ExportCage</name>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_file_commands.py"/>
+        <source>Export cage</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_file_commands.py"/>
+        <source>Export cage...</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_file_commands.py"/>
+        <source>Write the selected surface's control cage as OBJ (with its creases, corners, holes and knots as tags), OFF or PLY</source>
+        <translation type="unfinished"></translation>
+    </message>
 </context>
 <context>
     <name>Subdiv_ExportShape</name>
@@ -705,6 +1092,29 @@
     <message>
         <location filename="../../SubdivWorkbench/gui/shape_commands.py"/>
         <source>Write the selected B-rep shape as STEP, IGES or BREP</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/shape_commands.py"/>
+        <source>not written</source>
+        <translation type="unfinished"></translation>
+    </message>
+</context>
+<context>
+    <name>Subdiv_ImportCage</name>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_file_commands.py"/>
+        <source>Import cage</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_file_commands.py"/>
+        <source>Import cage...</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_file_commands.py"/>
+        <source>Open an OBJ (OpenSubdiv crease, corner, hole and knot tags kept), OFF or PLY cage as a subdivision surface with an editable stored cage</source>
         <translation type="unfinished"></translation>
     </message>
 </context>
@@ -809,6 +1219,11 @@
     <message>
         <location filename="../../InitGui.py"/>
         <source>Analysis</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../InitGui.py"/>
+        <source>Cage files</source>
         <translation type="unfinished"></translation>
     </message>
     <message>

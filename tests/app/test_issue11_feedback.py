@@ -186,6 +186,56 @@ class TestPreferences(DocCase):
         self.assertEqual(other.Levels, 3)
 
 
+    def test_max_levels_refuses_a_new_surface_before_adding_it(self):
+        from SubdivWorkbench.core import CageError
+        pts, faces = primitives.cube(10.0)
+        prefs.set("MaxLevels", 3)
+        count = len(self.doc.Objects)
+        with self.assertRaisesRegex(CageError, "above the maximum of 3"):
+            sw.make_subdiv_surface(points=pts, faces=faces, levels=4, doc=self.doc)
+        self.assertEqual(len(self.doc.Objects), count)
+
+
+class TestRefusedActions(unittest.TestCase):
+    """failure.refused: one line per refused action, once, the traceback only when debugging."""
+
+    def setUp(self):
+        from unittest import mock
+        from SubdivWorkbench.app import failure
+        self.lines = []
+        console = mock.Mock()
+        console.PrintError.side_effect = self.lines.append
+        self.patch = mock.patch.object(failure, "FreeCAD", mock.Mock(Console=console))
+        self.patch.start()
+        self.failure = failure
+
+    def tearDown(self):
+        self.patch.stop()
+        prefs.reset()
+
+    def test_one_line_once(self):
+        exc = ValueError("export to .xyz is not supported; use one of ('obj', 'ply', 'stl')")
+        self.assertTrue(self.failure.refused("not written", exc))
+        self.assertFalse(self.failure.refused("Export mesh", exc))     # passed on: not again
+        self.assertEqual(self.lines, ["SubdivWorkbench: not written: export to .xyz is not "
+                                      "supported; use one of ('obj', 'ply', 'stl')\n"])
+
+    def test_internal_errors_name_their_type_and_debug_adds_the_traceback(self):
+        try:
+            {}["missing"]
+        except KeyError as exc:
+            self.failure.refused("Import cage", exc)
+        self.assertEqual(self.lines, ["SubdivWorkbench: Import cage: KeyError: 'missing'\n"])
+        prefs.set("DebugTracebacks", True)
+        try:
+            {}["again"]
+        except KeyError as exc:
+            self.failure.refused("Import cage", exc)
+        self.assertEqual(len(self.lines), 3)
+        self.assertTrue(self.lines[2].startswith("Traceback"), self.lines[2])
+        self.assertIn("KeyError: 'again'", self.lines[2])
+
+
 class TestAnalysisProgress(unittest.TestCase):
     def test_progress_counts_and_cancel_writes_nothing(self):
         from SubdivWorkbench.core import analysis

@@ -18,7 +18,9 @@ spec.loader.exec_module(tool)
 #: files whose marked texts must all be in the template (the menus, panels and preferences)
 GUI_FILES = ["InitGui.py", "SubdivWorkbench/gui/commands.py",
              "SubdivWorkbench/gui/shape_commands.py", "SubdivWorkbench/gui/curve_commands.py",
-             "SubdivWorkbench/gui/preferences_page.py"]
+             "SubdivWorkbench/gui/preferences_page.py",
+             "SubdivWorkbench/gui/cage_file_commands.py",
+             "SubdivWorkbench/gui/cage_editor_panel.py"]
 
 
 def template():
@@ -63,6 +65,25 @@ class TestTranslationTemplate(unittest.TestCase):
         finally:
             os.unlink(f.name)
         self.assertEqual(sorted(got), [("Ctx", "one"), ("Ctx", "two"), ("Other", "three")])
+
+    def test_the_extractor_follows_one_argument_helpers(self):
+        """A panel's ``tr(text)`` and the functions that hand it their parameters (the cage
+        edit panel's ``_button(text, tip, slot)``, a ``row`` calling ``_label``)."""
+        import tempfile
+        code = ('def tr(text):\n    return translate("Panel", text)\n'
+                'def _label(text):\n    return QLabel(tr(text))\n'
+                'def _button(text, tip, slot):\n    b = B(tr(text))\n    b.tip(tr(tip))\n'
+                'def row(name, label):\n    return _label(label)\n'
+                'a = tr("one")\nb = _button("two", "three", None)\nc = row("key", "four")\n'
+                'd = _label(variable)\ne = _button(text="five", tip=name, slot=None)\n')
+        with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as f:
+            f.write(code)
+        try:
+            got = [(c, t) for c, t, _ in tool.messages(f.name)]
+        finally:
+            os.unlink(f.name)
+        self.assertEqual(sorted(got), [("Panel", t) for t in
+                                       ("five", "four", "one", "three", "two")])
 
 
 if __name__ == "__main__":

@@ -103,6 +103,7 @@ wire = doc.addObject("Part::Feature", "Polygon")
 wire.Shape = Part.makePolygon([FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(9, 0, 0),
                                FreeCAD.Vector(9, 9, 0)])
 sw.make_subdiv_curve(source=wire, doc=doc)
+sw.make_cage_primitive("cube", doc=doc, levels=1)
 doc.saveAs({path!r})
 """
 
@@ -367,7 +368,7 @@ try:
         assert value == 3, value
         return info
 
-    @check("menu: groups with separators and a primitives sub-menu; distinct icons")
+    @check("menu: groups with separators, primitives and cage-file sub-menus; distinct icons")
     def _():
         bar = FreeCADGui.getMainWindow().menuBar()
         menus = [m for m in bar.findChildren(QtGui.QMenu)
@@ -378,6 +379,7 @@ try:
         subs = {a.text(): [b.text() for b in a.menu().actions()] for a in actions if a.menu()}
         assert separators >= 4, separators
         assert "Cage primitives" in subs and len(subs["Cage primitives"]) == 4, subs
+        assert subs.get("Cage files") == ["Import cage...", "Export cage..."], subs
         top = [a.text() for a in actions if not a.isSeparator() and not a.menu()]
         assert len(top) <= 12, top
         icons = {c: FreeCADGui.Command.get(c).getInfo()["pixmap"]
@@ -479,7 +481,8 @@ try:
         assert curve.ViewObject.Visibility
         assert not gdoc.Modified, "the reopened document is marked modified"
         FreeCAD.closeDocument(again.Name)
-        # a document made headless (no view providers saved) opens unmodified as well
+        # a document made headless (no view providers saved, a surface among its objects) opens
+        # unmodified as well
         headless = os.path.join(os.path.dirname(path), "headless.FCStd")
         maker = os.path.join(os.path.dirname(path), "make_headless.py")
         with open(maker, "w") as f:
@@ -496,9 +499,13 @@ try:
             process()
         kinds = sorted(type(o.ViewObject.Proxy).__name__ for o in other.Objects
                        if o.TypeId.endswith("Python"))
-        assert kinds == ["ViewProviderSubdivCurve", "ViewProviderSubdivShape"], kinds
+        assert kinds == ["ViewProviderSubdivCurve", "ViewProviderSubdivShape",
+                         "ViewProviderSubdivSurface"], kinds
         modes = [o.ViewObject.DisplayMode for o in other.Objects if o.TypeId.endswith("Python")]
         assert all(modes), modes
+        # the surface's view properties were added on opening (ShowCage, CageLineWidth)
+        cube = [o for o in other.Objects if o.TypeId == "Mesh::FeaturePython"][0]
+        assert cube.ViewObject.ShowCage and cube.ViewObject.CageLineWidth == 2.0
         assert not FreeCADGui.getDocument(other.Name).Modified, "headless document modified"
         FreeCAD.closeDocument(other.Name)
         return [path, headless, modes]

@@ -21,7 +21,7 @@ EXPECTED = [
     "ignored values: one note in Status and the report view; colours follow the scheme",
     "long work shows progress; Cancel keeps the previous result",
     "Edit > Preferences > Subdivision shows and saves the preferences",
-    "menu: groups with separators and a primitives sub-menu; distinct icons",
+    "menu: groups with separators, primitives and cage-file sub-menus; distinct icons",
     "export dialogs open in FreeCAD's last-used folder",
     "primitive panel: Quantity fields, scheme choice, tooltips, fits the combo view",
     "Flat Lines draws the refined quads, not the triangle split",
