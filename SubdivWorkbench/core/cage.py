@@ -252,7 +252,11 @@ class Cage:
         self._set_knots(knots, point_map)
         self.face_holes = np.zeros(self.n_faces, dtype=bool)
         if holes is not None:
-            if isinstance(holes, (str, bytes, dict)) or np.ndim(holes) == 0 \
+            try:
+                scalar = np.ndim(holes) == 0
+            except (TypeError, ValueError):       # ragged ([[], [0]]): refused just below
+                scalar = False
+            if isinstance(holes, (str, bytes, dict)) or scalar \
                     and not isinstance(holes, (set, frozenset)):
                 raise CageError(f"holes must be a sequence of face numbers, got {holes!r}")
             if not isinstance(holes, np.ndarray):

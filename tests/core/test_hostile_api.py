@@ -112,7 +112,7 @@ def test_holes_arrays_are_honoured(holes, expected):
 
 
 @pytest.mark.parametrize("holes", [np.array([0.5]), np.array([True]), "0", 3, np.array([[0]]),
-                                   [6], [-1]])
+                                   [6], [-1], [[], [0]]])
 def test_bad_holes_are_refused(holes):
     with pytest.raises(CageError, match="hole"):
         cube(holes=holes)
