@@ -16,10 +16,14 @@ class TestLasso(unittest.TestCase):
     @given(st.lists(st.tuples(coord, coord), min_size=3, max_size=12),
            st.lists(st.tuples(coord, coord), min_size=1, max_size=40))
     def test_matches_matplotlib(self, path, points):
-        # coordinates on a 0.1 grid shifted by 0.05: no point lies on a polygon edge or vertex
-        pts = np.array(points) + 0.025
-        ref = Path(np.array(path), closed=False).contains_points(pts)
+        # points off the path's grid; those on an edge (a diagonal can pass through them) are
+        # left out: inside or outside is a matter of convention there
         poly = np.array(path)
+        pts = np.array(points) + 0.025
+        pts = pts[_edge_distance(pts, poly) > 1e-9]
+        if not len(pts):
+            return
+        ref = Path(poly, closed=False).contains_points(pts)
         # matplotlib uses the non-zero rule, the lasso even-odd: they agree on simple polygons
         # (no two non-adjacent edges cross, non-zero area), the ones compared
         if _simple(poly):
@@ -30,6 +34,16 @@ class TestLasso(unittest.TestCase):
         got = inside_polygon([(5, 5), (11, 5), (-1, -1), (9.9, 0.1)], sq)
         self.assertEqual(got.tolist(), [True, False, False, True])
         self.assertEqual(inside_polygon([(0, 0)], [(0, 0), (1, 1)]).tolist(), [False])
+
+
+def _edge_distance(pts, poly):
+    """Distance of each point to the closed polygon's nearest edge."""
+    a, b = poly, np.roll(poly, -1, axis=0)
+    ab = b - a
+    t = np.einsum("pek,ek->pe", pts[:, None, :] - a[None], ab) / \
+        np.maximum(np.einsum("ek,ek->e", ab, ab), 1e-300)
+    near = a[None] + np.clip(t, 0.0, 1.0)[..., None] * ab[None]
+    return np.linalg.norm(pts[:, None, :] - near, axis=2).min(axis=1)
 
 
 def _simple(poly):
