@@ -2,7 +2,7 @@
 # `make test-freecad1`: the same suite on FreeCAD 1.0 (Debian 13 chroot, scripts/freecad1.sh; root).
 PYTHON := /usr/bin/python3
 
-.PHONY: setup test test-freecad1 demo bench examples readme lint
+.PHONY: setup test test-freecad1 demo bench examples readme readme-gui lint
 
 setup:
 	bash scripts/setup.sh
@@ -25,6 +25,11 @@ examples:
 
 readme:
 	$(PYTHON) examples/demo.py --readme
+
+# the README's FreeCAD screenshot (resources/readme/freecad.png): the GUI under a virtual display
+readme-gui:
+	QTWEBENGINE_CHROMIUM_FLAGS=--no-sandbox xvfb-run -a -s "-screen 0 1600x1000x24" \
+		freecad $(CURDIR)/scripts/readme_screenshot.py
 
 lint:
 	ruff check .

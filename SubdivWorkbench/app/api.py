@@ -12,8 +12,8 @@ import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError, available_schemes
 from ..core.schemes.base import check_levels
-from . import compat, convert, edgedata, primitives
-from .surface import MAX_LEVELS, SubdivSurface, is_subdiv_surface
+from . import convert, edgedata, primitives, viewing
+from .surface import SubdivSurface, is_subdiv_surface, max_levels
 
 
 def _document(doc):
@@ -38,7 +38,7 @@ def make_subdiv_surface(source=None, points=None, faces=None, scheme="catmull-cl
         raise CageError("make_subdiv_surface needs a source object, or points and faces")
     # everything is checked before an object is added: a refusal leaves the document as it was
     scheme = check_scheme(scheme, available_schemes())
-    levels = check_levels(levels, MAX_LEVELS, "levels")
+    levels = check_levels(levels, max_levels(), "levels")
     boundary = check_choice(boundary, BOUNDARY_MODES, "boundary")
     if not isinstance(limit, (bool, np.bool_, int)):
         raise CageError(f"limit must be True or False, got {limit!r}")
@@ -60,11 +60,8 @@ def make_subdiv_surface(source=None, points=None, faces=None, scheme="catmull-cl
         obj.Source = source
     else:
         set_cage(obj, points, faces, recompute=False)
-    if compat.gui_up():
-        from ..gui.view_surface import ViewProviderSubdivSurface
-        ViewProviderSubdivSurface(obj.ViewObject)
-        if source is not None and getattr(source, "ViewObject", None) is not None:
-            source.ViewObject.Visibility = False
+    viewing.attach(obj, "SubdivSurface")
+    viewing.hide_source_after_success(obj.Proxy, source)   # a failed surface leaves it shown
     if recompute:
         doc.recompute()
     return obj

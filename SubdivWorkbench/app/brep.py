@@ -38,8 +38,16 @@ def surface_of(patch):
     return s
 
 
-def faces_of(patchset):
-    return [Part.Face(surface_of(p)) for p in patchset.patches]
+def faces_of(patchset, progress=None):
+    """One face per patch; ``progress(done, total)`` (may raise ``Cancelled``) every 64 faces."""
+    if progress is None:
+        return [Part.Face(surface_of(p)) for p in patchset.patches]
+    faces = []
+    for k, p in enumerate(patchset.patches):       # OCCT builds one face per call anyway
+        if k % 64 == 0:
+            progress(k, len(patchset.patches))
+        faces.append(Part.Face(surface_of(p)))
+    return faces
 
 
 def _outward(solid):
@@ -63,15 +71,19 @@ def _pieces(sewn, faces):
     return shells + [Part.Shell([f]) for f in loose]
 
 
-def shape_from_patches(patchset, tolerance=None, solid=True, check_area=False):
+def shape_from_patches(patchset, tolerance=None, solid=True, check_area=False, progress=None):
     """``(shape, info)``: the sewn B-rep of the patches: one shell per connected piece (a solid
     when it is closed and ``solid``), a compound when there are several pieces. Every patch must
     end up in the result: the face count (and with ``check_area`` the total area, by OCCT) is
-    checked against the patches' faces (a ``CageError`` names the difference)."""
+    checked against the patches' faces (a ``CageError`` names the difference).
+    ``progress(done, total)`` counts the faces, then once before the sewing (OCCT's sewing
+    cannot be stopped); it may raise ``Cancelled``."""
     size = max(patchset.base.bounding_size(), 1e-300)
     tol = SEW_TOLERANCE * size if tolerance is None else float(tolerance)
     t0 = time.perf_counter()
-    faces = faces_of(patchset)
+    faces = faces_of(patchset, progress)
+    if progress is not None:
+        progress(len(faces), len(faces))
     t1 = time.perf_counter()
     if len(faces) == 1:
         sewn = Part.Shell(faces)
@@ -112,7 +124,8 @@ def shape_from_patches(patchset, tolerance=None, solid=True, check_area=False):
     return shape, info
 
 
-def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=True, report=False):
+def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=True, report=False,
+                progress=None):
     """``(shape, info)``: the limit surface of ``cage`` as a valid B-rep (see the module docstring).
 
     ``info`` has counts, times, the patch summary and the spoke continuity measured on the patches
@@ -125,11 +138,21 @@ def build_shape(cage, scheme="catmull-clark", depth=3, tolerance=None, solid=Tru
     deviation of its corner cells from the limit surface inside them
     (:func:`~..core.bspline_patches.corner_deviation`): ``info["corners"]`` ``{vertex: {kind,
     deviation (relative to the size), angle (degrees)}}``, ``max_deviation`` and
-    ``max_corner_angle`` (smooth vertices)."""
+    ``max_corner_angle`` (smooth vertices). ``progress(done, total)`` is called along the way and
+    may raise ``Cancelled`` (see :mod:`.progress`)."""
     t0 = time.perf_counter()
-    ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
+    # stages on one bar of 100: patches 0-45, faces 45-50, sewing 50-100 (measured on the
+    # rook cage: patches 8.7 s, faces 0.2 s, sewing 6.9 s)
+    stage = None
+    if progress is not None:
+        def stage(lo, hi):
+            return lambda done, total: progress(lo + (hi - lo) * done // max(total, 1), 100)
+        progress(0, 100)
+    ps = bp.extract_patches(cage, scheme=scheme, depth=depth,
+                            progress=stage(0, 45) if stage else None)
     t1 = time.perf_counter()
-    shape, info = shape_from_patches(ps, tolerance, solid, check_area=report)
+    shape, info = shape_from_patches(ps, tolerance, solid, check_area=report,
+                                     progress=stage(45, 50) if stage else None)
     sc = bp.spoke_continuity(ps)
     size = max(cage.bounding_size(), 1e-300)
     smooth = [(g, a) for g, a, kind in sc.values() if kind == "smooth"]

@@ -93,9 +93,10 @@ def build_fitted_quads(cage, scheme, tolerance, angular_tolerance=DEFAULT_ANGLE,
 
 
 def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_ANGLE,
-                       max_depth=6, solid=True):
+                       max_depth=6, solid=True, progress=None):
     """``(shape, info)``: the B-rep of ``cage`` within the tolerances (module docstring);
-    ``info["within"]`` says whether they were met, ``info["regions"]`` the achieved maxima."""
+    ``info["within"]`` says whether they were met, ``info["regions"]`` the achieved maxima.
+    ``progress(done, total)`` is called while the faces are sewn (it may raise ``Cancelled``)."""
     if scheme == "loop":
         shape, info = build_loop_shape(cage, tolerance, angular_tolerance, solid)
         info["regions"] = {"fitted": {"faces": info["fitted"], "max_dev": info["max_dev"],
@@ -137,7 +138,7 @@ def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_A
             want = max(want, depth + int(np.ceil(np.log(dev / tol) / np.log(4.0))))
         depth = min(want, top)
     t1 = time.perf_counter()
-    shape, info = brep.shape_from_patches(ps, None, solid)
+    shape, info = brep.shape_from_patches(ps, None, solid, progress=progress)
     sc = bp.spoke_continuity(ps)
     smooth = [(g, a) for g, a, kind in sc.values() if kind != "cone"]
     info.update(cage_faces=cage.n_faces, patches_s=t1 - t0, total_s=time.perf_counter() - t0,

@@ -32,8 +32,3 @@ def translate(context, text):
 def QT_TRANSLATE_NOOP(context, text):   # noqa: N802 - Qt's name
     """Marks ``text`` for translation (lupdate reads it) and returns it unchanged."""
     return text
-
-
-def progress_indicator():
-    """FreeCAD's progress bar (``start(text, steps)``, ``next()``, ``stop()``); a no-op headless."""
-    return FreeCAD.Base.ProgressIndicator()

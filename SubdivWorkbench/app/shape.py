@@ -31,8 +31,9 @@ import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
 from ..core.schemes.base import check_levels
-from . import brep, brep_fit, convert, edgedata, proxy as _proxy
-from .proxy import StoredState, set_enum
+from . import brep_fit, compat, convert, edgedata, failure, preferences, progress, viewing
+from . import proxy as _proxy
+from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivShape"
 STATE_VERSION = 1
@@ -76,7 +77,7 @@ def setup_properties(obj):
         if name not in have:
             obj.addProperty(kind, name, group, tip)
             if name == "Depth":
-                obj.Depth = (3, 1, MAX_DEPTH, 1)
+                obj.Depth = (preferences.get("BrepDepth"), 1, MAX_DEPTH, 1)
             elif name == "MakeSolid":
                 obj.MakeSolid = True
             elif name == "AngularTolerance":
@@ -84,6 +85,7 @@ def setup_properties(obj):
     set_enum(obj, "Scheme", SCHEMES, SCHEMES[0])
     set_enum(obj, "BoundaryMode", BOUNDARY_MODES, BOUNDARY_MODES[0])
     obj.setEditorMode("Status", 1)
+    show_used_properties(obj)
     _proxy.add_digest_property(obj)
 
 
@@ -97,6 +99,19 @@ def check_depth(depth):
 
 #: cages smaller than this (model units) are below what OCCT's tolerances can sew
 MIN_CAGE_SIZE = 1e-5
+
+
+#: what a SubdivShape linked to a surface takes from it (hidden in the property view then)
+FROM_SURFACE = ("CagePoints", "CageFaceSizes", "CageFaceIndices", "Scheme", "BoundaryMode",
+                "KnotSpacings", "Sharpness")
+
+
+def show_used_properties(obj):
+    """Hide the direct-cage properties while a Surface is linked (2 = hidden), show them else."""
+    mode = 2 if getattr(obj, "Surface", None) is not None else 0
+    for name in FROM_SURFACE:
+        if name in obj.PropertiesList and obj.getEditorMode(name) != (["Hidden"] if mode else []):
+            obj.setEditorMode(name, mode)
 
 
 class SubdivShape(StoredState):
@@ -141,8 +156,11 @@ class SubdivShape(StoredState):
             obj.CageDigest = _proxy.cage_digest(obj)
         if problems:
             _proxy.report_state_error(obj, "Error: " + "; ".join(problems))
+        viewing.attach(obj, TYPE, deferred=True)
 
     def onChanged(self, obj, prop):
+        if prop == "Surface":
+            show_used_properties(obj)
         if prop in _proxy.CAGE_PROPERTIES:
             doc = getattr(obj, "Document", None)
             if doc is not None and not getattr(doc, "Restoring", False):
@@ -162,21 +180,22 @@ class SubdivShape(StoredState):
                 from .surface import check_source_chain
                 check_source_chain(obj)
             cage, scheme = self.cage(obj)
-            shape, info = _build(cage, scheme, depth, bool(obj.MakeSolid),
-                                 float(obj.Tolerance), float(obj.AngularTolerance))
+            text = compat.translate("SubdivWorkbench", "B-rep of") + f" {obj.Label}"
+            with progress.task(text, 1) as step:      # the dialog shows after ~1 s only
+                shape, info = _build(cage, scheme, depth, bool(obj.MakeSolid),
+                                     float(obj.Tolerance), float(obj.AngularTolerance),
+                                     progress=step)
+            error = None
         except Exception as exc:
-            reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
-            text = f"Error: {reason}"
-            if obj.Status != text:
-                obj.Status = text
-            FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
-            raise
+            error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
+        if error is not None:          # reported; FreeCAD shows one frame (see app/failure.py)
+            raise error from None
         shape.Placement = obj.Placement
         obj.Shape = shape
         self.info = info
         text = brep_fit.status_text(info, time.perf_counter() - start)
-        if obj.Status != text:
-            obj.Status = text
+        set_if_changed(obj, "Status", text)
+        viewing.succeeded(self)
 
     def cage(self, obj):
         """``(Cage in document coordinates, scheme)`` from the linked surface or the stored cage."""
@@ -214,9 +233,11 @@ class SubdivShape(StoredState):
         return cage, str(obj.Scheme)
 
 
-def _build(cage, scheme, depth, solid, tolerance=0.0, angular_tolerance=brep_fit.DEFAULT_ANGLE):
+def _build(cage, scheme, depth, solid, tolerance=0.0, angular_tolerance=brep_fit.DEFAULT_ANGLE,
+           progress=None):
     """:func:`.brep_fit.build_shape_within` (``depth`` the upper bound) with clear messages for
-    cages OCCT cannot sew (tiny, flat or degenerate) instead of its internals."""
+    cages OCCT cannot sew (tiny, flat or degenerate) instead of its internals; ``progress`` as
+    :func:`.brep.build_shape` takes it (may raise ``Cancelled``)."""
     if not (np.isfinite(tolerance) and tolerance >= 0):
         raise CageError(f"Tolerance must be a distance >= 0 (0: 1e-4 of the cage size), got "
                         f"{tolerance}")
@@ -232,7 +253,8 @@ def _build(cage, scheme, depth, solid, tolerance=0.0, angular_tolerance=brep_fit
     try:
         shape, info = brep_fit.build_shape_within(cage, scheme, tolerance=tolerance,
                                                   angular_tolerance=angular_tolerance,
-                                                  max_depth=depth, solid=solid)
+                                                  max_depth=depth, solid=solid,
+                                                  progress=progress)
     except CageError as exc:
         text = str(exc)
         if text.startswith("B-rep:"):

@@ -13,7 +13,7 @@ import numpy as np
 import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
-from . import brep, convert, edgedata
+from . import brep, convert, edgedata, viewing
 from .shape import SCHEMES, SubdivShape, check_depth, is_subdiv_shape
 
 
@@ -72,8 +72,8 @@ def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-cla
             for (i, j), value in dict(values or {}).items():
                 mapping = edgedata.set_values(mapping, [(i, j)], value, directed)
             setattr(obj, prop, mapping)
-    if FreeCAD.GuiUp and surface is not None and getattr(surface, "ViewObject", None):
-        surface.ViewObject.Visibility = False
+    viewing.attach(obj, "SubdivShape")
+    viewing.hide_source_after_success(obj.Proxy, surface)   # a failed shape leaves it shown
     if recompute:
         doc.recompute()
     return obj

@@ -772,12 +772,13 @@ _CORNER_POLES = (((0, 0), (1, 0), (0, 1), (1, 1)),
                  ((0, -1), (0, -2), (1, -1), (1, -2)))
 
 
-def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
+def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, progress=None):
     """B-spline patches of the limit surface of ``cage`` (see the module docstring).
 
     depth : levels below the base level at which irregular corners are cut off (their corner
         cell is ``2^-depth`` of a base face; the G1 defect shrinks with it).
     pack_faces : merge rectangles of faces into one patch each (else one patch per base face).
+    progress : ``progress(done, total)`` over the patches (cubic schemes), may raise to stop.
     """
     scheme_key = str(scheme).strip().lower().replace("_", "-")
     if scheme_key in ("doo-sabin", "nurss-quadratic"):
@@ -806,10 +807,12 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True):
         k0, base = base_cage(cage, scheme_key, semi=False)
         if len(undecayed_vertices(base)):
             return _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces)
-    return _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform)
+    return _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform,
+                          progress=progress)
 
 
-def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, only=None):
+def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, only=None,
+                   progress=None):
     """:func:`extract_patches` on a quad ``base`` (level ``k0``) with no finite sharpness at the
     corners of its faces; ``only``: a mask of the faces to convert (the others are left out)."""
     cls = _Classes(base)
@@ -860,7 +863,9 @@ def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, o
     limit_pos, limit_nrm = _limit(sub, base)
     patches, records = [], []
     scale = 2 ** depth
-    for H, irr in zip(rects, irregular_rect):
+    for i, (H, irr) in enumerate(zip(rects, irregular_rect)):
+        if progress is not None and i % 16 == 0:
+            progress(i, len(rects))
         a, b = H.shape
         ch = g.corner_halfedges(H)
         ok = [bool(cls.corner_regular[h]) for h in ch]

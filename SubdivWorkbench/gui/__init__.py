@@ -11,13 +11,44 @@ import os
 COMMAND_MODULES = ("commands", "shape_commands", "curve_commands", "cage_file_commands",
                    "mesh_commands")
 
-ICONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
-                     "resources", "icons")
+RESOURCES = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "resources")
+ICONS = os.path.join(RESOURCES, "icons")
+#: SubdivWorkbench_<lang>.qm files (and the SubdivWorkbench.ts template they come from)
+TRANSLATIONS = os.path.join(RESOURCES, "translations")
 
 
 def icon_path(name):
     """Full path of ``resources/icons/<name>`` (found from this module, not from Init files)."""
     return os.path.join(ICONS, name)
+
+
+def setup_start():
+    """What FreeCAD sets up at start-up, before the workbench is first picked (cheap: no numpy):
+    translations (as FreeCAD's own Python workbenches: ``addLanguagePath`` + ``updateLocale``),
+    the icon path (the preferences page finds ``preferences-subdivision.svg`` there) and
+    Edit > Preferences > Subdivision."""
+    import FreeCADGui
+    global _started
+    if _started:
+        return
+    _started = True
+    FreeCADGui.addLanguagePath(TRANSLATIONS)
+    FreeCADGui.updateLocale()
+    FreeCADGui.addIconPath(ICONS)
+    from . import preferences_page
+    preferences_page.register()
+
+
+def setup_gui():
+    """What the workbench sets up when it is first picked: the above, and the progress dialog
+    for long work."""
+    setup_start()
+    from . import progress_dialog
+    progress_dialog.install()
+
+
+_started = False
 
 
 def collect_commands():

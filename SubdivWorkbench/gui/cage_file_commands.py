@@ -10,7 +10,7 @@ import os
 import FreeCAD
 import FreeCADGui
 
-from ..app import cage_edit
+from ..app import cage_edit, failure
 from ..app.compat import QT_TRANSLATE_NOOP, translate
 from ..app.surface import is_subdiv_surface
 from ..core import CageError
@@ -43,7 +43,7 @@ def _surfaces():
 
 
 def _report(what, exc):
-    FreeCAD.Console.PrintError(f"SubdivWorkbench: {what}: {exc}\n")
+    failure.refused(what, exc)               # one line (app/failure.py)
 
 
 class _Command:

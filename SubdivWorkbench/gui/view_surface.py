@@ -17,9 +17,25 @@ import numpy as np
 
 from ..app import compat, edgedata
 from . import icon_path
+from .view_polygons import attach_polygon_edges
 
-COLOURS = {"plain": (0.15, 0.15, 0.2), "crease": (0.9, 0.1, 0.1), "semi": (1.0, 0.55, 0.0),
-           "knot": (0.1, 0.35, 0.95), "picked": (1.0, 0.9, 0.0)}
+
+class _Colours(dict):
+    """Edge colours by kind; "plain" and "crease" follow the CageColour / CreaseColour
+    preferences (read at each lookup, so a change shows at the next cage update)."""
+
+    PREFERENCES = {"plain": "CageColour", "crease": "CreaseColour"}
+
+    def __getitem__(self, kind):
+        if kind in self.PREFERENCES:
+            from ..app import preferences
+            return preferences.colour(self.PREFERENCES[kind])
+        return dict.__getitem__(self, kind)
+
+
+COLOURS = _Colours({"plain": (0.15, 0.15, 0.2), "crease": (0.9, 0.1, 0.1),
+                    "semi": (1.0, 0.55, 0.0), "knot": (0.1, 0.35, 0.95),
+                    "picked": (1.0, 0.9, 0.0)})
 
 
 def stored_edges(obj):
@@ -36,7 +52,12 @@ def stored_edges(obj):
 
 
 def edge_kinds(obj, edges):
-    """A colour name per edge from the Sharpness and KnotSpacings maps (bad values: plain)."""
+    """A colour name per edge from the values the scheme reads (bad values: plain): under the
+    NURSS schemes knot spacings ("knot", zero = "crease"), under the others sharpness ("crease",
+    "semi"); values the scheme ignores are not coloured (Status notes them)."""
+    from ..app.surface import uses_knots, uses_sharpness
+    scheme = getattr(obj, "Scheme", "catmull-clark")
+    use_knots, use_sharp = uses_knots(scheme), uses_sharpness(scheme)
     sharp, knots = {}, {}
     for name, out in (("Sharpness", sharp), ("KnotSpacings", knots)):
         for k, v in dict(getattr(obj, name)).items():
@@ -47,8 +68,8 @@ def edge_kinds(obj, edges):
                 continue
     kinds = []
     for i, j in edges.tolist():
-        s = max(sharp.get((i, j), [0.0]))
-        d = knots.get((i, j))
+        s = max(sharp.get((i, j), [0.0])) if use_sharp else 0.0
+        d = knots.get((i, j)) if use_knots else None
         if s >= 10 or math.isinf(s) or (d is not None and min(d) == 0):
             kinds.append("crease")
         elif s > 0:
@@ -68,16 +89,19 @@ class ViewProviderSubdivSurface:
         self._setup(vobj)
 
     def _setup(self, vobj):
+        """The view properties, added with their defaults where missing (a document made
+        headless has none): the defaults are set without marking the document modified."""
+        from ..app.viewing import set_quietly
         have = vobj.PropertiesList
         tr = compat.QT_TRANSLATE_NOOP
-        if "ShowCage" not in have:
-            vobj.addProperty("App::PropertyBool", "ShowCage", "Cage",
-                             tr("App::Property", "Show the control cage"))
-            vobj.ShowCage = True
-        if "CageLineWidth" not in have:
-            vobj.addProperty("App::PropertyFloat", "CageLineWidth", "Cage",
-                             tr("App::Property", "Line width of the control cage"))
-            vobj.CageLineWidth = 2.0
+        for kind, name, tip, default in (
+                ("App::PropertyBool", "ShowCage", tr("App::Property", "Show the control cage"),
+                 True),
+                ("App::PropertyFloat", "CageLineWidth",
+                 tr("App::Property", "Line width of the control cage"), 2.0)):
+            if name not in have:
+                vobj.addProperty(kind, name, "Cage", tip)
+                set_quietly(vobj, name, default)
 
     # ---- scene ----------------------------------------------------------------------------------
     def attach(self, vobj):
@@ -105,6 +129,7 @@ class ViewProviderSubdivSurface:
         self._show(vobj)
         vobj.RootNode.addChild(self.switch)
         self.update_cage(vobj.Object)
+        self.polygons = attach_polygon_edges(vobj)      # Flat Lines: refined polygons
 
     def update_cage(self, obj):
         if not hasattr(self, "coords"):
@@ -131,7 +156,7 @@ class ViewProviderSubdivSurface:
 
     def updateData(self, obj, prop):
         if prop in ("CagePoints", "CageFaceSizes", "CageFaceIndices", "Sharpness",
-                    "KnotSpacings"):
+                    "KnotSpacings", "Scheme"):
             self.update_cage(obj)
         editor = getattr(self, "editor", None)
         if editor is not None:

@@ -14,13 +14,6 @@ class TestCompat(unittest.TestCase):
         self.assertEqual(compat.translate("SubdivWorkbench", "Subdividing"), "Subdividing")
         self.assertEqual(compat.QT_TRANSLATE_NOOP("App::Property", "Cage points"), "Cage points")
 
-    def test_progress_indicator_runs_headless(self):
-        bar = compat.progress_indicator()
-        bar.start("Subdividing", 3)
-        for _ in range(3):
-            bar.next()
-        bar.stop()
-
     def test_gui_up_is_false_headless(self):
         self.assertIs(compat.gui_up(), bool(FreeCAD.GuiUp))
         if not FreeCAD.GuiUp:
