@@ -34,7 +34,8 @@ class SubdivWorkbenchGui(Workbench):  # noqa: F821 - Workbench is given by FreeC
             (tr("Workbench", "Edit"), ["Subdiv_EditEdges", "Subdiv_DetachSource", "Separator",
                                        "Subdiv_LevelUp", "Subdiv_LevelDown", "Separator",
                                        "Subdiv_ToggleCage"]),
-            (tr("Workbench", "Convert"), ["Subdiv_ToMesh", "Subdiv_ToShape"]),
+            (tr("Workbench", "Convert"), ["Subdiv_ToMesh", "Subdiv_ToShape",
+                                          "Subdiv_MeshByDeviation"]),
             (tr("Workbench", "Export"), ["Subdiv_Export", "Subdiv_ExportShape"]),
             (tr("Workbench", "Analysis"), ["Subdiv_AnalyseScheme"]),
         ]
@@ -44,7 +45,8 @@ class SubdivWorkbenchGui(Workbench):  # noqa: F821 - Workbench is given by FreeC
         extra = [name for name in registered if name not in listed]
         if extra:
             groups.append((tr("Workbench", "More"), extra))
-        submenus = {tr("Workbench", "Cage primitives"), tr("Workbench", "Cage files")}
+        submenus = {tr("Workbench", "Cage primitives"), tr("Workbench", "Cage files"),
+                    tr("Workbench", "Export")}
         menu = tr("Workbench", "&Subdivision")
         for k, (title, names) in enumerate(groups):
             names = [n for n in names if n == "Separator" or n in registered]
