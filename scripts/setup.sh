@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# Set up a Debian 12 machine for SubdivWorkbench: system packages, openmesh, the FreeCAD Mod link.
-# Idempotent and quick when everything is there already. Run as root (or with sudo available).
+# Set up a Debian 12 (FreeCAD 0.20.2) or Debian 13 (FreeCAD 1.0) machine for SubdivWorkbench: system
+# packages, openmesh, the FreeCAD Mod link. Idempotent and quick when everything is there already.
+# Run as root (or with sudo available). `make test-freecad1` runs it inside a Debian 13 chroot.
 #   bash scripts/setup.sh
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PYTHON=/usr/bin/python3      # FreeCAD's interpreter; the python3 on PATH may be another one
 PACKAGES=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-hypothesis
-          python3-matplotlib python3-pip python3-dev cmake g++ make xvfb xauth)
+          python3-matplotlib python3-numba python3-pip python3-dev cmake g++ make xvfb xauth
+          libosd-dev)   # OpenSubdiv: benchmarks/bench_opensubdiv.py, tests/core/osd_reference
 
 say() { echo "setup: $*"; }
 
@@ -31,7 +33,7 @@ else
     say "Debian packages present"
 fi
 
-# 2. openmesh (PyPI builds it from source for Python 3.11: cmake + g++, about 2 minutes)
+# 2. openmesh (PyPI has no wheel for Python 3.11 or 3.13: pip builds it, cmake + g++, 2-5 minutes)
 if "$PYTHON" -c "import openmesh" >/dev/null 2>&1; then
     say "openmesh present"
 else

@@ -32,7 +32,7 @@ import FreeCAD
 import Part
 
 from ..core import CageError, curves
-from . import compat, convert
+from . import compat, convert, failure, viewing
 from .proxy import StoredState, set_enum, set_if_changed
 
 TYPE = "SubdivCurve"
@@ -123,11 +123,18 @@ class SubdivCurve(StoredState):
     def onDocumentRestored(self, obj):
         """Checks and migrations of restored documents live here, in one place."""
         error = getattr(self, "_state_error", "the stored proxy state could not be read")
+        from .proxy import report_state_error, wrong_type
+        wrong = wrong_type(obj, "Part::FeaturePython")
+        if wrong:                                # a tampered file: not ours to set up
+            self._state_error = wrong
+            report_state_error(obj, f"Error: {wrong}")
+            return
         self._state_error = error
         setup_properties(obj)
         if error:
-            obj.Status = f"Error: {error}"
+            set_if_changed(obj, "Status", f"Error: {error}")
             FreeCAD.Console.PrintError(f"{obj.Label}: {obj.Status}\n")
+        viewing.attach(obj, TYPE, deferred=True)
 
     # ---- recompute ---------------------------------------------------------------------------
     def execute(self, obj):
@@ -138,15 +145,16 @@ class SubdivCurve(StoredState):
             points, closed = self.polygon(obj)
             shape, text = build_shape(points, closed, degree_of(obj), list(obj.Intervals),
                                       obj.Output, int(obj.Levels), bool(obj.PinEnds))
+            error = None
         except Exception as exc:
-            reason = str(exc) if isinstance(exc, CageError) else f"{type(exc).__name__}: {exc}"
-            set_if_changed(obj, "Status", f"Error: {reason}")
-            FreeCAD.Console.PrintError(f"{obj.Label}: recompute failed: {reason}\n")
-            raise
+            error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
+        if error is not None:          # reported; FreeCAD shows one frame (see app/failure.py)
+            raise error from None
         shape.Placement = obj.Placement
         obj.Shape = shape
         set_if_changed(obj, "Status", f"{obj.Scheme}, {text} in "
                                        f"{time.perf_counter() - start:.3f} s")
+        viewing.succeeded(self)
 
     def polygon(self, obj):
         """``(points (n, 3) local, closed)`` from the Source (stored into Points) or Points."""
@@ -226,8 +234,16 @@ def make_subdiv_curve(source=None, points=None, scheme="cubic", levels=3, doc=No
     """
     if source is None and points is None:
         raise CageError("make_subdiv_curve needs a source object, or points")
-    if scheme not in SCHEMES:
+    if not isinstance(scheme, str) or scheme not in SCHEMES:
         raise CageError(f"unknown curve scheme {scheme!r}; use one of {SCHEMES}")
+    from ..core.schemes.base import check_levels
+    levels = check_levels(levels, MAX_LEVELS, "levels")          # before an object is added
+    if degree is not None:
+        degree = check_levels(degree, MAX_DEGREE, "degree")
+        if degree < 1:
+            raise CageError(f"degree must be in 1..{MAX_DEGREE}, got {degree}")
+    if output not in OUTPUTS:
+        raise CageError(f"unknown output {output!r}; use one of {OUTPUTS}")
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
     obj = doc.addObject("Part::FeaturePython", name)
     SubdivCurve(obj)
@@ -238,10 +254,10 @@ def make_subdiv_curve(source=None, points=None, scheme="cubic", levels=3, doc=No
     obj.Output = output
     obj.PinEnds = bool(pin_ends)
     obj.Intervals = [] if intervals is None else [float(v) for v in intervals]
+    viewing.attach(obj, TYPE)
     if source is not None:
         obj.Source = source
-        if compat.gui_up() and getattr(source, "ViewObject", None) is not None:
-            source.ViewObject.Visibility = False
+        viewing.hide_source_after_success(obj.Proxy, source)   # a failed curve leaves it shown
     else:
         pts = np.asarray(points, dtype=float)
         if pts.ndim != 2 or pts.shape[1] not in (2, 3) or not np.isfinite(pts).all():

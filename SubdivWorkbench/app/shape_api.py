@@ -8,29 +8,57 @@
 """
 
 
+import numpy as np
+
 import FreeCAD
 
-from ..core import CageError
-from . import brep, convert, edgedata
-from .shape import SubdivShape, is_subdiv_shape
+from ..core import BOUNDARY_MODES, CageError
+from . import brep, convert, edgedata, viewing
+from .shape import SCHEMES, SubdivShape, check_depth, is_subdiv_shape
 
 
 def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-clark", knots=None,
-                      sharpness=None, doc=None, *, depth=3, solid=True, boundary="edge-only",
-                      name="SubdivShape", recompute=True):
+                      sharpness=None, doc=None, *, tolerance=None, angular_tolerance=0.5,
+                      depth=6, solid=True, boundary="edge-only", name="SubdivShape",
+                      recompute=True):
     """A new SubdivShape (``Part::FeaturePython``) whose Shape is the B-rep of the limit surface.
 
     surface : a SubdivSurface to follow, or None to use ``points`` / ``faces`` (with optional
         ``knots`` and ``sharpness`` as ``{(i, j): value}``).
+    tolerance : largest distance of the faces to the limit surface, in document units (None: 1e-4
+        of the cage size); ``angular_tolerance``: largest normal deviation in degrees. ``depth``
+        is the upper bound of the corner-cell depth (exact schemes).
     Returns the object; with ``recompute`` the document is recomputed (check ``obj.isValid()`` and
     ``obj.Status``).
     """
     if surface is None and (points is None or faces is None):
         raise CageError("make_subdiv_shape needs a surface, or points and faces")
+    from .api import check_choice, check_scheme
+    depth = check_depth(depth)
+    for value, what in ((tolerance or 0.0, "tolerance"), (angular_tolerance, "angular_tolerance")):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                not np.isfinite(value) or value < 0 or (what != "tolerance" and value == 0):
+            raise CageError(f"{what} must be a number > 0 (tolerance: >= 0, 0 = 1e-4 of the "
+                            f"cage size), got {value!r}")
+    boundary = check_choice(boundary, BOUNDARY_MODES, "boundary")
+    if surface is None:
+        scheme = check_scheme(scheme, SCHEMES)
+        import warnings
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            cage = convert.make_cage(points, faces, sharpness=sharpness, knots=knots)
+        if scheme == "loop" and (np.asarray(cage.face_sizes) != 3).any():
+            raise CageError("the loop scheme needs a cage of triangles; use catmull-clark for "
+                            "quads and polygons")
+    elif getattr(getattr(surface, "Proxy", None), "Type", None) != "SubdivSurface":
+        label = getattr(surface, "Label", surface)
+        raise CageError(f"surface must be a SubdivSurface, got {label!r}")
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
     obj = doc.addObject("Part::FeaturePython", name)
     SubdivShape(obj)
     obj.Depth = int(depth)
+    obj.Tolerance = float(tolerance or 0.0)
+    obj.AngularTolerance = float(angular_tolerance)
     obj.MakeSolid = bool(solid)
     obj.BoundaryMode = boundary
     if surface is not None:
@@ -44,8 +72,8 @@ def make_subdiv_shape(surface=None, points=None, faces=None, scheme="catmull-cla
             for (i, j), value in dict(values or {}).items():
                 mapping = edgedata.set_values(mapping, [(i, j)], value, directed)
             setattr(obj, prop, mapping)
-    if FreeCAD.GuiUp and surface is not None and getattr(surface, "ViewObject", None):
-        surface.ViewObject.Visibility = False
+    viewing.attach(obj, "SubdivShape")
+    viewing.hide_source_after_success(obj.Proxy, surface)   # a failed shape leaves it shown
     if recompute:
         doc.recompute()
     return obj

@@ -14,8 +14,8 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from ..app import api
-from ..app.compat import translate
+from ..app import api, failure
+from ..app.compat import QT_TRANSLATE_NOOP as _N, translate
 from ..core import CageError
 from . import icon_path
 from .cage_editor import KINDS, MODES, element_name, element_vertices
@@ -52,7 +52,7 @@ def run_op(obj, title, fn, *args, **kwargs):
         else:
             result = transaction(doc, tr(title), fn, *args, **kwargs)
     except (CageError, ValueError, TypeError) as exc:
-        FreeCAD.Console.PrintError(f"SubdivWorkbench: {tr(title)}: {exc}\n")
+        failure.refused(tr(title), exc)          # one line, once (transaction may have said it)
         return False, str(exc)
     return True, result
 
@@ -185,7 +185,9 @@ class CageEditPanel:
         grid.addWidget(_label("Click, Ctrl-click to add or remove; Box / Lasso, then drag "
                               "in the 3D view"), 1, 0, 1, 2)
         self.box_kind = QtGui.QComboBox()
-        for kind, label in zip(KINDS, ("Vertices", "Edges", "Faces")):
+        for kind, label in zip(KINDS, (_N("SubdivWorkbench", "Vertices"),
+                                       _N("SubdivWorkbench", "Edges"),
+                                       _N("SubdivWorkbench", "Faces"))):
             self.box_kind.addItem(tr(label), kind)
         self.box_button = _button("Box select", "Drag a rectangle in the 3D view: the cage "
                                   "elements of the chosen kind inside it are selected "
@@ -205,8 +207,12 @@ class CageEditPanel:
         box = self.move_box = QtGui.QGroupBox(tr("Move"))
         grid = QtGui.QGridLayout(box)
         self.mode = QtGui.QComboBox()
-        names = {"free": "Free (dragger)", "x": "Along X", "y": "Along Y", "z": "Along Z",
-                 "xy": "In XY plane", "yz": "In YZ plane", "zx": "In ZX plane"}
+        names = {"free": _N("SubdivWorkbench", "Free (dragger)"),
+                 "x": _N("SubdivWorkbench", "Along X"), "y": _N("SubdivWorkbench", "Along Y"),
+                 "z": _N("SubdivWorkbench", "Along Z"),
+                 "xy": _N("SubdivWorkbench", "In XY plane"),
+                 "yz": _N("SubdivWorkbench", "In YZ plane"),
+                 "zx": _N("SubdivWorkbench", "In ZX plane")}
         for m in MODES:
             self.mode.addItem(tr(names[m]), m)
         self.mode.currentIndexChanged.connect(self._mode_changed)
@@ -335,14 +341,20 @@ class CageEditPanel:
         self.source_box.setVisible(linked)
         for w in (self.move_box, self.transform_box, self.reshape_box):
             w.setEnabled(not linked)
+        from ..app.surface import uses_knots, uses_sharpness
         scheme = str(self.obj.Scheme)
-        nurss = scheme.startswith("nurss")
-        show = {"sharpness": not nurss, "corner": not nurss, "spacing": nurss}
+        knots, sharp = uses_knots(scheme), uses_sharpness(scheme)   # what the scheme reads
+        show = {"sharpness": sharp, "corner": sharp, "spacing": knots}
         for name, widgets in self.attr_rows.items():
             for w in widgets:
                 w.setVisible(show[name])
-        self.scheme_note.setText(tr("Knot spacings apply under NURSS schemes only") if not nurss
-                                 else tr("Sharpness and corners are not used by NURSS schemes"))
+        if knots:
+            note = tr("Sharpness and corners are not used by NURSS schemes")
+        elif sharp:
+            note = tr("Knot spacings apply under NURSS schemes only")
+        else:
+            note = tr("Sharpness, corners and knot spacings are not used by this scheme")
+        self.scheme_note.setText(note)
         self.refresh()
 
     def refresh(self):

@@ -303,3 +303,106 @@ def test_non_uniform_cubic_nurss_box_solid_and_volume(tmp_path):
     back = Part.read(path)
     assert len(back.Faces) == len(shape.Faces)
     assert abs(back.Volume - shape.Volume) / shape.Volume < 1e-6
+
+
+# ---- cages of several pieces (issue 15, item 1) ----------------------------------------------------
+def limit_area(cage, scheme="catmull-clark"):
+    """Area of the limit surface from fine limit meshes (levels 5 and 6, Richardson)."""
+    sub = make_subdivider(scheme)
+    a = []
+    for k in (5, 6):
+        r = sub.refine(cage, k, limit=True)
+        p, t = r.points, np.asarray(r.triangles())
+        a.append(0.5 * np.linalg.norm(np.cross(p[t[:, 1]] - p[t[:, 0]], p[t[:, 2]] - p[t[:, 0]]),
+                                      axis=1).sum())
+    return (4 * a[1] - a[0]) / 3
+
+
+def _pieces_cage():
+    """An L of three quads, a disjoint quad, and two disjoint unit cubes."""
+    from SubdivWorkbench.core import Cage
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    grid = np.array([[x, y, 0.2 * x * y] for y in range(3) for x in range(3)], float)
+    faces = [(0, 1, 4, 3), (1, 2, 5, 4), (3, 4, 7, 6)]
+    pts = [grid, np.array([[5, 0, 0], [6, 0, 0], [6, 1, 0.3], [5, 1, 0]], float)]
+    faces.append((9, 10, 11, 12))
+    base = 13
+    for shift in ((0, 4, 0), (3, 4, 1)):
+        pts.append(CUBE_POINTS + shift)
+        faces += [tuple(base + i for i in f) for f in CUBE_FACES]
+        base += 8
+    return Cage(np.vstack(pts), faces)
+
+
+def test_every_patch_of_a_multi_piece_cage_ends_up_in_the_result():
+    from SubdivWorkbench.core import Cage
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    cage = _pieces_cage()
+    shape, info = brep.build_shape(cage)
+    assert shape.ShapeType == "Compound" and shape.isValid()
+    assert len(shape.Solids) == 2 and len(shape.Shells) == 4 and info["pieces"] == 4
+    assert len(shape.Faces) == info["patches"]
+    # OCCT's area of the whole against the limit mesh of the whole (was 2.67 for 3.35: faces lost)
+    assert abs(shape.Area - limit_area(cage)) / limit_area(cage) < 1e-4
+    ref_volume, _ = limit_volume(Cage(CUBE_POINTS, CUBE_FACES))
+    for so in shape.Solids:
+        assert abs(so.Volume - ref_volume) / ref_volume < 5e-4 and so.Volume > 0
+    open_shells = [s for s in shape.Shells if not s.isClosed()]
+    assert sorted(len(s.Faces) for s in open_shells) == [1, 3]
+
+
+def test_two_disjoint_quads_give_a_compound_of_two_shells():
+    from SubdivWorkbench.core import Cage
+    pts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [3, 0, 0], [4, 0, 0], [4, 1, 0],
+                    [3, 1, 0]], float)
+    cage = Cage(pts, [(0, 1, 2, 3), (4, 5, 6, 7)])
+    shape, info = brep.build_shape(cage)
+    assert shape.ShapeType == "Compound" and len(shape.Shells) == 2 and len(shape.Faces) == 2
+    assert abs(shape.Area - limit_area(cage)) / limit_area(cage) < 1e-4
+    assert abs(shape.Faces[0].Area - shape.Faces[1].Area) < 1e-9
+
+
+def test_a_lost_face_is_an_error(monkeypatch):
+    cage = _pieces_cage()
+    real = brep._pieces
+    monkeypatch.setattr(brep, "_pieces", lambda sewn, faces: real(sewn, faces)[:-1])
+    from SubdivWorkbench.core import CageError
+    with pytest.raises(CageError, match="sewing lost faces"):
+        brep.build_shape(cage)
+
+
+def test_max_angle_is_about_smooth_extraordinary_vertices_and_corners_are_reported():
+    """Issue 15, item 3: ``max_angle`` over smooth extraordinary vertices only (creases apart);
+    ``report=True`` gives every corner's deviation from the limit surface inside its cells."""
+    from SubdivWorkbench.core import bspline_patches as bp
+    cage = example("crease_cube")
+    shape, info = brep.build_shape(cage, report=True)
+    sc = bp.spoke_continuity(bp.extract_patches(cage))
+    kinds = {k for _, _, k in sc.values()}
+    assert "smooth" in kinds and len(kinds) > 1                # corners of the rim: cones
+    assert info["max_angle"] == max(a for _, a, k in sc.values() if k == "smooth") <= 0.5
+    assert info["max_angle"] < max(a for _, a, k in sc.values())
+    assert info["crease_max_angle"] == max([a for _, a, k in sc.values() if k == "crease"],
+                                           default=0.0)
+    assert info["report"]["max_angle"] > 45                  # OCCT's report keeps the creases
+    corners = info["corners"]
+    assert len(corners) == info["irregular_vertices"]
+    assert {c["kind"] for c in corners.values()} <= {"smooth", "crease", "cone"}
+    assert info["max_deviation"] == max(c["deviation"] for c in corners.values()) < 1e-2
+
+
+def test_semi_sharp_cube_is_a_valid_solid_with_the_limit_volume():
+    """Issue 15, item 2: semi-sharp creases refined locally give a closed solid (patches of
+    several levels sewn with T-junctions) whose volume is the limit surface's."""
+    from SubdivWorkbench.core import Cage
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    s = 3.5
+    cage = Cage(CUBE_POINTS, CUBE_FACES,
+                sharpness={(0, 1): s, (1, 3): s, (3, 2): s, (2, 0): s, (4, 5): 1.5})
+    shape, info = brep.build_shape(cage)
+    assert shape.ShapeType == "Solid" and shape.isValid() and shape.isClosed()
+    assert len(shape.Faces) == info["patches"]
+    ref, _ = limit_volume(cage)
+    assert abs(brep.precise_volume(shape) - ref) / ref < 2e-4
+    smooth, _ = limit_volume(Cage(CUBE_POINTS, CUBE_FACES))
+    assert brep.precise_volume(shape) > smooth * (1 + 1e-2)      # the creases are there

@@ -177,15 +177,14 @@ class TestReshape(EditCase):
         before = snapshot(self.surf)
         self.surf.Levels = 6              # 10 faces at level 6 is fine; make the edit too big
         self.doc.recompute()
-        from SubdivWorkbench.app import surface
-        limit = surface.MAX_OUTPUT_POINTS
+        from SubdivWorkbench.app import preferences    # the workbench's output limit
         try:
-            surface.MAX_OUTPUT_POINTS = self.surf.Mesh.CountPoints + 10
+            preferences.set("OutputPointLimit", self.surf.Mesh.CountPoints + 10)
             with self.assertRaises(CageError) as ctx:
                 sw.extrude_faces(self.surf, [0], 1.0)
             self.assertIn("output size", str(ctx.exception))
         finally:
-            surface.MAX_OUTPUT_POINTS = limit
+            preferences.reset("OutputPointLimit")
         self.assertEqual(snapshot(self.surf), before)
         self.assertTrue(self.surf.isValid(), self.surf.Status)
 

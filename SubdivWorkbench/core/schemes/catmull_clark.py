@@ -6,14 +6,16 @@ columns ``[P; F]`` (``F`` the face points, see :mod:`..stencils`); the topology 
 """
 
 import numpy as np
+import scipy.sparse as sp
 
+from .._jit import njit
 from ..cage import Cage
-from ..stencils import Step, rows_matrix
+from ..stencils import Step, _unit_cross, rows_matrix
 from ..topology import refine_primal
 from . import register
 from ._sharp import (CORNER, CREASE, SMOOTH, LevelSharpness, classify, effective_edge_sharpness,
                      effective_vertex_sharpness)
-from ._rings import RingRows, csr_from_blocks
+from ._rings import RingRows
 from .base import Subdivider
 
 
@@ -27,51 +29,110 @@ def face_point_matrix(t):
     return rows_matrix(t.face_offsets, t.face_indices, 1.0 / t.face_sizes[t.he_face], t.n_vertices)
 
 
-def edge_rows(t, w):
-    """Edge points (eq. 3.10), 4 slots a row ``[P_i, P_j, F_L, F_R]``: smooth
+def level_matrix(t, sh):
+    """The level's ``B`` on the columns ``[P; F]`` (SPEC §2, §6), rows
+    ``[vertex points; edge points; face points]``, filled by :func:`_level_rows`.
+
+    Vertex rows (eqs. 3.11-3.12 and the sharp rules) are laid out ``[V, spokes, faces]`` as
+    :class:`RingRows`; the parent and child rules blended by the weight ``w`` (SPEC §6): smooth
+    ``(n-2)/n V + 1/n^2 sum(neighbours) + 1/n^2 sum(F)``; crease ``3/4 V + 1/8 (P_a + P_b)`` over
+    the sharp spokes (those of the parent for the parent's rule, of the child for the child's);
+    corner ``V``. Edge rows (eq. 3.10) ``[P_i, P_j, F_L, F_R]``: smooth
     ``(P_i + P_j + F_L + F_R)/4``, sharp the midpoint, semi-sharp ``w * midpoint + (1 - w) *
-    smooth`` with ``w`` the midpoint's weight (``_sharp.LevelSharpness.edge_weight``).
-    Columns ``[P; F]``."""
-    nv, ne = t.n_vertices, t.n_edges
-    ev, ef = t.edge_vertices, t.edge_faces
-    w = np.asarray(w, dtype=float)
-    inner = ef[:, 1] >= 0
-    w = np.where(inner, w, 1.0)
-    idx = np.stack([ev[:, 0], ev[:, 1], nv + ef[:, 0], nv + np.where(inner, ef[:, 1], ef[:, 0])], 1)
-    vw = 0.5 * w + 0.25 * (1.0 - w)
-    fw = 0.25 * (1.0 - w)
-    val = np.stack([vw, vw, fw, fw], 1)
-    return 4 * np.arange(ne + 1), idx.ravel(), val.ravel()
-
-
-def vertex_rows(t, rule_p, rule_c, w, s_edge, s_child):
-    """Vertex points (eqs. 3.11-3.12 and the sharp rules), one row per vertex laid out by
-    :class:`RingRows`; the parent and child rules blended by ``w`` (SPEC §6).
-
-    smooth ``(n-2)/n V + 1/n^2 sum(neighbours) + 1/n^2 sum(F)``; crease ``3/4 V + 1/8 (P_a + P_b)``
-    over the sharp spokes (those of the parent for the parent's rule, of the child for the
-    child's); corner ``V``."""
-    rr = RingRows(t)
+    smooth`` with ``w`` the midpoint's weight (``LevelSharpness.edge_weight``). Face rows: ``F``.
+    """
+    nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
+    r_off, r_he = t.vertex_rings()
+    bd = t.boundary_vertex_mask
+    rule_p, rule_c, w = sh.rule_parent, sh.rule_child, sh.weight
     coef = {r: np.where(rule_p == r, w, 0.0) + np.where(rule_c == r, 1.0 - w, 0.0)
             for r in (SMOOTH, CREASE, CORNER)}
-    n = rr.n.astype(float)
+    n = (np.diff(r_off) + bd).astype(float)
     inv2 = coef[SMOOTH] / np.maximum(n, 1.0) ** 2
     self_w = coef[SMOOTH] * (n - 2.0) / np.maximum(n, 1.0) + 0.75 * coef[CREASE] + coef[CORNER]
-    o = rr.spoke_owner
-    spoke_w = inv2[o]
-    # the crease rule's sharp spokes, looked up only for the (few) vertices that use it
-    cs = np.flatnonzero(((rule_p == CREASE) | (rule_c == CREASE))[o])
-    if len(cs):
-        oc = o[cs]
-        e = rr.spoke_edge[cs]
-        end = (t.edge_vertices[e, 0] != oc).astype(np.int8)
-        sharp_p = (s_edge[e] > 0) & (rule_p[oc] == CREASE)
-        sharp_c = (s_child[e, end] > 0) & (rule_c[oc] == CREASE)
-        spoke_w[cs] += 0.125 * (np.where(sharp_p, w[oc], 0.0) + np.where(sharp_c, 1.0 - w[oc],
-                                                                          0.0))
-    face_w = inv2[rr.corner_owner]
-    idx, val = rr.fill(self_w, spoke_w, face_w, t.n_vertices)
-    return rr.start, idx, val
+    crease_p = np.where(rule_p == CREASE, 0.125 * w, 0.0)
+    crease_c = np.where(rule_c == CREASE, 0.125 * (1.0 - w), 0.0)
+    any_crease = bool((crease_p > 0).any() or (crease_c > 0).any())
+    nnz = int(r_off[-1]) * 2 + nv + int(bd.sum()) + 4 * ne + nf
+    I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
+    indptr = np.empty(nv + ne + nf + 1, dtype=I)
+    indices = np.empty(nnz, dtype=I)
+    data = np.empty(nnz)
+    ew = np.asarray(sh.edge_weight, dtype=float)
+    quad = t.is_quad                 # next, previous and face of a half-edge by arithmetic
+    _level_rows(r_off, r_he, quad, r_he if quad else t.he_tip, r_he if quad else t.he_prev,
+                t.face_indices, r_he if quad else t.he_face, bd, self_w, inv2,
+                any_crease, crease_p, crease_c, t.he_edge if any_crease else r_he,
+                t.edge_vertices, sh.edge > 0, sh.edge_child > 0, t.edge_faces, ew, nv, ne, nf,
+                indptr, indices, data)
+    B = sp.csr_matrix((data, indices, indptr), shape=(nv + ne + nf, nv + nf))
+    if (data == 0).any():
+        B.eliminate_zeros()
+    return B
+
+
+@njit
+def _level_rows(r_off, r_he, quad, he_tip, he_prev, face_indices, he_face, bd, self_w, inv2,
+                any_crease, crease_p, crease_c, he_edge, ev, sharp, sharp_child, ef, ew,
+                nv, ne, nf, indptr, indices, data):
+    """Fill the CSR arrays of :func:`level_matrix` (its docstring has the rules)."""
+    k = 0
+    for v in range(nv):
+        indptr[v] = k
+        a, b = r_off[v], r_off[v + 1]
+        m = b - a
+        isb = bd[v]
+        indices[k] = v
+        data[k] = self_w[v]
+        s = k + 1                    # spokes
+        f = s + m + isb              # faces
+        for i in range(m):
+            h = r_he[a + i]
+            if quad:
+                indices[s + i] = face_indices[(h & ~3) | ((h + 1) & 3)]
+                indices[f + i] = nv + (h >> 2)
+            else:
+                indices[s + i] = he_tip[h]
+                indices[f + i] = nv + he_face[h]
+            data[s + i] = inv2[v]
+            data[f + i] = inv2[v]
+        incoming = -1
+        if isb:
+            h = r_he[b - 1]
+            incoming = ((h & ~3) | ((h + 3) & 3)) if quad else he_prev[h]
+            indices[s + m] = face_indices[incoming]
+            data[s + m] = inv2[v]
+        if any_crease and (crease_p[v] > 0 or crease_c[v] > 0):
+            for i in range(m + isb):
+                h = r_he[a + i] if i < m else incoming
+                e = he_edge[h]
+                end = 1 if ev[e, 0] != v else 0
+                if sharp[e]:
+                    data[s + i] += crease_p[v]
+                if sharp_child[e, end]:
+                    data[s + i] += crease_c[v]
+        k = f + m
+    for e in range(ne):
+        indptr[nv + e] = k
+        inner = ef[e, 1] >= 0
+        w = ew[e] if inner else 1.0
+        vw = 0.5 * w + 0.25 * (1.0 - w)
+        fw = 0.25 * (1.0 - w)
+        indices[k] = ev[e, 0]
+        indices[k + 1] = ev[e, 1]
+        indices[k + 2] = nv + ef[e, 0]
+        indices[k + 3] = nv + (ef[e, 1] if inner else ef[e, 0])
+        data[k] = vw
+        data[k + 1] = vw
+        data[k + 2] = fw
+        data[k + 3] = fw
+        k += 4
+    for i in range(nf):
+        indptr[nv + ne + i] = k
+        indices[k] = nv + i
+        data[k] = 1.0
+        k += 1
+    indptr[nv + ne + nf] = k
 
 
 @register
@@ -92,88 +153,250 @@ class CatmullClark(Subdivider):
         t = cage.topology
         nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
         sh = LevelSharpness(cage)             # OpenSubdiv rules, weights, decay, holes (SPEC §6)
-        B = csr_from_blocks([vertex_rows(t, sh.rule_parent, sh.rule_child, sh.weight, sh.edge,
-                                         sh.edge_child),
-                             edge_rows(t, sh.edge_weight),
-                             (np.arange(nf + 1), nv + np.arange(nf, dtype=np.int32),
-                              np.ones(nf))],
-                            (nv + ne + nf, nv + nf))
+        B = level_matrix(t, sh)
         child_topo = refine_primal(t)
-        edge_s = np.zeros(child_topo.n_edges)
+        edge_s = vert_s = None
         cs = sh.child_edge_values()
-        edge_s[0:2 * ne:2] = cs[:, 0]
-        edge_s[1:2 * ne:2] = cs[:, 1]
-        vert_s = np.zeros(child_topo.n_vertices)
-        vert_s[:nv] = sh.child_vertex_values()
+        if cs.any():
+            edge_s = np.zeros(child_topo.n_edges)
+            edge_s[0:2 * ne:2] = cs[:, 0]
+            edge_s[1:2 * ne:2] = cs[:, 1]
+            edge_s = _or_none(edge_s)
+        cv = sh.child_vertex_values()
+        if cv.any():
+            vert_s = np.zeros(child_topo.n_vertices)
+            vert_s[:nv] = cv
         child = Cage.from_topology(
-            None, child_topo, edge_sharpness=_or_none(edge_s), vertex_sharpness=_or_none(vert_s),
+            None, child_topo, edge_sharpness=edge_s, vertex_sharpness=vert_s,
             boundary=cage.boundary, crease_method=cage.crease_method,
             default_knot=cage.default_knot, face_holes=_or_none(sh.holes[t.he_face]))
         return Step(B, face_point_matrix(t)), child
 
     def limit_masks(self, cage):
+        op = self.limit_operator(cage)
+        return op.matrices() if isinstance(op, QuadLimit) else op
+
+    def limit_operator(self, cage):
+        """The limit masks of ``cage`` as a :class:`QuadLimit` (applied without building the
+        matrices; n-gon cages go through one step, and get plain matrices)."""
         t = cage.topology
         if not t.is_quad:
             # the limit of a vertex is that of its child: go through one step
             step, child = self.step(cage)
             m = step.matrix()
             return tuple((x[:cage.n_vertices] @ m).tocsr() for x in self.limit_masks(child))
-        return limit_masks_quads(cage, classify(cage, effective_edge_sharpness(cage),
-                                                effective_vertex_sharpness(cage)),
-                                 effective_edge_sharpness(cage))
+        if not (_set(cage._edge_sharpness) or _set(cage._vertex_sharpness)
+                or t.boundary_vertex_mask.any()):
+            return QuadLimit(cage, None, None)  # closed, nothing sharp: no edge arrays needed
+        s_edge = effective_edge_sharpness(cage)
+        return QuadLimit(cage, classify(cage, s_edge, effective_vertex_sharpness(cage)), s_edge)
 
 
-def limit_masks_quads(cage, rule, s_edge):
+def _set(values):
+    return values is not None and bool(np.any(values))
+
+
+class QuadLimit:
     """Limit positions and tangents on an all-quad mesh (SPEC §2).
 
     Smooth: ``(n^2 V + 4 sum e_k + sum f_k) / (n (n + 5))`` and the tangents
     ``sum A_n cos(2 pi k/n) e_k + (cos(2 pi k/n) + cos(2 pi (k+1)/n)) f_k`` (and shifted by one
-    spoke). These weights depend only on the valence and the slot, so each mask's values are one
-    gather from a small table (:func:`smooth_limit_tables`). The few feature vertices (darts,
-    creases, boundaries, corners) then get their weights from :func:`feature_masks`. All three
-    masks share one row layout (:class:`RingRows`, the face slots holding the vertex opposite in
-    each quad), so they are three CSR matrices on one index array.
+    spoke). These weights depend only on the valence and the slot: they are read from small
+    tables (:func:`smooth_limit_tables`) by :func:`_smooth_limit_rows`, which either writes them
+    or applies them to points straight away, over the columns of every row laid out once
+    (:func:`_limit_columns`: ``[V, spokes, opposite corners]`` as :class:`RingRows`). The few
+    feature vertices (darts, creases, boundaries, corners) get their rows from
+    :func:`feature_masks`, kept as small CSR matrices (``rows``: their vertices).
+    :meth:`matrices` gives the three masks as CSR matrices on one index array. ``rule`` None: a
+    closed mesh with nothing sharp.
     """
-    t = cage.topology
-    nv = t.n_vertices
-    rr = RingRows(t)
-    sharp = s_edge > 0
-    if (sharp & ~t.boundary_edge_mask).any():
-        n_sharp = np.bincount(t.edge_vertices.ravel(), weights=np.repeat(sharp, 2).astype(float),
-                              minlength=nv)
-    else:
-        n_sharp = 2.0 * t.boundary_vertex_mask
-    dart = (rule == SMOOTH) & (n_sharp == 1)
-    diag = t.face_indices[t.he_next[t.he_next[rr.corner]]]
-    idx = rr.columns(face_cols=diag)
-    nmax = int(rr.n.max()) if nv else 1
-    code = rr.slot_codes(nmax)
-    features = feature_masks(t, rr, rule, sharp, dart, diag)
-    out = []
-    for which, table in enumerate(smooth_limit_tables(nmax)):
-        val = table.take(code)
-        if features is not None:
-            special, sel, csel, parts = features
+
+    def __init__(self, cage, rule, s_edge):
+        t = cage.topology
+        nv = t.n_vertices
+        self.n_rows = nv
+        r_off, r_he = t.vertex_rings()
+        bd = t.boundary_vertex_mask
+        self.nmax = int((np.diff(r_off) + bd).max()) if nv else 1
+        self.tables = smooth_limit_tables(self.nmax)
+        self._r_off, self._bd = r_off, bd
+        self._ring = (r_off, r_he, t.face_indices, bd)
+        self.start, self.idx = self._columns(np.arange(nv))
+        self.rows = np.zeros(0, dtype=np.int64)
+        self.special = None
+        if rule is None:
+            return
+        sharp = s_edge > 0
+        if (sharp & ~t.boundary_edge_mask).any():
+            n_sharp = np.bincount(t.edge_vertices.ravel(),
+                                  weights=np.repeat(sharp, 2).astype(float), minlength=nv)
+        else:
+            n_sharp = 2.0 * bd
+        dart = (rule == SMOOTH) & (n_sharp == 1)
+        if not ((rule != SMOOTH) | dart).any():
+            return
+        rr = RingRows(t)
+        diag = t.face_indices[t.he_next[t.he_next[rr.corner]]]
+        special, sel, csel, parts = feature_masks(t, rr, rule, sharp, dart, diag)
+        rows = np.flatnonzero(special)
+        start, idx = self._columns(rows)
+        vals = self._weights(start, idx)
+        # full-layout slot -> slot in the compact rows of the feature vertices
+        q = np.full(nv, -1, dtype=np.int64)
+        q[rows] = np.arange(len(rows))
+        shift = start[:-1].astype(np.int64) - rr.start[rows]
+        mats = []
+        for which in range(3):
+            val = vals[which]
+            v, s_sel, c_sel = rows, sel, csel
+            part = parts[which]
             if which:                       # darts keep the smooth tangents
                 keep = ~dart
-                special = special & keep
-                sel = sel[keep[rr.spoke_owner[sel]]]
-                csel = csel[keep[rr.corner_owner[csel]]]
-                part = [parts[which][0], parts[which][1][keep[rr.spoke_owner[features[1]]]],
-                        parts[which][2][keep[rr.corner_owner[features[2]]]]]
+                v = rows[keep[rows]]
+                s_sel = sel[keep[rr.spoke_owner[sel]]]
+                c_sel = csel[keep[rr.corner_owner[csel]]]
+                part = [part[0], part[1][keep[rr.spoke_owner[sel]]],
+                        part[2][keep[rr.corner_owner[csel]]]]
+            val[start[q[v]]] = part[0][v]
+            so, co = rr.spoke_owner[s_sel], rr.corner_owner[c_sel]
+            val[rr.spoke_slot[s_sel] + shift[q[so]]] = part[1]
+            val[rr.face_slot[c_sel] + shift[q[co]]] = part[2]
+            mats.append(sp.csr_matrix((val, idx, start), shape=(len(rows), nv)))
+        self.rows = rows
+        self.special = tuple(mats)
+
+    def _columns(self, verts):
+        """CSR layout ``(start, idx)`` of the rows of ``verts``."""
+        r_off, bd = self._r_off, self._bd
+        sizes = 1 + 2 * np.diff(r_off)[verts] + bd[verts]
+        nnz = int(sizes.sum())
+        I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
+        start = np.empty(len(verts) + 1, dtype=I)
+        idx = np.empty(nnz, dtype=I)
+        _limit_columns(*self._ring, verts, start, idx)
+        return start, idx
+
+    def _weights(self, start, idx):
+        vals = tuple(np.empty(len(idx)) for _ in range(3))  # scipy copies views
+        _smooth_limit_rows(start, idx, self._r_off, self._bd, self.nmax, *self.tables,
+                           True, False, vals, _NO_POINTS, _NO_POINTS, _NO_POINTS)
+        return vals
+
+    def matrices(self):
+        """``(L, T1, T2)``: CSR matrices (rows: these vertices, columns: the same)."""
+        nv = self.n_rows
+        vals = self._weights(self.start, self.idx)
+        if self.special is not None:
+            for which, m in enumerate(self.special):
+                vals[which][_row_slots(self.start, self.rows)] = m.data
+        return tuple(sp.csr_matrix((vals[w], self.idx, self.start), shape=(nv, nv))
+                     for w in range(3))
+
+    def apply(self, points, normals=True):
+        """``(limit positions, unit normals)`` of these points in one pass (the smooth rows from
+        the tables, the feature rows from their matrices); normals None without ``normals``."""
+        from ..stencils import csr_apply, limit_apply
+        p = np.ascontiguousarray(points, dtype=float)
+        n = self.n_rows
+        pos = np.empty((n, 3))
+        nrm = np.empty((n, 3)) if normals else _NO_POINTS
+        _smooth_limit_rows(self.start, self.idx, self._r_off, self._bd, self.nmax,
+                           *self.tables, False, normals, _NO_VALS, p, pos, nrm)
+        if self.special is not None:
+            if normals:
+                pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
             else:
-                part = parts[which]
-            v = np.flatnonzero(special)
-            val[rr.start[v]] = part[0][v]
-            val[rr.spoke_slot[sel]] = part[1]
-            val[rr.face_slot[csel]] = part[2]
-        out.append(rr.matrix(idx, val, nv))
-    return tuple(out)
+                pos[self.rows] = csr_apply(self.special[0], p)
+        return pos, (nrm if normals else None)
+
+
+_NO_VALS = (np.zeros(0), np.zeros(0), np.zeros(0))
+_NO_POINTS = np.zeros((0, 3))
+
+
+def _row_slots(start, rows):
+    """Slots of rows ``rows`` of a CSR layout with row offsets ``start``, in order."""
+    lo, hi = start[rows].astype(np.int64), start[rows + 1].astype(np.int64)
+    size = hi - lo
+    first = np.repeat(lo - np.concatenate([[0], np.cumsum(size)[:-1]]), size)
+    return first + np.arange(int(size.sum()))
+
+
+@njit
+def _limit_columns(r_off, r_he, face_indices, bd, verts, start, idx):
+    """Columns of the limit rows of ``verts``: ``[V, spokes, the corner opposite V in each
+    quad]`` (the :class:`RingRows` layout; a boundary's last spoke is the incoming edge)."""
+    k = 0
+    for q in range(len(verts)):
+        v = verts[q]
+        a, b = r_off[v], r_off[v + 1]
+        m = b - a
+        n = m + (1 if bd[v] else 0)
+        start[q] = k
+        idx[k] = v
+        for i in range(m):
+            h = r_he[a + i]
+            f = h & ~3                   # quads: next and previous by arithmetic
+            idx[k + 1 + i] = face_indices[f | ((h + 1) & 3)]
+            idx[k + 1 + n + i] = face_indices[f | ((h + 2) & 3)]
+        if n > m:
+            h = r_he[b - 1]
+            idx[k + 1 + m] = face_indices[(h & ~3) | ((h + 3) & 3)]
+        k += 1 + n + m
+    start[len(verts)] = k
+
+
+@njit
+def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, normals, vals, x, pos,
+                       nrm):
+    """The smooth limit weights on the rows ``start, idx`` of :func:`_limit_columns`, from
+    :func:`smooth_limit_tables` by valence and slot. ``write``: into ``vals`` (3, nnz); else
+    applied to the points ``x``: limit positions ``pos`` and (``normals``) unit normals
+    ``nrm``."""
+    K = nmax + 1
+    W = 2 * K + 1
+    for q in range(len(start) - 1):
+        k = start[q]
+        v = idx[k]                       # a row's first column is its vertex
+        m = r_off[v + 1] - r_off[v]
+        n = m + (1 if bd[v] else 0)
+        base = n * W
+        p0 = p1 = p2 = u0 = u1 = u2 = t0 = t1 = t2 = 0.0
+        for o in range(1 + n + m):
+            e = base + o if o <= n else base + K + o - n
+            w0, w1, w2 = L[e], T1[e], T2[e]
+            if write:
+                vals[0][k + o] = w0
+                vals[1][k + o] = w1
+                vals[2][k + o] = w2
+            else:
+                j = np.uintp(idx[k + o])
+                x0, x1, x2 = x[j, 0], x[j, 1], x[j, 2]
+                p0 += w0 * x0
+                p1 += w0 * x1
+                p2 += w0 * x2
+                if normals:
+                    u0 += w1 * x0
+                    u1 += w1 * x1
+                    u2 += w1 * x2
+                    t0 += w2 * x0
+                    t1 += w2 * x1
+                    t2 += w2 * x2
+        if not write:
+            pos[q, 0] = p0
+            pos[q, 1] = p1
+            pos[q, 2] = p2
+        if normals:
+            n0, n1, n2 = _unit_cross(u0, u1, u2, t0, t1, t2)
+            nrm[q, 0] = n0
+            nrm[q, 1] = n1
+            nrm[q, 2] = n2
 
 
 def smooth_limit_tables(nmax):
-    """Weights of the smooth limit masks L, T1, T2 by ``(valence n, slot)`` (see
-    :meth:`RingRows.slot_codes`): flattened tables to gather from."""
+    """Weights of the smooth limit masks L, T1, T2 by ``(valence n, slot)``: flattened tables,
+    entry ``n * (2K + 1) + role`` with ``K = nmax + 1``, role 0 for V, ``1 + k`` for spoke k,
+    ``1 + K + k`` for corner k (read by :func:`_smooth_limit_rows`)."""
     K = nmax + 1
     n = np.arange(nmax + 1, dtype=float)[:, None]
     k = np.arange(K, dtype=float)[None, :]
