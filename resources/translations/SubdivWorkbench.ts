@@ -97,6 +97,16 @@
     </message>
     <message>
         <location filename="../../SubdivWorkbench/app/shape.py"/>
+        <source>Largest distance of the faces to the limit surface (document units; 0 = 1e-4 of the cage size)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/app/shape.py"/>
+        <source>Largest normal deviation in degrees (G1 across smooth edges)</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/app/shape.py"/>
         <source>Levels below the cage at which extraordinary corners are cut off (higher: smaller approximated corner cells)</source>
         <translation type="unfinished"></translation>
     </message>
@@ -334,17 +344,17 @@
     </message>
     <message>
         <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Delete</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Delete faces</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
         <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Delete the selected faces (they become boundary)</source>
-        <translation type="unfinished"></translation>
-    </message>
-    <message>
-        <location filename="../../SubdivWorkbench/app/preferences.py"/>
-        <source>Depth of new B-rep shapes (Convert to B-rep)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -506,6 +516,11 @@
     <message>
         <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Knot spacings apply under NURSS schemes only</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/app/preferences.py"/>
+        <source>Largest corner-cell depth of new B-rep shapes (the tolerance picks the smallest depth that meets it)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -1149,6 +1164,24 @@
     <message>
         <location filename="../../SubdivWorkbench/gui/commands.py"/>
         <source>One more subdivision level</source>
+        <translation type="unfinished"></translation>
+    </message>
+</context>
+<context>
+    <name>Subdiv_MeshByDeviation</name>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/mesh_commands.py"/>
+        <source>Largest chord deviation (document units):</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/mesh_commands.py"/>
+        <source>Make a mesh of each selected B-rep shape whose triangles stay within a chord deviation of the surface: few triangles where it is flat, many where it is curved</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/mesh_commands.py"/>
+        <source>Mesh by deviation</source>
         <translation type="unfinished"></translation>
     </message>
 </context>
