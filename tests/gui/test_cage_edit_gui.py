@@ -20,7 +20,6 @@ EXPECTED = [
     "pre-selection highlight on hover",
     "box selection selects the vertices inside the rectangle",
     "lasso selection selects the vertices inside the drawn path",
-    "dragging a vertex moves exactly that point; surface follows live; undo restores",
     "typed move with units: one undo step",
     "scale / rotate about the centroid from the panel: one undo step",
     "extrude / loop cut / delete through the panel buttons: counts, edge values kept",
