@@ -43,12 +43,24 @@ def _attach_now(obj, type_name):
         return
     if vobj is None:
         return
-    # giving a view provider is not an edit of the document: "NoModify" while it is set
-    _set_status(vobj, "Proxy", "NoModify")
+    # giving a view provider is not an edit of the document: "NoModify" while it is set, on every
+    # view property: FreeCAD 1.0's Part view provider re-sets some of its own properties (same
+    # values) when its Proxy is assigned, which marks a document opened headless modified
+    quiet = [name for name in vobj.PropertiesList if not _has_status(vobj, name, "NoModify")]
+    for name in quiet:
+        _set_status(vobj, name, "NoModify")
     try:
         _give(vobj, type_name)
     finally:
-        _set_status(vobj, "Proxy", "-NoModify")
+        for name in quiet:
+            _set_status(vobj, name, "-NoModify")
+
+
+def _has_status(vobj, name, status):
+    try:
+        return status in vobj.getPropertyStatus(name)
+    except Exception:
+        return False
 
 
 def _set_status(vobj, name, status):
