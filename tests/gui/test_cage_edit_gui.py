@@ -2,14 +2,12 @@
 (cage_edit_gui_script.py). ``SUBDIV_GUI_SHOTS=<folder>`` keeps the screenshots of each step."""
 
 import os
-import shutil
 import sys
-import tempfile
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from test_gui import run_gui_script  # noqa: E402
+from test_gui import check_gui_script  # noqa: E402
 
 EXPECTED = [
     "edit mode: double-click in the tree; cage overlay over the surface, panel open",
@@ -34,18 +32,8 @@ EXPECTED = [
 
 class TestCageEditGui(unittest.TestCase):
     def test_cage_edit_mode(self):
-        tmp = tempfile.mkdtemp(prefix="subdiv-cage-gui-")
-        shots = os.environ.get("SUBDIV_GUI_SHOTS") or tmp
-        os.makedirs(shots, exist_ok=True)
-        try:
-            results = run_gui_script(os.path.join(HERE, "cage_edit_gui_script.py"),
-                                     os.path.join(tmp, "result.json"), shots=shots, timeout=400)
-        finally:
-            shutil.rmtree(tmp, True)
-        failed = {k: v[1].strip().splitlines()[-6:] for k, v in results.items() if not v[0]}
-        self.maxDiff = None
-        self.assertEqual(failed, {})
-        self.assertEqual(sorted(results), sorted(EXPECTED))
+        check_gui_script(self, "cage_edit_gui_script.py", EXPECTED,
+                         keep_shots_env="SUBDIV_GUI_SHOTS", timeout=400)
 
 
 if __name__ == "__main__":

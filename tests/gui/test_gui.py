@@ -36,18 +36,28 @@ def run_gui_script(script, result, shots=None, timeout=240):
         return json.load(f)
 
 
+def check_gui_script(case, script, expected, shots=True, keep_shots_env=None, timeout=240,
+                     tail=6):
+    """Run ``script`` (in this folder) under Xvfb and assert, on the unittest ``case``, that every
+    check passed and that the checks are ``expected``. Screenshots go to a temporary folder, or
+    to the folder named by the environment variable ``keep_shots_env`` when it is set."""
+    tmp = tempfile.mkdtemp(prefix="subdiv-gui-")
+    folder = (os.environ.get(keep_shots_env) if keep_shots_env else None) or tmp
+    os.makedirs(folder, exist_ok=True)
+    try:
+        results = run_gui_script(os.path.join(HERE, script), os.path.join(tmp, "result.json"),
+                                 shots=folder if shots else None, timeout=timeout)
+    finally:
+        shutil.rmtree(tmp, True)
+    failed = {k: v[1].strip().splitlines()[-tail:] for k, v in results.items() if not v[0]}
+    case.maxDiff = None
+    case.assertEqual(failed, {})
+    case.assertEqual(sorted(results), sorted(expected))
+
+
 class TestGui(unittest.TestCase):
     def test_workbench_commands_and_panels(self):
-        tmp = tempfile.mkdtemp(prefix="subdiv-gui-")
-        try:
-            results = run_gui_script(os.path.join(HERE, "gui_script.py"),
-                                     os.path.join(tmp, "result.json"), shots=tmp)
-        finally:
-            shutil.rmtree(tmp, True)
-        failed = {k: v[1].strip().splitlines()[-6:] for k, v in results.items() if not v[0]}
-        self.maxDiff = None
-        self.assertEqual(failed, {})
-        self.assertEqual(sorted(results), sorted(EXPECTED))
+        check_gui_script(self, "gui_script.py", EXPECTED)
 
 
 if __name__ == "__main__":

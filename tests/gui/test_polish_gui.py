@@ -4,14 +4,12 @@ progress with cancel, the preferences page, the menu, export folders, the primit
 documents that open unmodified."""
 
 import os
-import shutil
 import sys
-import tempfile
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from test_gui import run_gui_script  # noqa: E402
+from test_gui import check_gui_script  # noqa: E402
 
 EXPECTED = [
     "B-rep and curve results are visible, with icons; sources hidden and nested",
@@ -32,16 +30,7 @@ EXPECTED = [
 
 class TestPolishGui(unittest.TestCase):
     def test_what_the_user_sees(self):
-        tmp = tempfile.mkdtemp(prefix="subdiv-polish-gui-")
-        try:
-            results = run_gui_script(os.path.join(HERE, "polish_gui_script.py"),
-                                     os.path.join(tmp, "result.json"), shots=tmp, timeout=400)
-        finally:
-            shutil.rmtree(tmp, True)
-        failed = {k: v[1].strip().splitlines()[-8:] for k, v in results.items() if not v[0]}
-        self.maxDiff = None
-        self.assertEqual(failed, {})
-        self.assertEqual(sorted(results), sorted(EXPECTED))
+        check_gui_script(self, "polish_gui_script.py", EXPECTED, timeout=400, tail=8)
 
 
 if __name__ == "__main__":

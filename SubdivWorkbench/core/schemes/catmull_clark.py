@@ -151,7 +151,7 @@ class CatmullClark(Subdivider):
 
     def step(self, cage):
         t = cage.topology
-        nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
+        nv, ne = t.n_vertices, t.n_edges
         sh = LevelSharpness(cage)             # OpenSubdiv rules, weights, decay, holes (SPEC §6)
         B = level_matrix(t, sh)
         child_topo = refine_primal(t)

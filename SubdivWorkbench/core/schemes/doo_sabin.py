@@ -35,7 +35,6 @@ def corner_matrix(t, weights_of_size, boundary, n_rows, boundary_weights=None):
     B1 at w, B1 at u]``, Chaikin's 3/4, 1/4 by default), built straight in row order: the rows
     of a face are contiguous, ``n`` entries each."""
     sizes = t.face_sizes
-    nh = t.n_halfedges
     nb = len(boundary)
     # weights_of_size(n) of the sizes present, flattened: W[w_off[n] + i * n + j]
     w_off = np.zeros(int(sizes.max()) + 1, dtype=np.int64)
