@@ -45,7 +45,12 @@ class Topology:
 
     def _resolve(self):
         if self._lazy is not None:
-            self._he_twin, self._edge_he = self._lazy()
+            built = self._lazy()        # (he_twin, edge_he[, he_edge])
+            self._he_twin = built[0]
+            if self._edge_he is None:
+                self._edge_he = built[1]
+            if len(built) > 2:
+                self._cache["he_edge"] = built[2]
             self._lazy = None
 
     @property
@@ -59,7 +64,8 @@ class Topology:
 
     @property
     def edge_he(self):
-        self._resolve()
+        if self._edge_he is None:
+            self._resolve()
         return self._edge_he
 
     @edge_he.setter
@@ -211,6 +217,8 @@ class Topology:
 
     @property
     def he_edge(self):
+        self._resolve()
+
         def build():
             out = np.empty(self.n_halfedges, dtype=INDEX)
             ids = np.arange(self.n_edges, dtype=INDEX)
@@ -362,34 +370,30 @@ def refine_primal(t):
     ``(V, E(h), F, E(prev h))``, with child half-edges ``4h .. 4h+3``. Old edge ``e`` splits into
     child edges ``2e`` (at ``edge_vertices[e, 0]``) and ``2e + 1``; the edge from ``E(h)`` to ``F``
     is child edge ``2 n_e + h``.
+
+    The child's face indices, edges (``edge_he``) and half-edge edges (``he_edge``) are filled by
+    one kernel (:func:`_split_kernel`) from the parent's face indices and edges; its twins only
+    when asked (from its edges), its rings from the parent's (:func:`_primal_child_rings`).
     """
     nv, ne, nh = t.n_vertices, t.n_edges, t.n_halfedges
-    nxt, prv, twin, edge = t.he_next, t.he_prev, t.he_twin, t.he_edge
+    quad = t.is_quad
+    none = np.zeros(0, dtype=INDEX)
+    nxt = none if quad else t.he_next
+    prv = none if quad else t.he_prev
+    fface = none if quad else t.he_face
+    pfi, phe, pedge = t.face_indices, t.he_edge, t.edge_he
     fi = np.empty(4 * nh, dtype=INDEX)
-    fi[0::4] = t.face_indices
-    fi[1::4] = nv + edge
-    fi[2::4] = nv + ne + t.he_face
-    fi[3::4] = nv + edge[prv]
-    a = t.edge_he[:, 0]
+    _split_faces(quad, pfi, prv, fface, phe, nv, ne, fi)
 
-    def twins_and_edges():          # captures arrays only, so the parent level can be freed
-        ctwin = np.empty(4 * nh, dtype=INDEX)
-        tw = np.maximum(twin, 0)
-        ctwin[0::4] = np.where(twin >= 0, 4 * nxt[tw] + 3, -1)
-        ctwin[1::4] = 4 * nxt + 2
-        ctwin[2::4] = 4 * prv + 1
-        tp = twin[prv]
-        ctwin[3::4] = np.where(tp >= 0, 4 * np.maximum(tp, 0), -1)
+    def edges():                    # captures arrays only, so the parent level can be freed
         cedge = np.empty((2 * ne + nh, 2), dtype=INDEX)
-        cedge[0:2 * ne:2, 0] = 4 * a                 # u -> E
-        cedge[1:2 * ne:2, 0] = 4 * nxt[a] + 3        # E -> w
-        cedge[2 * ne:, 0] = 4 * np.arange(nh, dtype=INDEX) + 1
-        cedge[:, 1] = ctwin[cedge[:, 0]]
-        return ctwin, cedge
+        che = np.empty(4 * nh, dtype=INDEX)
+        _split_edges(quad, nxt, prv, phe, pedge, ne, cedge, che)
+        return twins_from_edges(cedge, 4 * nh), cedge, che
 
     offsets = 4 * np.arange(nh + 1, dtype=INDEX)
     child = Topology(nv + ne + t.n_faces, offsets, fi, None, None, n_edges=2 * ne + nh,
-                     lazy=twins_and_edges)
+                     lazy=edges)
     child._cache["quad"] = True
     # boundaries by arithmetic too (old boundary vertices, points of boundary edges), so a last
     # level with nothing sharp needs no twins
@@ -397,14 +401,79 @@ def refine_primal(t):
     child._cache["bd_vertices"] = np.concatenate([t.boundary_vertex_mask, bd_e,
                                                   np.zeros(t.n_faces, dtype=bool)])
     child._cache["bd_edges"] = np.concatenate([np.repeat(bd_e, 2), np.zeros(nh, dtype=bool)])
-    if "rings" in t._cache:
-        r_off, r_he, _ = t._cache["rings"]
-        edge_he, sizes = t.edge_he, t.face_sizes
-        child._ring_builder = lambda: _primal_child_rings(r_off, r_he, nxt, edge_he, sizes, child)
-    else:
-        child._ring_builder = lambda: _primal_child_rings(*t.vertex_rings(), t.he_next, t.edge_he,
-                                                          t.face_sizes, child)
+    r_off, r_he = t.vertex_rings()
+    sizes = t.face_sizes
+    child._ring_builder = lambda: _primal_child_rings(r_off, r_he, quad, nxt, pedge, sizes,
+                                                      child)
     return child
+
+
+@njit
+def _split_faces(quad, fi, he_prev, he_face, he_edge, nv, ne, c_fi):
+    """Child face indices of :func:`refine_primal` (previous and face by arithmetic on quads)."""
+    for h in range(len(fi)):
+        if quad:
+            pv = (h & ~3) | ((h + 3) & 3)
+            f = h >> 2
+        else:
+            pv, f = he_prev[h], he_face[h]
+        c = 4 * h
+        c_fi[c] = fi[h]
+        c_fi[c + 1] = nv + he_edge[h]
+        c_fi[c + 2] = nv + ne + f
+        c_fi[c + 3] = nv + he_edge[pv]
+
+
+@njit
+def _split_edges(quad, he_next, he_prev, he_edge, edge_he, ne, c_edge, c_he_edge):
+    """Child edges (``edge_he``) and half-edge edges (``he_edge``) of :func:`refine_primal`,
+    each written in order: child half-edge ``4h`` lies on child edge ``2e`` of the edge ``e`` of
+    ``h`` when ``h`` is its first half-edge, else ``2e + 1``; ``4h + 3`` on the other child of the
+    edge of ``prev h``; ``4h + 1`` on ``2 n_e + h``, ``4h + 2`` on ``2 n_e + prev h``."""
+    nh = len(he_edge)
+    for h in range(nh):
+        if quad:
+            nx = (h & ~3) | ((h + 1) & 3)
+            pv = (h & ~3) | ((h + 3) & 3)
+        else:
+            nx, pv = he_next[h], he_prev[h]
+        e = 2 * ne + h                                  # E(h) -> F, twin F -> E(prev next h)
+        c = 4 * h
+        c_edge[e, 0] = c + 1
+        c_edge[e, 1] = 4 * nx + 2
+        eh, ep = he_edge[h], he_edge[pv]
+        c_he_edge[c] = 2 * eh + (0 if edge_he[eh, 0] == h else 1)
+        c_he_edge[c + 1] = e
+        c_he_edge[c + 2] = 2 * ne + pv
+        c_he_edge[c + 3] = 2 * ep + (1 if edge_he[ep, 0] == pv else 0)
+    for e in range(ne):
+        a, b = edge_he[e, 0], edge_he[e, 1]
+        na = ((a & ~3) | ((a + 1) & 3)) if quad else he_next[a]
+        c_edge[2 * e, 0] = 4 * a                        # u -> E
+        c_edge[2 * e + 1, 0] = 4 * na + 3               # E -> w
+        if b >= 0:
+            nb = ((b & ~3) | ((b + 1) & 3)) if quad else he_next[b]
+            c_edge[2 * e, 1] = 4 * nb + 3
+            c_edge[2 * e + 1, 1] = 4 * b
+        else:
+            c_edge[2 * e, 1] = -1
+            c_edge[2 * e + 1, 1] = -1
+
+
+def twins_from_edges(edge_he, n_halfedges):
+    """``he_twin`` from the ``(n_e, 2)`` half-edges of each edge (-1 on a boundary)."""
+    twin = np.empty(n_halfedges, dtype=INDEX)
+    _twins_kernel(edge_he, twin)
+    return twin
+
+
+@njit
+def _twins_kernel(edge_he, twin):
+    for e in range(len(edge_he)):
+        a, b = edge_he[e, 0], edge_he[e, 1]
+        twin[a] = b
+        if b >= 0:
+            twin[b] = a
 
 
 def refine_dual(t):
@@ -512,7 +581,7 @@ def refine_dual(t):
     return child, boundary
 
 
-def _primal_child_rings(r_off, r_he, nxt, edge_he, face_sizes, child):
+def _primal_child_rings(r_off, r_he, quad, nxt, edge_he, face_sizes, child):
     """Counter-clockwise corner rings of a quad-split level from its parent's, by arithmetic.
 
     Old vertex v: ``4h`` for its old corners h, same order. Edge point of an interior edge
@@ -522,12 +591,12 @@ def _primal_child_rings(r_off, r_he, nxt, edge_he, face_sizes, child):
     offsets = np.empty(child.n_vertices + 1, dtype=INDEX)
     corners = np.empty(child.n_halfedges, dtype=INDEX)
     pos = np.empty(child.n_halfedges, dtype=INDEX)
-    _primal_rings_kernel(r_off, r_he, nxt, edge_he, face_sizes, offsets, corners, pos)
+    _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, corners, pos)
     return offsets, corners, pos
 
 
 @njit
-def _primal_rings_kernel(r_off, r_he, nxt, edge_he, face_sizes, offsets, corners, pos):
+def _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, corners, pos):
     k = 0
     row = 0
     for v in range(len(r_off) - 1):
@@ -541,14 +610,16 @@ def _primal_rings_kernel(r_off, r_he, nxt, edge_he, face_sizes, offsets, corners
     for e in range(len(edge_he)):
         offsets[row] = k
         a, b = edge_he[e, 0], edge_he[e, 1]
+        na = ((a & ~3) | ((a + 1) & 3)) if quad else nxt[a]
         if b >= 0:
-            ring = (4 * a + 1, 4 * nxt[b] + 3, 4 * b + 1, 4 * nxt[a] + 3)
+            nb = ((b & ~3) | ((b + 1) & 3)) if quad else nxt[b]
+            ring = (4 * a + 1, 4 * nb + 3, 4 * b + 1, 4 * na + 3)
             for i in range(4):
                 corners[k] = ring[i]
                 pos[ring[i]] = i
                 k += 1
         else:
-            c0, c1 = 4 * nxt[a] + 3, 4 * a + 1
+            c0, c1 = 4 * na + 3, 4 * a + 1
             corners[k] = c0
             pos[c0] = 0
             corners[k + 1] = c1

@@ -98,12 +98,12 @@ def test_kernels_compile_once_into_a_per_user_cache(tmp_path):
     """A fresh process with a warm cache loads the kernels instead of compiling them."""
     code = ("import json, sys; sys.path.insert(0, %r)\n"
             "from SubdivWorkbench.core import _jit, subdivide, Cage\n"
-            "from SubdivWorkbench.core.stencils import _csr_apply_kernel\n"
+            "from SubdivWorkbench.core.schemes.catmull_clark import _level_rows as kernel\n"
             "import numpy as np\n"
             "c = Cage(np.array(%r, float), %r)\n"
             "subdivide(c, 'catmull-clark', 2, limit=True)\n"
-            "print(json.dumps([_jit.CACHE_DIR, sum(_csr_apply_kernel.stats.cache_hits.values()),"
-            " sum(_csr_apply_kernel.stats.cache_misses.values())]))"
+            "print(json.dumps([_jit.CACHE_DIR, sum(kernel.stats.cache_hits.values()),"
+            " sum(kernel.stats.cache_misses.values())]))"
             % (ROOT, CUBE_POINTS.tolist(), CUBE_FACES))
     env = dict(os.environ, SUBDIV_NUMBA_CACHE_DIR=str(tmp_path / "numba"))
     runs = []
@@ -115,3 +115,55 @@ def test_kernels_compile_once_into_a_per_user_cache(tmp_path):
     assert runs[0][2] >= 1                         # compiled (and written) the first time
     assert runs[1][1] >= 1 and runs[1][2] == 0     # loaded from the cache the second time
     assert any(name.endswith(".nbi") for _, _, files in os.walk(tmp_path) for name in files)
+
+
+def _boundary_cages():
+    yield from _cages()
+    p, f = open_grid()
+    for mode in ("none", "edge-and-corner"):
+        yield mode, Cage(p, f, boundary=mode)
+    yield "holes", Cage(CUBE_POINTS, CUBE_FACES, holes=[0])
+    yield "chaikin", Cage(CUBE_POINTS, CUBE_FACES, sharpness={(0, 1): 2.5, (1, 3): 0.5},
+                          crease_method="chaikin")
+
+
+@pytest.mark.parametrize("limit", [False, True])
+def test_catmull_clark_refine_applies_the_plans_matrices(limit):
+    """``refine`` applies each level's rows as the kernel makes them (no matrices): the same
+    points as the plan's level matrices, and as the composed stencil matrix (scipy) to 1e-12;
+    the same faces and holes."""
+    rng = np.random.default_rng(3)
+    sub = make_subdivider("catmull-clark")
+    for name, cage in _boundary_cages():
+        cage = cage.with_points(cage.points + 0.1 * rng.standard_normal(cage.points.shape))
+        out = sub.refine(cage, 3, limit=limit)
+        plan = sub.plan(cage, 3, limit=limit)
+        pos, normals = plan.apply(cage.points)
+        scale = np.abs(cage.points).max()
+        np.testing.assert_allclose(out.points, pos, rtol=0, atol=1e-12 * scale, err_msg=name)
+        np.testing.assert_allclose(out.points, plan.matrix() @ cage.points, rtol=0,
+                                   atol=1e-12 * scale, err_msg=name)
+        if limit:
+            np.testing.assert_allclose(out.normals, normals, rtol=0, atol=1e-12, err_msg=name)
+        assert out.faces == plan.result.faces, name
+        assert (out.face_holes == plan.result.face_holes).all(), name
+
+
+def test_quad_split_edges_are_those_of_the_faces():
+    """The edges, twins and half-edge edges a quad split makes by arithmetic are the ones a sort
+    of the child's faces finds (``Topology.from_faces``), edge for edge."""
+    from SubdivWorkbench.core.topology import Topology, refine_primal
+    for name, cage in _boundary_cages():
+        t = cage.topology
+        for _ in range(2):
+            child = refine_primal(t)
+            ref = Topology.from_faces(child.n_vertices, child.face_offsets, child.face_indices)
+            key = lambda ev: sorted(map(tuple, np.sort(ev, axis=1).tolist()))  # noqa: E731
+            assert key(child.edge_vertices) == key(ref.edge_vertices), name
+            assert (child.he_twin == ref.he_twin).all(), name
+            ev = child.edge_vertices[child.he_edge]            # each half-edge's edge holds it
+            pair = np.stack([child.face_indices, child.he_tip], axis=1)
+            assert (np.sort(ev, axis=1) == np.sort(pair, axis=1)).all(), name
+            assert (child.edge_he[child.he_edge, 0] == np.arange(child.n_halfedges))[
+                child.he_twin < 0].all(), name
+            t = child

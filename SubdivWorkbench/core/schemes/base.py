@@ -118,6 +118,13 @@ class Subdivider:
         """``(L, T1, T2)`` sparse matrices on this cage's points: limit positions, tangents."""
         raise NotImplementedError
 
+    def advance(self, cage, points):
+        """One level applied to ``points``: ``(new points, child Cage with points None)``. By
+        default through :meth:`step`; a scheme whose kernel can apply its rows without writing
+        them overrides it (the same sums as the step's matrices)."""
+        step, child = self.step(cage)
+        return step.apply(points), child
+
     # ---- shared machinery -------------------------------------------------------------------
     #: estimates stop growing here (exact below; above, a lower bound far beyond any limit)
     ESTIMATE_CAP = 2 ** 62
@@ -200,24 +207,26 @@ class Subdivider:
         Each level's :class:`Step` is applied as soon as it is made and then dropped (a
         :meth:`plan` keeps them all), so the memory in use is about one level's."""
         points = [np.asarray(cage.points, dtype=float)]
-
-        def apply(step):
-            points[0] = step.apply(points[0])
-
-        current, masks = self._levels(cage, levels, limit, progress, apply)
+        current, masks = self._levels(cage, levels, limit, progress, points=points)
         return Plan([], current, masks, n_in=len(points[0])).output(points[0])
 
-    def _levels(self, cage, levels, limit, progress, take):
-        """Guarded refinement: each level's :class:`Step` given to ``take``; returns the last
+    def _levels(self, cage, levels, limit, progress, take=None, points=None):
+        """Guarded refinement: each level's :class:`Step` given to ``take``, or (``points``, a
+        one-item list) each level applied to ``points[0]`` by :meth:`advance`; returns the last
         level (points None) and its limit masks (:meth:`limit_operator`) or None."""
         levels = self._guard(cage, levels, bool(limit))
         scaled, exponent = _normalised_knots(cage)
         current = scaled
         try:
             for k in range(levels):
-                step, current = self.step(current)
-                take(step)
-                del step
+                if points is not None:
+                    new, current = self.advance(current, points[0])
+                    points[0] = new
+                    del new
+                else:
+                    step, current = self.step(current)
+                    take(step)
+                    del step
                 if progress is not None:
                     progress(k + 1, levels)
             masks = None

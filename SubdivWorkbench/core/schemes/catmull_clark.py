@@ -14,7 +14,7 @@ from ..stencils import Step, _unit_cross, rows_matrix
 from ..topology import refine_primal
 from . import register
 from ._sharp import (CORNER, CREASE, SMOOTH, LevelSharpness, classify, effective_edge_sharpness,
-                     effective_vertex_sharpness)
+                     effective_holes, effective_vertex_sharpness)
 from ._rings import RingRows
 from .base import Subdivider
 
@@ -29,61 +29,154 @@ def face_point_matrix(t):
     return rows_matrix(t.face_offsets, t.face_indices, 1.0 / t.face_sizes[t.he_face], t.n_vertices)
 
 
-def level_matrix(t, sh):
-    """The level's ``B`` on the columns ``[P; F]`` (SPEC §2, §6), rows
-    ``[vertex points; edge points; face points]``, filled by :func:`_level_rows`.
+def plain(cage):
+    """Whether a level has nothing sharp but its boundary edges: no sharpness set, no corners
+    added by ``edge-and-corner`` (then every rule follows from valence and boundary alone and
+    :func:`_level_rows` needs no per-edge or per-vertex arrays)."""
+    if _set(cage._edge_sharpness) or _set(cage._vertex_sharpness):
+        return False
+    t = cage.topology
+    return not (cage.boundary == "edge-and-corner" and t.boundary_vertex_mask.any()
+                and (t.boundary_vertex_mask & (t.vertex_face_count == 1)).any())
 
-    Vertex rows (eqs. 3.11-3.12 and the sharp rules) are laid out ``[V, spokes, faces]`` as
-    :class:`RingRows`; the parent and child rules blended by the weight ``w`` (SPEC §6): smooth
-    ``(n-2)/n V + 1/n^2 sum(neighbours) + 1/n^2 sum(F)``; crease ``3/4 V + 1/8 (P_a + P_b)`` over
-    the sharp spokes (those of the parent for the parent's rule, of the child for the child's);
-    corner ``V``. Edge rows (eq. 3.10) ``[P_i, P_j, F_L, F_R]``: smooth
-    ``(P_i + P_j + F_L + F_R)/4``, sharp the midpoint, semi-sharp ``w * midpoint + (1 - w) *
-    smooth`` with ``w`` the midpoint's weight (``LevelSharpness.edge_weight``). Face rows: ``F``.
-    """
+
+def _holes(cage):
+    """Child face holes (None: none), without the per-face arrays when there cannot be any."""
+    if cage._face_holes is None and not (cage.boundary == "none"
+                                         and cage.topology.boundary_vertex_mask.any()):
+        return None
+    holes = effective_holes(cage)
+    return _or_none(holes[cage.topology.he_face]) if holes.any() else None
+
+
+class _Rules:
+    """What :func:`_level_rows` reads of a level: the topology arrays and, unless the level is
+    :func:`plain`, its sharpness (:class:`LevelSharpness`)."""
+
+    def __init__(self, cage):
+        t = cage.topology
+        self.t = t
+        self.plain = plain(cage)
+        self.sh = None if self.plain else LevelSharpness(cage)
+
+    def args(self):
+        t, sh = self.t, self.sh
+        r_off, r_he = t.vertex_rings()
+        quad = t.is_quad
+        none_i, none_f, none_b = _NO_INT, np.zeros(0), np.zeros(0, dtype=bool)
+        if sh is None:
+            rp = rc = none_i
+            w = ew = none_f
+            he_edge, ev, sharp, sharp_c = none_i, _NO_PAIRS, none_b, _NO_BPAIRS
+        else:
+            rp = np.asarray(sh.rule_parent, dtype=np.int64)
+            rc = np.asarray(sh.rule_child, dtype=np.int64)
+            w = np.asarray(sh.weight, dtype=float)
+            ew = np.asarray(sh.edge_weight, dtype=float)
+            he_edge, ev = t.he_edge, t.edge_vertices
+            sharp, sharp_c = sh.edge > 0, sh.edge_child > 0
+        return (r_off, r_he, quad, t.face_offsets, t.face_indices,
+                none_i if quad else t.he_tip, none_i if quad else t.he_prev,
+                none_i if quad else t.he_face, t.boundary_vertex_mask, t.edge_he,
+                self.plain, rp, rc, w, he_edge, ev, sharp, sharp_c, ew,
+                t.n_vertices, t.n_edges, t.n_faces)
+
+
+_NO_INT = np.zeros(0, dtype=np.int64)
+_NO_PAIRS = np.zeros((0, 2), dtype=np.int64)
+_NO_BPAIRS = np.zeros((0, 2), dtype=bool)
+
+
+def level_matrix(t, sh=None, rules=None):
+    """The level's ``B`` on the columns ``[P; F]`` (SPEC §2, §6), rows
+    ``[vertex points; edge points; face points]``, filled by :func:`_level_rows` (its docstring
+    has the rules). ``rules``: a :class:`_Rules` of the level (else made from ``sh``'s cage)."""
+    if rules is None:
+        rules = _Rules(sh.cage)
     nv, ne, nf = t.n_vertices, t.n_edges, t.n_faces
-    r_off, r_he = t.vertex_rings()
-    bd = t.boundary_vertex_mask
-    rule_p, rule_c, w = sh.rule_parent, sh.rule_child, sh.weight
-    coef = {r: np.where(rule_p == r, w, 0.0) + np.where(rule_c == r, 1.0 - w, 0.0)
-            for r in (SMOOTH, CREASE, CORNER)}
-    n = (np.diff(r_off) + bd).astype(float)
-    inv2 = coef[SMOOTH] / np.maximum(n, 1.0) ** 2
-    self_w = coef[SMOOTH] * (n - 2.0) / np.maximum(n, 1.0) + 0.75 * coef[CREASE] + coef[CORNER]
-    crease_p = np.where(rule_p == CREASE, 0.125 * w, 0.0)
-    crease_c = np.where(rule_c == CREASE, 0.125 * (1.0 - w), 0.0)
-    any_crease = bool((crease_p > 0).any() or (crease_c > 0).any())
-    nnz = int(r_off[-1]) * 2 + nv + int(bd.sum()) + 4 * ne + nf
+    r_off = t.vertex_rings()[0]
+    nnz = int(r_off[-1]) * 2 + nv + int(t.boundary_vertex_mask.sum()) + 4 * ne + nf
     I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
     indptr = np.empty(nv + ne + nf + 1, dtype=I)
     indices = np.empty(nnz, dtype=I)
     data = np.empty(nnz)
-    ew = np.asarray(sh.edge_weight, dtype=float)
-    quad = t.is_quad                 # next, previous and face of a half-edge by arithmetic
-    _level_rows(r_off, r_he, quad, r_he if quad else t.he_tip, r_he if quad else t.he_prev,
-                t.face_indices, r_he if quad else t.he_face, bd, self_w, inv2,
-                any_crease, crease_p, crease_c, t.he_edge if any_crease else r_he,
-                t.edge_vertices, sh.edge > 0, sh.edge_child > 0, t.edge_faces, ew, nv, ne, nf,
-                indptr, indices, data)
+    _level_rows(*rules.args(), False, _NO_POINTS, _NO_POINTS, indptr, indices, data)
     B = sp.csr_matrix((data, indices, indptr), shape=(nv + ne + nf, nv + nf))
     if (data == 0).any():
         B.eliminate_zeros()
     return B
 
 
+def level_points(rules, points):
+    """The child points of one level, ``B @ [P; A @ P]`` without building ``B`` or ``A``: the
+    same kernel as :func:`level_matrix`, applying each row as it is made (the same sums in the
+    same order as the matrices' product)."""
+    t = rules.t
+    p = np.ascontiguousarray(points, dtype=float)
+    out = np.empty((t.n_vertices + t.n_edges + t.n_faces, 3))
+    nmax = int(np.diff(t.vertex_rings()[0]).max(initial=0)) + 1
+    size = max(2 * nmax + 1, 4)
+    _level_rows(*rules.args(), True, p, out, _NO_INT, np.empty(size, dtype=np.int64),
+                np.empty(size))
+    return out
+
+
 @njit
-def _level_rows(r_off, r_he, quad, he_tip, he_prev, face_indices, he_face, bd, self_w, inv2,
-                any_crease, crease_p, crease_c, he_edge, ev, sharp, sharp_child, ef, ew,
-                nv, ne, nf, indptr, indices, data):
-    """Fill the CSR arrays of :func:`level_matrix` (its docstring has the rules)."""
+def _level_rows(r_off, r_he, quad, fo, face_indices, he_tip, he_prev, he_face, bd, edge_he,
+                plain, rule_p, rule_c, weight, he_edge, ev, sharp, sharp_child, ew, nv, ne, nf,
+                apply, x, out, indptr, indices, data):
+    """Rows of one Catmull-Clark level on the columns ``[P; F]``: written as CSR (``indptr,
+    indices, data``), or with ``apply`` summed at once over the points ``x`` into ``out`` (the
+    face points first, into the last ``n_f`` rows of ``out``, which the other rows then read;
+    ``indices, data`` are one row's scratch).
+
+    Vertex rows (eqs. 3.11-3.12 and the sharp rules) ``[V, spokes, faces]`` (the
+    :class:`RingRows` layout); the parent and child rules blended by the weight ``w`` (SPEC §6):
+    smooth ``(n-2)/n V + 1/n^2 sum(neighbours) + 1/n^2 sum(F)``; crease ``3/4 V + 1/8 (P_a +
+    P_b)`` over the sharp spokes (those of the parent for the parent's rule, of the child for the
+    child's); corner ``V``. A :func:`plain` level: smooth inside, crease on the boundary along
+    its two boundary spokes. Edge rows (eq. 3.10) ``[P_i, P_j, F_L, F_R]``: smooth
+    ``(P_i + P_j + F_L + F_R)/4``, sharp the midpoint, semi-sharp ``w * midpoint + (1 - w) *
+    smooth`` with ``w`` the midpoint's weight (``LevelSharpness.edge_weight``; a plain level:
+    1 on the boundary, else 0). Face rows: ``F`` (eq. 3.9, the centroid).
+    """
+    if apply:                        # face points: the centroid, as face_point_matrix
+        for f in range(nf):
+            a, b = fo[f], fo[f + 1]
+            w = 1.0 / (b - a)
+            a0 = a1 = a2 = 0.0
+            for q in range(a, b):
+                j = np.uintp(face_indices[q])
+                a0 += w * x[j, 0]
+                a1 += w * x[j, 1]
+                a2 += w * x[j, 2]
+            r = nv + ne + f
+            out[r, 0] = a0
+            out[r, 1] = a1
+            out[r, 2] = a2
     k = 0
     for v in range(nv):
-        indptr[v] = k
+        if not apply:
+            indptr[v] = k
         a, b = r_off[v], r_off[v + 1]
         m = b - a
-        isb = bd[v]
+        isb = 1 if bd[v] else 0
+        if plain:
+            rp = CREASE if isb else SMOOTH
+            rc = rp
+            wv = 1.0
+        else:
+            rp, rc, wv = rule_p[v], rule_c[v], weight[v]
+        c_smooth = (wv if rp == SMOOTH else 0.0) + ((1.0 - wv) if rc == SMOOTH else 0.0)
+        c_crease = (wv if rp == CREASE else 0.0) + ((1.0 - wv) if rc == CREASE else 0.0)
+        c_corner = (wv if rp == CORNER else 0.0) + ((1.0 - wv) if rc == CORNER else 0.0)
+        n = max(float(m + isb), 1.0)
+        inv2 = c_smooth / n ** 2
+        crease_p = 0.125 * wv if rp == CREASE else 0.0
+        crease_c = 0.125 * (1.0 - wv) if rc == CREASE else 0.0
+        k0 = k
         indices[k] = v
-        data[k] = self_w[v]
+        data[k] = c_smooth * (m + isb - 2.0) / n + 0.75 * c_crease + c_corner
         s = k + 1                    # spokes
         f = s + m + isb              # faces
         for i in range(m):
@@ -94,45 +187,87 @@ def _level_rows(r_off, r_he, quad, he_tip, he_prev, face_indices, he_face, bd, s
             else:
                 indices[s + i] = he_tip[h]
                 indices[f + i] = nv + he_face[h]
-            data[s + i] = inv2[v]
-            data[f + i] = inv2[v]
+            data[s + i] = inv2
+            data[f + i] = inv2
         incoming = -1
         if isb:
             h = r_he[b - 1]
             incoming = ((h & ~3) | ((h + 3) & 3)) if quad else he_prev[h]
             indices[s + m] = face_indices[incoming]
-            data[s + m] = inv2[v]
-        if any_crease and (crease_p[v] > 0 or crease_c[v] > 0):
+            data[s + m] = inv2
+        if crease_p > 0 or crease_c > 0:
             for i in range(m + isb):
+                if plain:            # the boundary spokes, the first and the incoming one
+                    if i == 0 or i == m:
+                        data[s + i] += crease_p
+                    continue
                 h = r_he[a + i] if i < m else incoming
                 e = he_edge[h]
                 end = 1 if ev[e, 0] != v else 0
                 if sharp[e]:
-                    data[s + i] += crease_p[v]
+                    data[s + i] += crease_p
                 if sharp_child[e, end]:
-                    data[s + i] += crease_c[v]
+                    data[s + i] += crease_c
         k = f + m
+        if apply:
+            _emit(indices, data, k0, k, x, out, v, nv, ne)
+            k = 0
     for e in range(ne):
-        indptr[nv + e] = k
-        inner = ef[e, 1] >= 0
-        w = ew[e] if inner else 1.0
+        if not apply:
+            indptr[nv + e] = k
+        ha, hb = edge_he[e, 0], edge_he[e, 1]
+        inner = hb >= 0
+        w = (0.0 if plain else ew[e]) if inner else 1.0
         vw = 0.5 * w + 0.25 * (1.0 - w)
         fw = 0.25 * (1.0 - w)
-        indices[k] = ev[e, 0]
-        indices[k + 1] = ev[e, 1]
-        indices[k + 2] = nv + ef[e, 0]
-        indices[k + 3] = nv + (ef[e, 1] if inner else ef[e, 0])
+        if quad:
+            fa, fb = ha >> 2, hb >> 2
+            tip = face_indices[(ha & ~3) | ((ha + 1) & 3)]
+        else:
+            fa, fb = he_face[ha], (he_face[hb] if inner else 0)
+            tip = he_tip[ha]
+        indices[k] = face_indices[ha]
+        indices[k + 1] = tip
+        indices[k + 2] = nv + fa
+        indices[k + 3] = nv + (fb if inner else fa)
         data[k] = vw
         data[k + 1] = vw
         data[k + 2] = fw
         data[k + 3] = fw
-        k += 4
-    for i in range(nf):
-        indptr[nv + ne + i] = k
-        indices[k] = nv + i
-        data[k] = 1.0
-        k += 1
-    indptr[nv + ne + nf] = k
+        if apply:
+            _emit(indices, data, k, k + 4, x, out, nv + e, nv, ne)
+        else:
+            k += 4
+    if not apply:
+        for i in range(nf):
+            indptr[nv + ne + i] = k
+            indices[k] = nv + i
+            data[k] = 1.0
+            k += 1
+        indptr[nv + ne + nf] = k
+
+
+@njit
+def _emit(indices, data, k0, k1, x, out, row, nv, ne):
+    """``out[row] = sum data[k] * [x; F][indices[k]]`` with the face points ``F`` in the last
+    rows of ``out`` (column ``nv + f`` is row ``nv + ne + f``)."""
+    a0 = a1 = a2 = 0.0
+    for k in range(k0, k1):
+        j = indices[k]
+        w = data[k]
+        if j < nv:
+            q = np.uintp(j)
+            a0 += w * x[q, 0]
+            a1 += w * x[q, 1]
+            a2 += w * x[q, 2]
+        else:
+            q = np.uintp(j + ne)
+            a0 += w * out[q, 0]
+            a1 += w * out[q, 1]
+            a2 += w * out[q, 2]
+    out[row, 0] = a0
+    out[row, 1] = a1
+    out[row, 2] = a2
 
 
 @register
@@ -151,26 +286,42 @@ class CatmullClark(Subdivider):
 
     def step(self, cage):
         t = cage.topology
-        nv, ne = t.n_vertices, t.n_edges
-        sh = LevelSharpness(cage)             # OpenSubdiv rules, weights, decay, holes (SPEC §6)
-        B = level_matrix(t, sh)
+        rules = _Rules(cage)           # OpenSubdiv rules, weights, decay, holes (SPEC §6)
+        B = level_matrix(t, rules=rules)
+        A = face_point_matrix(t)
+        return Step(B, A), self._child(cage, rules)
+
+    def advance(self, cage, points):
+        """One level applied straight to the points (:func:`level_points`, no matrices)."""
+        rules = _Rules(cage)
+        new = level_points(rules, points)
+        return new, self._child(cage, rules)
+
+    def _child(self, cage, rules):
+        t = rules.t
         child_topo = refine_primal(t)
         edge_s = vert_s = None
-        cs = sh.child_edge_values()
-        if cs.any():
-            edge_s = np.zeros(child_topo.n_edges)
-            edge_s[0:2 * ne:2] = cs[:, 0]
-            edge_s[1:2 * ne:2] = cs[:, 1]
-            edge_s = _or_none(edge_s)
-        cv = sh.child_vertex_values()
-        if cv.any():
-            vert_s = np.zeros(child_topo.n_vertices)
-            vert_s[:nv] = cv
-        child = Cage.from_topology(
+        sh = rules.sh
+        if sh is not None:
+            nv, ne = t.n_vertices, t.n_edges
+            cs = sh.child_edge_values()
+            if cs.any():
+                edge_s = np.zeros(child_topo.n_edges)
+                edge_s[0:2 * ne:2] = cs[:, 0]
+                edge_s[1:2 * ne:2] = cs[:, 1]
+                edge_s = _or_none(edge_s)
+            cv = sh.child_vertex_values()
+            if cv.any():
+                vert_s = np.zeros(child_topo.n_vertices)
+                vert_s[:nv] = cv
+            holes = sh.holes
+            holes = _or_none(holes[t.he_face]) if holes.any() else None
+        else:
+            holes = _holes(cage)
+        return Cage.from_topology(
             None, child_topo, edge_sharpness=edge_s, vertex_sharpness=vert_s,
             boundary=cage.boundary, crease_method=cage.crease_method,
-            default_knot=cage.default_knot, face_holes=_or_none(sh.holes[t.he_face]))
-        return Step(B, face_point_matrix(t)), child
+            default_knot=cage.default_knot, face_holes=holes)
 
     def limit_masks(self, cage):
         op = self.limit_operator(cage)
