@@ -271,11 +271,21 @@ def _unit_normals_kernel(t1, t2, out):
 def _unit_cross(u0, u1, u2, v0, v1, v2):
     """Unit ``u x v``, scale-free: each vector is divided by its largest component first (so
     1e300 or 1e-320 coordinates neither overflow nor vanish); zero where one of them is zero.
-    Used by every kernel that makes normals."""
+    Used by every kernel that makes normals. Where both vectors and their product are well
+    inside float64's range (the usual case) the product is normalised directly, by one square
+    root and one division."""
     bu = max(abs(u0), abs(u1), abs(u2))
     bv = max(abs(v0), abs(v1), abs(v2))
     if not (bu > 0 and bv > 0):
         return 0.0, 0.0, 0.0
+    if 1e-60 < bu < 1e60 and 1e-60 < bv < 1e60:
+        n0 = u1 * v2 - u2 * v1
+        n1 = u2 * v0 - u0 * v2
+        n2 = u0 * v1 - u1 * v0
+        q = n0 * n0 + n1 * n1 + n2 * n2
+        if q > 1e-280:                      # far from underflow: the square root is exact
+            r = 1.0 / np.sqrt(q)
+            return n0 * r, n1 * r, n2 * r
     u0, u1, u2 = u0 / bu, u1 / bu, u2 / bu
     v0, v1, v2 = v0 / bv, v1 / bv, v2 / bv
     n0 = u1 * v2 - u2 * v1

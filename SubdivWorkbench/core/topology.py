@@ -578,6 +578,10 @@ def refine_dual(t):
         return offs, corners, pos
 
     child._ring_builder = rings
+    # boundary points by arithmetic (B0, B1 of each boundary half-edge), so the limit of a
+    # last level needs no twins
+    child._cache["bd_vertices"] = np.concatenate([np.zeros(nh, dtype=bool),
+                                                  np.ones(2 * nb, dtype=bool)])
     return child, boundary
 
 

@@ -167,3 +167,26 @@ def test_quad_split_edges_are_those_of_the_faces():
             assert (child.edge_he[child.he_edge, 0] == np.arange(child.n_halfedges))[
                 child.he_twin < 0].all(), name
             t = child
+
+
+@pytest.mark.parametrize("scheme", ["catmull-clark", "doo-sabin"])
+def test_limit_operators_apply_their_matrices(scheme):
+    """The CC and DS limit operators sum their rows straight from the rings (no matrices): the
+    same limit points as their matrices (scipy) to 1e-12, normals as numpy's cross product."""
+    rng = np.random.default_rng(5)
+    sub = make_subdivider(scheme)
+    for name, cage in _boundary_cages():
+        last = sub.plan(cage, 2).result
+        pts = rng.standard_normal((last.n_vertices, 3))
+        op = sub.limit_operator(last)
+        if not hasattr(op, "apply"):
+            continue
+        L, T1, T2 = op.matrices()
+        pos, nrm = op.apply(pts)
+        np.testing.assert_allclose(pos, L @ pts, rtol=0, atol=1e-12, err_msg=name)
+        assert op.apply(pts, normals=False)[1] is None
+        n = np.cross(T1 @ pts, T2 @ pts)
+        length = np.linalg.norm(n, axis=1, keepdims=True)
+        ok = length[:, 0] > 1e-9
+        np.testing.assert_allclose(nrm[ok], (n / np.where(length > 0, length, 1))[ok], rtol=0,
+                                   atol=1e-10, err_msg=name)

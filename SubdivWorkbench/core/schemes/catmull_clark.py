@@ -372,7 +372,7 @@ class QuadLimit:
         self.tables = smooth_limit_tables(self.nmax)
         self._r_off, self._bd = r_off, bd
         self._ring = (r_off, r_he, t.face_indices, bd)
-        self.start, self.idx = self._columns(np.arange(nv))
+        self._layout = None                 # the full rows' (start, idx), for matrices()
         self.rows = np.zeros(0, dtype=np.int64)
         self.special = None
         if rule is None:
@@ -436,12 +436,14 @@ class QuadLimit:
     def matrices(self):
         """``(L, T1, T2)``: CSR matrices (rows: these vertices, columns: the same)."""
         nv = self.n_rows
-        vals = self._weights(self.start, self.idx)
+        if self._layout is None:
+            self._layout = self._columns(np.arange(nv))
+        start, idx = self._layout
+        vals = self._weights(start, idx)
         if self.special is not None:
             for which, m in enumerate(self.special):
-                vals[which][_row_slots(self.start, self.rows)] = m.data
-        return tuple(sp.csr_matrix((vals[w], self.idx, self.start), shape=(nv, nv))
-                     for w in range(3))
+                vals[which][_row_slots(start, self.rows)] = m.data
+        return tuple(sp.csr_matrix((vals[w], idx, start), shape=(nv, nv)) for w in range(3))
 
     def apply(self, points, normals=True):
         """``(limit positions, unit normals)`` of these points in one pass (the smooth rows from
@@ -451,8 +453,7 @@ class QuadLimit:
         n = self.n_rows
         pos = np.empty((n, 3))
         nrm = np.empty((n, 3)) if normals else _NO_POINTS
-        _smooth_limit_rows(self.start, self.idx, self._r_off, self._bd, self.nmax,
-                           *self.tables, False, normals, _NO_VALS, p, pos, nrm)
+        _smooth_limit_apply(*self._ring, self.nmax, *self.tables, normals, p, pos, nrm)
         if self.special is not None:
             if normals:
                 pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
@@ -474,9 +475,25 @@ def _row_slots(start, rows):
 
 
 @njit
+def _limit_column(o, v, a, m, n, r_he, face_indices):
+    """Column of slot ``o`` of vertex ``v``'s limit row: ``[V, spokes, the corner opposite V in
+    each quad]`` (the :class:`RingRows` layout; a boundary's last spoke is the incoming edge);
+    ``a, m``: its ring's start and length, ``n = m + boundary``."""
+    if o == 0:
+        return v
+    if o <= m:
+        h = r_he[a + o - 1]
+        return face_indices[(h & ~3) | ((h + 1) & 3)]   # quads: next and previous by arithmetic
+    if o <= n:
+        h = r_he[a + m - 1]
+        return face_indices[(h & ~3) | ((h + 3) & 3)]
+    h = r_he[a + o - n - 1]
+    return face_indices[(h & ~3) | ((h + 2) & 3)]
+
+
+@njit
 def _limit_columns(r_off, r_he, face_indices, bd, verts, start, idx):
-    """Columns of the limit rows of ``verts``: ``[V, spokes, the corner opposite V in each
-    quad]`` (the :class:`RingRows` layout; a boundary's last spoke is the incoming edge)."""
+    """Columns of the limit rows of ``verts`` (:func:`_limit_column`), as CSR ``start, idx``."""
     k = 0
     for q in range(len(verts)):
         v = verts[q]
@@ -484,17 +501,80 @@ def _limit_columns(r_off, r_he, face_indices, bd, verts, start, idx):
         m = b - a
         n = m + (1 if bd[v] else 0)
         start[q] = k
-        idx[k] = v
-        for i in range(m):
-            h = r_he[a + i]
-            f = h & ~3                   # quads: next and previous by arithmetic
-            idx[k + 1 + i] = face_indices[f | ((h + 1) & 3)]
-            idx[k + 1 + n + i] = face_indices[f | ((h + 2) & 3)]
-        if n > m:
-            h = r_he[b - 1]
-            idx[k + 1 + m] = face_indices[(h & ~3) | ((h + 3) & 3)]
+        for o in range(1 + n + m):
+            idx[k + o] = _limit_column(o, v, a, m, n, r_he, face_indices)
         k += 1 + n + m
     start[len(verts)] = k
+
+
+@njit
+def _smooth_limit_apply(r_off, r_he, face_indices, bd, nmax, L, T1, T2, normals, x, pos, nrm):
+    """The smooth limit rows of every vertex (:func:`_smooth_limit_rows`' weights over
+    :func:`_limit_column`'s columns) applied to the points ``x`` without writing the rows, quad
+    by quad around each vertex (spoke ``i`` and corner ``i`` from one read of the quad, then a
+    boundary's incoming spoke; the matrices' sums in another order): limit positions ``pos``
+    and (``normals``) unit normals ``nrm``. Indices as ``uintp`` (no negative-index checks)."""
+    K = nmax + 1
+    W = 2 * K + 1
+    for v in range(len(r_off) - 1):
+        a = r_off[v]
+        m = r_off[v + 1] - a
+        n = m + (1 if bd[v] else 0)
+        base = np.uintp(n * W)
+        j = np.uintp(v)
+        w0, w1, w2 = L[base], T1[base], T2[base]
+        x0, x1, x2 = x[j, 0], x[j, 1], x[j, 2]
+        p0, p1, p2 = w0 * x0, w0 * x1, w0 * x2
+        u0, u1, u2 = w1 * x0, w1 * x1, w1 * x2
+        t0, t1, t2 = w2 * x0, w2 * x1, w2 * x2
+        for i in range(m):
+            h = r_he[a + i]
+            f = h & ~3
+            js = np.uintp(face_indices[f | ((h + 1) & 3)])
+            jc = np.uintp(face_indices[f | ((h + 2) & 3)])
+            es = base + np.uintp(1 + i)
+            ec = base + np.uintp(K + 1 + i)
+            s0, s1, s2 = x[js, 0], x[js, 1], x[js, 2]
+            c0, c1, c2 = x[jc, 0], x[jc, 1], x[jc, 2]
+            ws, wc = L[es], L[ec]
+            p0 += ws * s0 + wc * c0
+            p1 += ws * s1 + wc * c1
+            p2 += ws * s2 + wc * c2
+            if normals:
+                ws, wc = T1[es], T1[ec]
+                u0 += ws * s0 + wc * c0
+                u1 += ws * s1 + wc * c1
+                u2 += ws * s2 + wc * c2
+                ws, wc = T2[es], T2[ec]
+                t0 += ws * s0 + wc * c0
+                t1 += ws * s1 + wc * c1
+                t2 += ws * s2 + wc * c2
+        if n > m:                        # a boundary's incoming spoke (no corner)
+            h = r_he[a + m - 1]
+            js = np.uintp(face_indices[(h & ~3) | ((h + 3) & 3)])
+            es = base + np.uintp(1 + m)
+            s0, s1, s2 = x[js, 0], x[js, 1], x[js, 2]
+            ws = L[es]
+            p0 += ws * s0
+            p1 += ws * s1
+            p2 += ws * s2
+            if normals:
+                ws = T1[es]
+                u0 += ws * s0
+                u1 += ws * s1
+                u2 += ws * s2
+                ws = T2[es]
+                t0 += ws * s0
+                t1 += ws * s1
+                t2 += ws * s2
+        pos[v, 0] = p0
+        pos[v, 1] = p1
+        pos[v, 2] = p2
+        if normals:
+            n0, n1, n2 = _unit_cross(u0, u1, u2, t0, t1, t2)
+            nrm[v, 0] = n0
+            nrm[v, 1] = n1
+            nrm[v, 2] = n2
 
 
 @njit

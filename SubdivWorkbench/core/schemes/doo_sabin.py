@@ -14,7 +14,7 @@ import scipy.sparse as sp
 
 from .._jit import njit
 from ..cage import Cage
-from ..stencils import Step
+from ..stencils import Step, _unit_cross
 from ..topology import refine_dual
 from . import register
 from .base import Subdivider
@@ -111,6 +111,10 @@ class DooSabin(Subdivider):
     def limit_masks(self, cage):
         return dual_limit_masks(cage, corner_weights)
 
+    def limit_operator(self, cage):
+        """The limit masks as a :class:`DualLimit` (applied without building them)."""
+        return DualLimit(cage, corner_weights)
+
 
 def dual_limit_masks(cage, weights_of_size):
     """Limit positions and tangents of Doo-Sabin at the vertices of ``cage``.
@@ -126,87 +130,171 @@ def dual_limit_masks(cage, weights_of_size):
     index array, built without sorting. ``weights_of_size(n)`` must be circulant (depend on
     ``i - j`` only), as Doo-Sabin's is.
     """
-    t = cage.topology
-    nv = t.n_vertices
-    r_off, r_he = t.vertex_rings()
-    bd = t.boundary_vertex_mask
-    sizes = t.face_sizes
-    nmax = int(sizes.max())
-    alpha = np.zeros((nmax + 1, nmax + 1))                    # alpha[n, d]
-    for n in np.unique(sizes):
-        alpha[n, :n] = weights_of_size(int(n))[0]
-    start = np.empty(nv + 1, dtype=np.int64)
-    _dual_limit_rows(r_off, r_he, t.face_offsets, t.he_face, t.he_tip, t.he_prev,
-                     t.face_indices, bd, alpha, True, start, _NO_I, _NO_V)
-    nnz = int(start[-1])
-    I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
-    idx = np.empty(nnz, dtype=I)
-    vals = tuple(np.empty(nnz) for _ in range(3))  # separate: scipy copies views
-    _dual_limit_rows(r_off, r_he, t.face_offsets, t.he_face, t.he_tip, t.he_prev,
-                     t.face_indices, bd, alpha, False, start, idx, vals)
-    start = start.astype(I)
-    return tuple(sp.csr_matrix((vals[w], idx, start), shape=(nv, nv)) for w in range(3))
+    return DualLimit(cage, weights_of_size).matrices()
+
+
+class DualLimit:
+    """The masks of :func:`dual_limit_masks` as an operator: :meth:`apply` sums them over the
+    points in one pass without building them (:func:`_dual_limit_rows` in its apply mode),
+    :meth:`matrices` builds them (the same kernel writing the rows)."""
+
+    def __init__(self, cage, weights_of_size):
+        t = cage.topology
+        self.n_rows = t.n_vertices
+        r_off, r_he = t.vertex_rings()
+        sizes = t.face_sizes
+        nmax = int(sizes.max())
+        alpha = np.zeros((nmax + 1, nmax + 1))                    # alpha[n, d]
+        for n in np.unique(sizes):
+            alpha[n, :n] = weights_of_size(int(n))[0]
+        # cos, sin (2 pi r / m) by ring size m: entry m * (mmax + 1) + r
+        mmax = int(np.diff(r_off).max(initial=1))
+        m_ = np.arange(mmax + 1, dtype=float)[:, None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ang = 2.0 * np.pi * np.arange(mmax + 1)[None, :] / m_
+            trig = np.nan_to_num(np.stack([np.cos(ang), np.sin(ang)])).reshape(2, -1)
+        self._mmax, self._fmax = mmax, nmax
+        self._args = (r_off, r_he, t.face_offsets, t.he_face, t.face_indices,
+                      t.boundary_vertex_mask, alpha, trig[0], trig[1], mmax + 1)
+
+    def matrices(self):
+        """``(L, T1, T2)`` as CSR matrices."""
+        nv = self.n_rows
+        start = np.empty(nv + 1, dtype=np.int64)
+        _dual_limit_rows(*self._args, 0, start, _NO_I, _NO_V, _NO_P, _NO_P, _NO_P)
+        nnz = int(start[-1])
+        I = np.int32 if nnz < 2 ** 31 - 1 else np.int64
+        idx = np.empty(nnz, dtype=I)
+        vals = np.empty((3, nnz))
+        _dual_limit_rows(*self._args, 1, start, idx, vals, _NO_P, _NO_P, _NO_P)
+        start = start.astype(I)
+        return tuple(sp.csr_matrix((vals[w].copy(), idx, start), shape=(nv, nv))
+                     for w in range(3))
+
+    def apply(self, points, normals=True):
+        """``(limit positions, unit normals or None)`` in one pass over the rings."""
+        p = np.ascontiguousarray(points, dtype=float)
+        pos = np.empty((self.n_rows, 3))
+        nrm = np.empty((self.n_rows, 3)) if normals else _NO_P
+        size = 2 + self._mmax * (1 + max(self._fmax - 3, 0))      # the longest row
+        idx = np.empty(size, dtype=np.int64)
+        vals = np.empty((3, size))
+        _dual_limit_rows(*self._args, 3 if normals else 2, _NO_I64, idx, vals, p, pos, nrm)
+        return pos, (nrm if normals else None)
 
 
 _NO_I = np.zeros(0, dtype=np.int32)
-_NO_V = (np.zeros(0), np.zeros(0), np.zeros(0))
+_NO_I64 = np.zeros(0, dtype=np.int64)
+_NO_V = np.zeros((3, 0))
+_NO_P = np.zeros((0, 3))
 
 
 @njit
-def _dual_limit_rows(r_off, r_he, fo, he_face, he_tip, he_prev, face_indices, bd, alpha,
-                     count_only, start, idx, vals):
-    """Rows of :func:`dual_limit_masks` (its docstring has the rules): with ``count_only`` the
-    row offsets, else the columns and the three masks' weights."""
+def _dual_limit_rows(r_off, r_he, fo, he_face, face_indices, bd, alpha, cos_t, sin_t, width,
+                     mode, start, idx, vals, x, pos, nrm):
+    """Rows of :func:`dual_limit_masks` (its docstring has the rules). ``mode`` 0: the row
+    offsets ``start``; 1: the columns ``idx`` and the three masks' weights ``vals`` (3, nnz);
+    2: each row made in ``idx, vals`` (one row's scratch) and applied to the points ``x`` at
+    once (limit positions ``pos``), 3: also the unit normals ``nrm``. ``cos_t, sin_t``:
+    ``cos, sin (2 pi r / m)`` at ``m * width + r``. A corner's spoke, the previous vertex and
+    the face's other vertices are read from its face (one place in memory)."""
     k = 0
     for v in range(len(r_off) - 1):
         a, b = r_off[v], r_off[v + 1]
         m = b - a
         isb = bd[v]
         n = m + (1 if isb else 0)
-        others = 0
-        for r in range(m):
-            # (a 2-gon, e.g. the V-face of a valence-2 vertex, has none)
-            others += max(fo[he_face[r_he[a + r]] + 1] - fo[he_face[r_he[a + r]]] - 3, 0)
-        start[v] = k
-        if count_only:
+        if mode == 0:
+            others = 0
+            for r in range(m):
+                # (a 2-gon, e.g. the V-face of a valence-2 vertex, has none)
+                f = he_face[r_he[a + r]]
+                others += max(fo[f + 1] - fo[f] - 3, 0)
+            start[v] = k
             k += 1 + n + others
             continue
-        for w in range(3):
-            for o in range(1 + n + others):
-                vals[w][k + o] = 0.0
+        k = start[v] if mode == 1 else 0
+        for o in range(k, k + 1 + n):
+            vals[0, o] = 0.0
+            vals[1, o] = 0.0
+            vals[2, o] = 0.0
         idx[k] = v
-        for i in range(n):
-            idx[k + 1 + i] = he_tip[r_he[a + i]] if i < m else face_indices[he_prev[r_he[b - 1]]]
         o = k + 1 + n
+        inv_m = 1.0 / m if m else 0.0
         for r in range(m):
             h = r_he[a + r]
             f = he_face[h]
-            size = fo[f + 1] - fo[f]
+            f0 = fo[f]
+            size = fo[f + 1] - f0
+            i = h - f0
+            jd = i + 1 if i + 1 < size else 0
+            idx[k + 1 + r] = face_indices[np.uintp(f0 + jd)]         # spoke r: the tip of h
+            if isb and r == m - 1:                                  # the incoming spoke
+                jd = i - 1 if i > 0 else size - 1
+                idx[k + 1 + m] = face_indices[np.uintp(f0 + jd)]
             if isb:
-                c = (0.0, 0.0, 1.0 / m)          # only the mean of the corners, across
+                c0, c1, c2 = 0.0, 0.0, inv_m           # only the mean of the corners, across
             else:
-                ang = 2.0 * np.pi * r / m
-                c = (1.0 / m, np.cos(ang), np.sin(ang))
+                q = np.uintp(m * width + r)           # cos, sin (2 pi r / m)
+                c0, c1, c2 = inv_m, cos_t[q], sin_t[q]
             nxt = r + 1 if r + 1 < n else 0       # corner r lies between spokes r and r + 1
-            for w in range(3):
-                vals[w][k] += c[w] * alpha[size, 0]
-                vals[w][k + 1 + r] += c[w] * alpha[size, 1]
-                vals[w][k + 1 + nxt] += c[w] * alpha[size, 1]
-            i = h - fo[f]
+            arow = alpha[np.uintp(size)]
+            a0, a1 = arow[0], arow[1]
+            vals[0, k] += c0 * a0
+            vals[1, k] += c1 * a0
+            vals[2, k] += c2 * a0
+            s_ = k + 1 + r
+            vals[0, s_] += c0 * a1
+            vals[1, s_] += c1 * a1
+            vals[2, s_] += c2 * a1
+            s_ = k + 1 + nxt
+            vals[0, s_] += c0 * a1
+            vals[1, s_] += c1 * a1
+            vals[2, s_] += c2 * a1
             for d in range(2, size - 1):
-                idx[o] = face_indices[fo[f] + (i + d) % size]
-                for w in range(3):
-                    vals[w][o] = c[w] * alpha[size, d]
+                jd = i + d
+                if jd >= size:
+                    jd -= size
+                idx[o] = face_indices[np.uintp(f0 + jd)]
+                ad = arow[np.uintp(d)]
+                vals[0, o] = c0 * ad
+                vals[1, o] = c1 * ad
+                vals[2, o] = c2 * ad
                 o += 1
         if isb:                                   # (P_a + 6V + P_b)/8, P_b - P_a, inwards
-            vals[0][k] += 0.75
-            vals[2][k] -= 0.75
-            for s, sign in ((0, 1.0), (m, -1.0)):
-                vals[0][k + 1 + s] += 0.125
-                vals[1][k + 1 + s] += sign
-                vals[2][k + 1 + s] -= 0.125
-        k = o
-    start[len(r_off) - 1] = k
+            vals[0, k] += 0.75
+            vals[2, k] -= 0.75
+            for s_ in (k + 1, k + 1 + m):
+                vals[0, s_] += 0.125
+                vals[1, s_] += 1.0 if s_ == k + 1 else -1.0
+                vals[2, s_] -= 0.125
+        if mode == 1:
+            k = o
+            continue
+        p0 = p1 = p2 = u0 = u1 = u2 = t0 = t1 = t2 = 0.0
+        for q in range(o):
+            j = np.uintp(idx[q])
+            x0, x1, x2 = x[j, 0], x[j, 1], x[j, 2]
+            w0, w1, w2 = vals[0, q], vals[1, q], vals[2, q]
+            p0 += w0 * x0
+            p1 += w0 * x1
+            p2 += w0 * x2
+            u0 += w1 * x0
+            u1 += w1 * x1
+            u2 += w1 * x2
+            t0 += w2 * x0
+            t1 += w2 * x1
+            t2 += w2 * x2
+        pos[v, 0] = p0
+        pos[v, 1] = p1
+        pos[v, 2] = p2
+        if mode == 3:
+            n0, n1, n2 = _unit_cross(u0, u1, u2, t0, t1, t2)
+            nrm[v, 0] = n0
+            nrm[v, 1] = n1
+            nrm[v, 2] = n2
+    if mode == 0:
+        start[len(r_off) - 1] = k
 
 
 def sp_csr(val, idx, start, n):
