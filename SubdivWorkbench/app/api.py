@@ -294,4 +294,13 @@ def _recompute(obj, recompute):
         obj.Document.recompute()
 
 
-from .shape_api import continuity_report, export_shape, make_subdiv_shape  # noqa: E402,F401
+_SHAPE_API = ("continuity_report", "export_shape", "make_subdiv_shape")
+
+
+def __getattr__(name):
+    """The B-rep functions of :mod:`.shape_api`, imported when first asked for (they load
+    FreeCAD's Part module, which a mesh surface's first recompute does not need)."""
+    if name in _SHAPE_API:
+        from . import shape_api
+        return getattr(shape_api, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -120,11 +120,11 @@ class Topology:
         pos = np.searchsorted(sd, reverse)
         pos = np.minimum(pos, len(sd) - 1)
         found = sd[pos] == reverse
-        twin = np.where(found, order[pos], -1)
+        twin = np.where(found, order[pos], -1).astype(INDEX)
         # one edge per pair: the half-edge with a<b, or the only one on a boundary
         primary = (twin < 0) | (a < b)
-        e0 = np.flatnonzero(primary)
-        edge_he = np.stack([e0, twin[e0]], axis=1)
+        e0 = np.flatnonzero(primary).astype(INDEX)
+        edge_he = np.stack([e0, twin[e0]], axis=1)   # INDEX like every level's (one kernel type)
         topo = cls(n_vertices, face_offsets, face_indices, twin, edge_he)
         topo._check_manifold_vertices()
         return topo
@@ -142,8 +142,8 @@ class Topology:
         sd = directed[order]
         reverse = _key(b, a, n)
         pos = np.minimum(np.searchsorted(sd, reverse), len(sd) - 1)
-        t.he_twin = np.where(sd[pos] == reverse, order[pos], -1)
-        e0 = np.flatnonzero((t.he_twin < 0) | (a < b))
+        t.he_twin = np.where(sd[pos] == reverse, order[pos], -1).astype(INDEX)
+        e0 = np.flatnonzero((t.he_twin < 0) | (a < b)).astype(INDEX)
         t.edge_he = np.stack([e0, t.he_twin[e0]], axis=1)
         t.n_edges = len(e0)
         return t
