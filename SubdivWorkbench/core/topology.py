@@ -56,6 +56,8 @@ class Topology:
     @property
     def he_twin(self):
         self._resolve()
+        if self._he_twin is None and self._edge_he is not None:    # a builder that left it out
+            self._he_twin = twins_from_edges(self._edge_he, self.n_halfedges)
         return self._he_twin
 
     @he_twin.setter
@@ -326,7 +328,13 @@ class Topology:
     @property
     def he_ring_position(self):
         """Index of each half-edge in its origin's counter-clockwise ring."""
-        self.vertex_rings()
+        offsets, corners = self.vertex_rings()
+        rings = self._cache["rings"]
+        if rings[2] is None:             # a builder that left it out: from the rings
+            pos = np.empty(self.n_halfedges, dtype=INDEX)
+            pos[corners] = np.arange(len(corners), dtype=INDEX) - np.repeat(
+                offsets[:-1], np.diff(offsets))
+            self._cache["rings"] = (offsets, corners, pos)
         return self._cache["rings"][2]
 
     def faces_list(self):
@@ -389,7 +397,7 @@ def refine_primal(t):
         cedge = np.empty((2 * ne + nh, 2), dtype=INDEX)
         che = np.empty(4 * nh, dtype=INDEX)
         _split_edges(quad, nxt, prv, phe, pedge, ne, cedge, che)
-        return twins_from_edges(cedge, 4 * nh), cedge, che
+        return None, cedge, che           # twins from the edges when asked (he_twin)
 
     offsets = 4 * np.arange(nh + 1, dtype=INDEX)
     child = Topology(nv + ne + t.n_faces, offsets, fi, None, None, n_edges=2 * ne + nh,
@@ -594,13 +602,12 @@ def _primal_child_rings(r_off, r_he, quad, nxt, edge_he, face_sizes, child):
     """
     offsets = np.empty(child.n_vertices + 1, dtype=INDEX)
     corners = np.empty(child.n_halfedges, dtype=INDEX)
-    pos = np.empty(child.n_halfedges, dtype=INDEX)
-    _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, corners, pos)
-    return offsets, corners, pos
+    _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, corners)
+    return offsets, corners, None        # he_ring_position from the rings when asked
 
 
 @njit
-def _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, corners, pos):
+def _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, corners):
     k = 0
     row = 0
     for v in range(len(r_off) - 1):
@@ -608,7 +615,6 @@ def _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, c
         for i in range(r_off[v + 1] - r_off[v]):
             c = 4 * r_he[r_off[v] + i]
             corners[k] = c
-            pos[c] = i
             k += 1
         row += 1
     for e in range(len(edge_he)):
@@ -620,14 +626,11 @@ def _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, c
             ring = (4 * a + 1, 4 * nb + 3, 4 * b + 1, 4 * na + 3)
             for i in range(4):
                 corners[k] = ring[i]
-                pos[ring[i]] = i
                 k += 1
         else:
             c0, c1 = 4 * na + 3, 4 * a + 1
             corners[k] = c0
-            pos[c0] = 0
             corners[k + 1] = c1
-            pos[c1] = 1
             k += 2
         row += 1
     h = 0
@@ -636,7 +639,6 @@ def _primal_rings_kernel(r_off, r_he, quad, nxt, edge_he, face_sizes, offsets, c
         for i in range(face_sizes[f]):
             c = 4 * h + 2
             corners[k] = c
-            pos[c] = i
             k += 1
             h += 1
         row += 1
