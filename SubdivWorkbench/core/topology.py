@@ -562,28 +562,16 @@ def refine_dual(t):
     child = Topology(nh + 2 * nb, offsets, indices, None, None, n_edges=4 * ne + len(bdi),
                      lazy=twins_and_edges)
     he_edge, face_indices = t.he_edge, t.face_indices
-    edge_first = t.edge_he[:, 0]
+    edge_first = np.ascontiguousarray(t.edge_he[:, 0])
 
     def rings():
         # corner h: [F-face h, E-face of edge(prev h), V-face of its vertex, E-face of edge(h)];
         # B0(s): [E-face B0 -> B1, V-face B0 -> c(s)]; B1(s): [V-face closing, E-face B1 -> ...]
-        e, ep_ = he_edge, he_edge[prv]
-        own = np.where(edge_first[e] == np.arange(nh), 1, 3)
-        prev_own = np.where(edge_first[ep_] == prv, 0, 2)
-        v = face_indices
-        corner = np.stack([np.arange(nh, dtype=INDEX), nh + 4 * ep_ + prev_own,
-                           v_start[v] + is_bd[v] + ring_pos, nh + 4 * e + own], axis=1)
-        es = he_edge[boundary]
-        vb, wb = face_indices[boundary], face_indices[nxt[boundary]]
-        bpts = np.stack([nh + 4 * es + 2, v_start[vb], v_start[wb + 1] - 1, nh + 4 * es + 3], 1)
-        corners = np.concatenate([corner.ravel(), bpts.ravel()])
-        counts = np.concatenate([np.full(nh, 4, dtype=INDEX), np.full(2 * nb, 2, dtype=INDEX)])
-        offs = np.zeros(len(counts) + 1, dtype=INDEX)
-        np.cumsum(counts, out=offs[1:])
-        pos = np.empty(len(indices), dtype=INDEX)
-        pos[corners] = np.concatenate([np.tile(np.arange(4, dtype=INDEX), nh),
-                                       np.tile(np.arange(2, dtype=INDEX), 2 * nb)])
-        return offs, corners, pos
+        offsets = np.empty(nh + 2 * nb + 1, dtype=INDEX)
+        corners = np.empty(len(indices), dtype=INDEX)
+        _dual_rings_kernel(he_edge, prv, edge_first, face_indices, v_start, is_bd, ring_pos,
+                           boundary, nxt, offsets, corners)
+        return offsets, corners, None    # he_ring_position from the rings when asked
 
     child._ring_builder = rings
     # boundary points by arithmetic (B0, B1 of each boundary half-edge), so the limit of a
@@ -591,6 +579,38 @@ def refine_dual(t):
     child._cache["bd_vertices"] = np.concatenate([np.zeros(nh, dtype=bool),
                                                   np.ones(2 * nb, dtype=bool)])
     return child, boundary
+
+
+@njit
+def _dual_rings_kernel(he_edge, prv, edge_first, face_indices, v_start, is_bd, ring_pos,
+                       boundary, nxt, offsets, corners):
+    """Counter-clockwise corner rings of a Doo-Sabin level from its parent (see
+    :func:`refine_dual`): four per old corner, two per boundary point."""
+    nh = len(he_edge)
+    for h in range(nh):
+        e, p = he_edge[h], prv[h]
+        ep = he_edge[p]
+        v = face_indices[h]
+        k = 4 * h
+        offsets[h] = k
+        corners[k] = h
+        corners[k + 1] = nh + 4 * ep + (0 if edge_first[ep] == p else 2)
+        corners[k + 2] = v_start[v] + (1 if is_bd[v] else 0) + ring_pos[h]
+        corners[k + 3] = nh + 4 * e + (1 if edge_first[e] == h else 3)
+    k = 4 * nh
+    for q in range(len(boundary)):
+        b = boundary[q]
+        es = he_edge[b]
+        vb, wb = face_indices[b], face_indices[nxt[b]]
+        r = nh + 2 * q
+        offsets[r] = k
+        corners[k] = nh + 4 * es + 2
+        corners[k + 1] = v_start[vb]
+        offsets[r + 1] = k + 2
+        corners[k + 2] = v_start[wb + 1] - 1
+        corners[k + 3] = nh + 4 * es + 3
+        k += 4
+    offsets[nh + 2 * len(boundary)] = k
 
 
 def _primal_child_rings(r_off, r_he, quad, nxt, edge_he, face_sizes, child):
