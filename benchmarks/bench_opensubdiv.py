@@ -16,7 +16,9 @@ with ``limit=True``: positions and normals; OpenSubdiv: refine + interpolate +
 ``Plan.apply``, level by level, double; OpenSubdiv: its composed stencil table by
 ``Osd::CpuEvaluator::EvalStencils`` in float, and ``StencilTable::UpdateValues`` in double).
 Also printed, from our side only: Doo-Sabin limit / refine, NURSS cubic with random knots and
-limits / Catmull-Clark with limits, and the numba kernels' one-time compile and warm-cache start.
+limits / Catmull-Clark with limits, the numba kernels' one-time compile and warm-cache start,
+Catmull-Clark refine's time per output point at level 7 over level 5 (12.7M and 792k points)
+and its peak memory per output point (tracemalloc).
 """
 
 import argparse
@@ -37,7 +39,8 @@ TARGETS = {"refine / OpenSubdiv refine+interpolate": 0.5,
            "re-apply / OpenSubdiv stencils (float)": 1.0,
            "CC limit / CC refine": 1.5,
            "DS limit / DS refine": 2.0,
-           "NURSS cubic limit (random knots) / CC limit": 3.0}
+           "NURSS cubic limit (random knots) / CC limit": 3.0,
+           "CC level 7 / level 5 time per point": 1.2}
 
 
 def osd_program():
@@ -144,6 +147,40 @@ def compile_times():
     return runs[0], runs[1]
 
 
+def scaling_and_memory(repeat=3):
+    """Catmull-Clark refine of the rook in a child process: time per output point at level 7
+    over level 5 (best of ``repeat`` / 2), and the peak memory (tracemalloc) per output point
+    at level 5, refine and with the limit."""
+    code = ("import sys, json; sys.path.insert(0, %r); sys.path.insert(0, %r)\n"
+            "import bench_opensubdiv as b\n"
+            "print(json.dumps(b._scaling_here(%d)))" % (ROOT, HERE, repeat))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    if out.returncode:
+        raise RuntimeError(out.stderr[-2000:])
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _scaling_here(repeat):
+    import tracemalloc
+
+    from SubdivWorkbench.core import make_subdivider
+    rook = make_cages()["rook"]
+    cc = make_subdivider("catmull-clark")
+    cc.refine(rook, 1, limit=True)
+    res = {}
+    for lv, rep in ((5, repeat), (7, max(1, repeat // 2))):
+        n = cc.estimate(rook, lv)
+        res[f"ns_per_point_{lv}"] = _best(lambda: cc.refine(rook, lv), rep) / n * 1e9
+    for limit in (False, True):
+        tracemalloc.start()
+        out = cc.refine(rook, 5, limit=limit)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        res["bytes_per_point" + ("_limit" if limit else "")] = peak / out.n_vertices
+        del out
+    return res
+
+
 def run(levels=5, repeat=5, rounds=2, verbose=True):
     cages = make_cages()
     exe = osd_program()
@@ -186,6 +223,9 @@ def run(levels=5, repeat=5, rounds=2, verbose=True):
         ratios["refine / OpenSubdiv refine+interpolate"] = o["refine"] / s["refine_interpolate"]
         ratios["re-apply / OpenSubdiv stencils (float)"] = o["apply"] / s["stencils_float"]
     compile_s, warm_s = compile_times()
+    scale = scaling_and_memory()
+    ratios["CC level 7 / level 5 time per point"] = scale["ns_per_point_7"] / \
+        scale["ns_per_point_5"]
     if verbose:
         print("\ntargets (rook, level 5):")
         for k, target in TARGETS.items():
@@ -194,7 +234,11 @@ def run(levels=5, repeat=5, rounds=2, verbose=True):
                 print(f"  {k:46s} {ratios[k]:6.2f}  (<= {target})  {flag}")
         print(f"  numba: first refinement in a fresh process {compile_s:.2f} s with an empty "
               f"cache (one-time compile), {warm_s:.2f} s with a warm cache (<= 0.5)")
-    return {"results": results, "ratios": ratios, "compile_s": compile_s, "warm_s": warm_s}
+        print(f"  CC refine peak memory per output point (tracemalloc, level 5): "
+              f"{scale['bytes_per_point']:.0f} bytes (<= 120), with the limit "
+              f"{scale['bytes_per_point_limit']:.0f}")
+    return {"results": results, "ratios": ratios, "compile_s": compile_s, "warm_s": warm_s,
+            "scaling": scale}
 
 
 def main(argv=None):
