@@ -190,3 +190,16 @@ def test_limit_operators_apply_their_matrices(scheme):
         ok = length[:, 0] > 1e-9
         np.testing.assert_allclose(nrm[ok], (n / np.where(length > 0, length, 1))[ok], rtol=0,
                                    atol=1e-10, err_msg=name)
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-70, 1e-50, 1.0, 1e50, 1e70, 1e300])
+def test_unit_normals_are_numpys_at_any_scale(scale):
+    """``unit_normals`` (both of ``_unit_cross``'s branches: direct inside float64's comfortable
+    range, rescaled outside it) = numpy's cross product of the vectors scaled to 1."""
+    from SubdivWorkbench.core.stencils import unit_normals
+    rng = np.random.default_rng(11)
+    t1, t2 = rng.standard_normal((2, 200, 3))
+    ref = np.cross(t1, t2)
+    ref /= np.linalg.norm(ref, axis=1, keepdims=True)
+    np.testing.assert_allclose(unit_normals(t1 * scale, t2 * scale), ref, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(unit_normals(t1 * scale, t2), ref, rtol=0, atol=1e-13)
