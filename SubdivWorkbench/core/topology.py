@@ -413,6 +413,8 @@ def refine_primal(t):
     sizes = t.face_sizes
     child._ring_builder = lambda: _primal_child_rings(r_off, r_he, quad, nxt, pedge, sizes,
                                                       child)
+    if quad:       # what a closed smooth limit reads instead of this level's rings (QuadLimit)
+        child._split_parent = (r_off, r_he, pfi, phe, pedge, nv, ne, t.n_faces)
     return child
 
 

@@ -203,3 +203,28 @@ def test_unit_normals_are_numpys_at_any_scale(scale):
     ref /= np.linalg.norm(ref, axis=1, keepdims=True)
     np.testing.assert_allclose(unit_normals(t1 * scale, t2 * scale), ref, rtol=0, atol=1e-13)
     np.testing.assert_allclose(unit_normals(t1 * scale, t2), ref, rtol=0, atol=1e-13)
+
+
+def test_closed_smooth_limit_from_the_parent_level_is_the_rings():
+    """A closed level with nothing sharp takes its limit rows from the parent's rings and edges
+    (no rings of its own): the same points and normals as the ring kernel, and as its matrices
+    (scipy) to 1e-12."""
+    from SubdivWorkbench.core.schemes.catmull_clark import QuadLimit
+    rng = np.random.default_rng(8)
+    p, f = mixed_cage()
+    for cage in (Cage(CUBE_POINTS, CUBE_FACES), Cage(p, f)):
+        last = make_subdivider("catmull-clark").plan(cage, 3).result
+        pts = rng.standard_normal((last.n_vertices, 3))
+        op = QuadLimit(last, None, None)
+        assert op._parent is not None and "rings" not in last.topology._cache
+        pos, nrm = op.apply(pts)
+        ring_op = QuadLimit(last, None, None)
+        ring_op._parent = None                      # the rings of the level itself
+        pos_r, nrm_r = ring_op.apply(pts)
+        np.testing.assert_allclose(pos, pos_r, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(nrm, nrm_r, rtol=0, atol=1e-13)
+        L, T1, T2 = op.matrices()
+        np.testing.assert_allclose(pos, L @ pts, rtol=0, atol=1e-12)
+        n = np.cross(T1 @ pts, T2 @ pts)
+        np.testing.assert_allclose(nrm, n / np.linalg.norm(n, axis=1, keepdims=True), rtol=0,
+                                   atol=1e-10)

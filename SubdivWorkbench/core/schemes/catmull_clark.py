@@ -366,17 +366,23 @@ class QuadLimit:
         t = cage.topology
         nv = t.n_vertices
         self.n_rows = nv
-        r_off, r_he = t.vertex_rings()
-        bd = t.boundary_vertex_mask
-        self.nmax = int((np.diff(r_off) + bd).max()) if nv else 1
+        self._t = t
+        self._ring_args = None
+        # a closed, smooth level split from quads: its rows from the parent's rings and edges
+        # (refine_primal's _split_parent), without this level's rings
+        self._parent = getattr(t, "_split_parent", None) if rule is None else None
+        if self._parent is not None:
+            self.nmax = max(int(np.diff(self._parent[0]).max(initial=0)), 4)
+        else:
+            r_off = self._ring[0]
+            self.nmax = int((np.diff(r_off) + self._ring[3]).max()) if nv else 1
         self.tables = smooth_limit_tables(self.nmax)
-        self._r_off, self._bd = r_off, bd
-        self._ring = (r_off, r_he, t.face_indices, bd)
         self._layout = None                 # the full rows' (start, idx), for matrices()
         self.rows = np.zeros(0, dtype=np.int64)
         self.special = None
         if rule is None:
             return
+        bd = t.boundary_vertex_mask
         sharp = s_edge > 0
         if (sharp & ~t.boundary_edge_mask).any():
             n_sharp = np.bincount(t.edge_vertices.ravel(),
@@ -416,6 +422,24 @@ class QuadLimit:
         self.rows = rows
         self.special = tuple(mats)
 
+    @property
+    def _ring(self):
+        """``(r_off, r_he, face_indices, boundary mask)`` of this level (rings made when
+        first asked)."""
+        if self._ring_args is None:
+            t = self._t
+            r_off, r_he = t.vertex_rings()
+            self._ring_args = (r_off, r_he, t.face_indices, t.boundary_vertex_mask)
+        return self._ring_args
+
+    @property
+    def _r_off(self):
+        return self._ring[0]
+
+    @property
+    def _bd(self):
+        return self._ring[3]
+
     def _columns(self, verts):
         """CSR layout ``(start, idx)`` of the rows of ``verts``."""
         r_off, bd = self._r_off, self._bd
@@ -453,7 +477,11 @@ class QuadLimit:
         n = self.n_rows
         pos = np.empty((n, 3))
         nrm = np.empty((n, 3)) if normals else _NO_POINTS
-        _smooth_limit_apply(*self._ring, self.nmax, *self.tables, normals, p, pos, nrm)
+        if self._parent is not None:
+            _smooth_limit_from_parent(*self._parent, self.nmax, *self.tables, normals, p, pos,
+                                      nrm)
+        else:
+            _smooth_limit_apply(*self._ring, self.nmax, *self.tables, normals, p, pos, nrm)
         if self.special is not None:
             if normals:
                 pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
@@ -575,6 +603,81 @@ def _smooth_limit_apply(r_off, r_he, face_indices, bd, nmax, L, T1, T2, normals,
             nrm[v, 0] = n0
             nrm[v, 1] = n1
             nrm[v, 2] = n2
+
+
+@njit
+def _smooth_limit_from_parent(r_off, r_he, fi, he_edge, edge_he, nv, ne, nf, nmax, L, T1, T2,
+                              normals, x, pos, nrm):
+    """:func:`_smooth_limit_apply` on a closed level split from a quad level (the parent's
+    rings ``r_off, r_he``, face indices, half-edge edges and edges): each row's spokes and
+    corners by index arithmetic on the parent, in this level's ring order (see
+    ``topology._primal_child_rings``), so this level needs no rings; the same sums in the same
+    order. Vertex point of ``v``: spokes the edge points of its ring, corners the face points.
+    Edge point of ``a | b``: spokes ``F(a), u, F(b), w``, corners the edge points of ``prev a,
+    next b, prev b, next a``. Face point: spokes the edge points of ``prev h``, corners the
+    vertex points of ``h``, for its corners ``h``."""
+    K = nmax + 1
+    W = 2 * K + 1
+    sp = np.empty(nmax, dtype=np.int64)
+    co = np.empty(nmax, dtype=np.int64)
+    for r in range(nv + ne + nf):
+        if r < nv:
+            a = r_off[r]
+            m = r_off[r + 1] - a
+            for i in range(m):
+                h = r_he[a + i]
+                sp[i] = nv + he_edge[h]
+                co[i] = nv + ne + (h >> 2)
+        elif r < nv + ne:
+            e = r - nv
+            m = 4
+            a, b = edge_he[e, 0], edge_he[e, 1]
+            na, pa = (a & ~3) | ((a + 1) & 3), (a & ~3) | ((a + 3) & 3)
+            nb, pb = (b & ~3) | ((b + 1) & 3), (b & ~3) | ((b + 3) & 3)
+            sp[0], sp[1], sp[2], sp[3] = nv + ne + (a >> 2), fi[nb], nv + ne + (b >> 2), fi[na]
+            co[0], co[1] = nv + he_edge[pa], nv + he_edge[nb]
+            co[2], co[3] = nv + he_edge[pb], nv + he_edge[na]
+        else:
+            f = r - nv - ne
+            m = 4
+            for i in range(4):
+                sp[i] = nv + he_edge[4 * f + ((i + 3) & 3)]
+                co[i] = fi[4 * f + i]
+        base = np.uintp(m * W)
+        j = np.uintp(r)
+        w0, w1, w2 = L[base], T1[base], T2[base]
+        x0, x1, x2 = x[j, 0], x[j, 1], x[j, 2]
+        p0, p1, p2 = w0 * x0, w0 * x1, w0 * x2
+        u0, u1, u2 = w1 * x0, w1 * x1, w1 * x2
+        t0, t1, t2 = w2 * x0, w2 * x1, w2 * x2
+        for i in range(m):
+            js = np.uintp(sp[i])
+            jc = np.uintp(co[i])
+            es = base + np.uintp(1 + i)
+            ec = base + np.uintp(K + 1 + i)
+            s0, s1, s2 = x[js, 0], x[js, 1], x[js, 2]
+            c0, c1, c2 = x[jc, 0], x[jc, 1], x[jc, 2]
+            ws, wc = L[es], L[ec]
+            p0 += ws * s0 + wc * c0
+            p1 += ws * s1 + wc * c1
+            p2 += ws * s2 + wc * c2
+            if normals:
+                ws, wc = T1[es], T1[ec]
+                u0 += ws * s0 + wc * c0
+                u1 += ws * s1 + wc * c1
+                u2 += ws * s2 + wc * c2
+                ws, wc = T2[es], T2[ec]
+                t0 += ws * s0 + wc * c0
+                t1 += ws * s1 + wc * c1
+                t2 += ws * s2 + wc * c2
+        pos[r, 0] = p0
+        pos[r, 1] = p1
+        pos[r, 2] = p2
+        if normals:
+            n0, n1, n2 = _unit_cross(u0, u1, u2, t0, t1, t2)
+            nrm[r, 0] = n0
+            nrm[r, 1] = n1
+            nrm[r, 2] = n2
 
 
 @njit
