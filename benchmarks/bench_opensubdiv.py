@@ -17,8 +17,8 @@ with ``limit=True``: positions and normals; OpenSubdiv: refine + interpolate +
 ``Osd::CpuEvaluator::EvalStencils`` in float, and ``StencilTable::UpdateValues`` in double).
 Also printed, from our side only: Doo-Sabin limit / refine, NURSS cubic with random knots and
 limits / Catmull-Clark with limits, the numba kernels' one-time compile and warm-cache start,
-Catmull-Clark refine's time per output point at level 7 over level 5 (12.7M and 792k points)
-and its peak memory per output point (tracemalloc).
+Catmull-Clark refine's time per output point at level 7 over level 5 (12.7M and 792k points,
+CPU time) and its peak memory per output point (tracemalloc).
 """
 
 import argparse
@@ -88,12 +88,12 @@ def ours(cage_name, levels, repeat):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def _best(fn, repeat):
+def _best(fn, repeat, clock=time.perf_counter):
     best = float("inf")
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, clock() - t0)
         del out
     return best
 
@@ -149,8 +149,9 @@ def compile_times():
 
 def scaling_and_memory(repeat=3):
     """Catmull-Clark refine of the rook in a child process: time per output point at level 7
-    over level 5 (best of ``repeat`` / 2), and the peak memory (tracemalloc) per output point
-    at level 5, refine and with the limit."""
+    over level 5 (best of ``repeat`` / 2; the process's CPU time, as the other jobs on a shared
+    machine stretch a 1-3 s level 7 more than wall-clock comparisons can absorb), and the peak
+    memory (tracemalloc) per output point at level 5, refine and with the limit."""
     code = ("import sys, json; sys.path.insert(0, %r); sys.path.insert(0, %r)\n"
             "import bench_opensubdiv as b\n"
             "print(json.dumps(b._scaling_here(%d)))" % (ROOT, HERE, repeat))
@@ -170,7 +171,8 @@ def _scaling_here(repeat):
     res = {}
     for lv, rep in ((5, repeat), (7, max(1, repeat // 2))):
         n = cc.estimate(rook, lv)
-        res[f"ns_per_point_{lv}"] = _best(lambda: cc.refine(rook, lv), rep) / n * 1e9
+        res[f"ns_per_point_{lv}"] = _best(lambda: cc.refine(rook, lv), rep,
+                                          clock=time.process_time) / n * 1e9
     for limit in (False, True):
         tracemalloc.start()
         out = cc.refine(rook, 5, limit=limit)
