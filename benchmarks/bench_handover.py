@@ -100,9 +100,10 @@ def main():
           f"(target <= 1.0)")
     print("Status:", obj.Status)
     FreeCAD.closeDocument(doc.Name)
-    t_import, t_first = fresh_first_execute(args.levels)
+    t_import, t_first, cpu_first = fresh_first_execute(args.levels)
     print(f"fresh process: import of the workbench {t_import:.3f} s, first execute (kernels "
-          f"from the cache, plan, hand-over) {t_first:.3f} s (target <= 1.0)")
+          f"from the cache, plan, hand-over) {t_first:.3f} s, {cpu_first:.3f} s CPU "
+          f"(target <= 1.0); / FreeCAD's read {t_first / t_read:.2f}")
 
 
 FRESH = """
@@ -118,19 +119,19 @@ from SubdivWorkbench.core import Cage
 t1 = time.perf_counter()
 cage = Cage(*primitives.torus(sides=8, rings=4))
 doc = FreeCAD.newDocument("fresh")
-t2 = time.perf_counter()
+t2, c2 = time.perf_counter(), time.process_time()
 obj = sw.make_subdiv_surface(points=cage.points, faces=cage.faces, levels=%d, doc=doc)
 doc.recompute()
-t3 = time.perf_counter()
+t3, c3 = time.perf_counter(), time.process_time()
 assert obj.isValid(), obj.Status
-print(t1 - t0, t3 - t2)
+print(t1 - t0, t3 - t2, c3 - c2)
 """
 
 
 def fresh_first_execute(levels, repeat=2):
     """A SubdivSurface's first recompute in a fresh process after FreeCAD's start (the compiled
     kernels loaded from their cache, the workbench's modules imported): best ``(import,
-    first execute)`` seconds of ``repeat`` processes."""
+    first execute, its CPU time)`` seconds of ``repeat`` processes."""
     import subprocess
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     runs = []
@@ -138,7 +139,7 @@ def fresh_first_execute(levels, repeat=2):
         out = subprocess.run([sys.executable, "-c", FRESH % (root, levels)], capture_output=True,
                              text=True, check=True)
         runs.append(tuple(float(x) for x in out.stdout.strip().splitlines()[-1].split()))
-    return min(r[0] for r in runs), min(r[1] for r in runs)
+    return tuple(min(r[k] for r in runs) for k in range(3))
 
 
 def run():
