@@ -14,6 +14,8 @@ differences handled elsewhere, each with its test:
 - Plain Python start-up: 1.0's Part needs ``Mod/Part`` on ``sys.path``
   (:func:`SubdivWorkbench.headless.start_freecad`).
 - Qt: ``from PySide import QtCore, QtGui`` is FreeCAD's own shim in every version.
+- Recompute errors: 1.0 prints ``<Label>: <message>`` after a document recompute, 0.20.2 does
+  not (:func:`freecad_prints_recompute_errors`, used by :mod:`.failure`).
 """
 
 import FreeCAD
@@ -32,3 +34,12 @@ def translate(context, text):
 def QT_TRANSLATE_NOOP(context, text):   # noqa: N802 - Qt's name
     """Marks ``text`` for translation (lupdate reads it) and returns it unchanged."""
     return text
+
+
+def freecad_prints_recompute_errors():
+    """Whether ``Document.recompute`` prints ``<Label>: <message>`` for each object left in error
+    (FreeCAD 1.0; 0.20.2 prints only the traceback of a Python feature's exception)."""
+    try:
+        return int(FreeCAD.Version()[0]) >= 1
+    except (ValueError, IndexError, TypeError):
+        return True

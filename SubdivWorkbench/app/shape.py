@@ -188,7 +188,7 @@ class SubdivShape(StoredState):
             error = None
         except Exception as exc:
             error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
-        if error is not None:          # reported; FreeCAD shows one frame (see app/failure.py)
+        if error is not None:          # reported once (see app/failure.py)
             raise error from None
         shape.Placement = obj.Placement
         obj.Shape = shape

@@ -240,7 +240,7 @@ class SubdivSurface(StoredState):
             error = None
         except Exception as exc:
             error = failure.report(obj, exc, lambda text: set_if_changed(obj, "Status", text))
-        if error is not None:          # reported; FreeCAD shows one frame (see app/failure.py)
+        if error is not None:          # reported once (see app/failure.py)
             raise error from None
         self._positions = pos
         mesh.Placement = obj.Placement

@@ -51,6 +51,19 @@ def report_text():
     return report_view().toPlainText()
 
 
+#: FreeCAD 0.20.2's own note after any recompute that left an object in error (1.0 instead
+#: prints "<Label>: <message>" for each such object, which is the line the workbench prints on
+#: 0.20.2)
+FREECAD_NOTE = "Recompute failed! Please check report view."
+
+
+def report_lines():
+    """The report view's lines without their time stamps and FreeCAD's note above."""
+    import re
+    lines = [re.sub(r"^\d\d:\d\d:\d\d(\.\d+)?\s+", "", ln) for ln in report_text().splitlines()]
+    return [ln for ln in lines if ln.strip() and ln.strip() != FREECAD_NOTE]
+
+
 def run(name):
     FreeCADGui.runCommand(name, 0)
     process()
@@ -188,10 +201,29 @@ try:
         assert not surf.isValid()
         assert sphere.ViewObject.Visibility, "the sphere was hidden"
         text = report_text()
-        ours = [ln for ln in text.splitlines() if "curved faces cannot be a cage" in ln]
-        assert ours and "curved faces cannot be a cage" in surf.Status, (text, surf.Status)
-        assert "undefined curve type" not in text, text
-        assert text.count("Traceback") <= 1 and len(text.splitlines()) <= 7, text
+        lines = report_lines()
+        # one line, naming the object and the reason; no traceback, no internal TypeError
+        assert len(lines) == 1, text
+        assert lines[0].startswith(f"{surf.Label}: ") and \
+            "curved faces cannot be a cage" in lines[0], text
+        assert "curved faces cannot be a cage" in surf.Status, surf.Status
+        assert "Traceback" not in text and "undefined curve type" not in text, text
+        shot("failed_surface_source_shown")
+        # the same once more for a recompute of that object alone, and for a document recompute
+        report_view().clear()
+        surf.touch()
+        surf.recompute()
+        again = report_lines()
+        report_view().clear()
+        surf.touch()
+        doc.recompute()
+        third = report_lines()
+        assert again == lines and third == lines, (again, third, lines)
+        assert not surf.isValid() and "Invalid" in surf.State, surf.State
+        # the report view shows other errors again afterwards
+        FreeCAD.Console.PrintError("an error printed after the failure\n")
+        assert "an error printed after the failure" in report_text()
+        report_view().clear()
         doc.removeObject(surf.Name)
         doc.removeObject(sphere.Name)
         doc.recompute()
@@ -207,7 +239,7 @@ try:
             surf.Scheme = "loop"        # a quad cage: loop refuses it
             doc.recompute()
             text = report_text()
-            assert "Traceback" in text and "build_cage" in text or "_compute" in text, text
+            assert "Traceback" in text and ("build_cage" in text or "_compute" in text), text
         finally:
             prefs.reset("DebugTracebacks")
             surf.Scheme = "catmull-clark"

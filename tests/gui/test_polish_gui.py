@@ -30,7 +30,8 @@ EXPECTED = [
 
 class TestPolishGui(unittest.TestCase):
     def test_what_the_user_sees(self):
-        check_gui_script(self, "polish_gui_script.py", EXPECTED, timeout=400, tail=8)
+        check_gui_script(self, "polish_gui_script.py", EXPECTED, timeout=400, tail=8,
+                         keep_shots_env="SUBDIV_KEEP_SHOTS")
 
 
 if __name__ == "__main__":
