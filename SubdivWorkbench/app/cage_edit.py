@@ -28,7 +28,7 @@ import FreeCAD
 
 from ..core import CageError, cage_ops
 from ..core import io as cage_io
-from . import edgedata
+from . import compat, edgedata
 from .surface import is_subdiv_surface
 
 #: the properties an edit may change (saved before, put back on error)
@@ -194,20 +194,9 @@ def export_cage(surf, path):
 
 # ---- the one undo step ---------------------------------------------------------------------------
 def _open(doc, title):
-    """Open a transaction named ``title`` unless one is open; whether this call opened it.
-
-    A document that keeps no undo (``UndoMode`` 0, the headless default) gets none: there
-    ``openTransaction`` would leave an application-wide active transaction that its
-    ``commitTransaction`` does not close (FreeCAD 0.20 and 1.0), and the next document with undo
-    would record into it."""
-    if not getattr(doc, "UndoMode", 1):
-        return False
-    active = FreeCAD.getActiveTransaction() if hasattr(FreeCAD, "getActiveTransaction") \
-        else (doc.HasPendingTransaction or None)
-    if active:
-        return False
-    doc.openTransaction(title)
-    return True
+    """Open a transaction named ``title`` unless one is open; whether this call opened it (none on
+    a document without undo: :func:`.compat.open_transaction`)."""
+    return compat.open_transaction(doc, title)
 
 
 def _one_step(surf, title, fn):

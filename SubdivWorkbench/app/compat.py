@@ -43,3 +43,21 @@ def freecad_prints_recompute_errors():
         return int(FreeCAD.Version()[0]) >= 1
     except (ValueError, IndexError, TypeError):
         return True
+
+
+def open_transaction(doc, title):
+    """Open an undo step named ``title`` on ``doc`` unless one is open already; whether this call
+    opened it (then the caller commits or aborts it, else the outer step's owner does).
+
+    A document that keeps no undo (``UndoMode`` 0, the headless default) gets none: there
+    ``openTransaction`` leaves an application-wide active transaction that its
+    ``commitTransaction`` does not close (0.20.2 and 1.0), and the next document with undo
+    records its changes into that step."""
+    if not getattr(doc, "UndoMode", 1):
+        return False
+    active = FreeCAD.getActiveTransaction() if hasattr(FreeCAD, "getActiveTransaction") \
+        else (doc.HasPendingTransaction or None)
+    if active:
+        return False
+    doc.openTransaction(title)
+    return True

@@ -11,7 +11,7 @@ import FreeCAD
 import FreeCADGui
 
 from ..app import api, failure, preferences, progress
-from ..app.compat import QT_TRANSLATE_NOOP, translate
+from ..app.compat import QT_TRANSLATE_NOOP, open_transaction, translate
 from ..app.surface import is_subdiv_surface, max_levels
 from ..core import CageError
 from . import icon_path
@@ -59,21 +59,25 @@ def cancellable_step(doc, name, fn):
     Returns ``(result, cancelled)``; a refusal (``CageError``) is reported in one line and gives
     ``(None, False)``, another error is reported and raised."""
     before = progress.cancel_count()
-    doc.openTransaction(name)
+    own = open_transaction(doc, name)       # none on a document without undo
     try:
         result = fn()
     except CageError as exc:            # a refusal (checked before anything was added)
-        doc.abortTransaction()
+        if own:
+            doc.abortTransaction()
         failure.refused(name, exc)
         return None, False
     except Exception as exc:
-        doc.abortTransaction()
+        if own:
+            doc.abortTransaction()
         failure.refused(name, exc)
         raise
     if progress.cancel_count() == before:
-        doc.commitTransaction()
+        if own:
+            doc.commitTransaction()
         return result, False
-    doc.abortTransaction()
+    if own:
+        doc.abortTransaction()
     doc.recompute()             # the kept plans make this a quick re-apply
     FreeCAD.Console.PrintMessage(translate("SubdivWorkbench", "Cancelled") + f": {name}\n")
     return None, True

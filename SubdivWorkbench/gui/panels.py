@@ -9,7 +9,7 @@ import FreeCADGui
 from PySide import QtGui
 
 from ..app import api, failure
-from ..app.compat import QT_TRANSLATE_NOOP, translate
+from ..app.compat import QT_TRANSLATE_NOOP, open_transaction, translate
 from . import icon_path
 from .cage_editor_panel import CageEditPanel as EdgePanel  # noqa: F401 - the old panel's name
 
@@ -18,15 +18,19 @@ ACTIVE = None
 
 
 def transaction(document, name, fn, *args, **kwargs):
-    """Run ``fn`` as one undo step; on failure abort it, report it in one line (then re-raise)."""
-    document.openTransaction(name)
+    """Run ``fn`` as one undo step; on failure abort it, report it in one line (then re-raise).
+    Inside a step already open the changes join that one; a document without undo gets none
+    (:func:`.compat.open_transaction`)."""
+    own = open_transaction(document, name)
     try:
         result = fn(*args, **kwargs)
     except Exception as exc:
-        document.abortTransaction()
+        if own:
+            document.abortTransaction()
         failure.refused(name, exc)          # one line (app/failure.py), once
         raise
-    document.commitTransaction()
+    if own:
+        document.commitTransaction()
     return result
 
 

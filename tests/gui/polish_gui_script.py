@@ -461,6 +461,46 @@ try:
         assert max(abs(p.x) for p in obj.CagePoints) > 13.9      # 12 + 2
         return {"width": width, "need": need, "text": text}
 
+    @check("panels and commands on a document without undo leave no undo step open")
+    def _():
+        quiet = FreeCAD.newDocument("NoUndo")
+        quiet.UndoMode = 0
+        process()
+        run("Subdiv_CageCube")
+        panel = panels.ACTIVE
+        assert isinstance(panel, panels.PrimitivePanel), panel
+        panel.accept()                           # panels.transaction
+        process()
+        cube = panel.created
+        assert cube is not None and cube.isValid() and cube.Document == quiet, cube
+        open_after_panel = FreeCAD.getActiveTransaction()
+        level = cube.Levels
+        select(cube)
+        run("Subdiv_LevelUp")                    # commands.cancellable_step
+        open_after_command = FreeCAD.getActiveTransaction()
+        levels = cube.Levels
+        FreeCAD.closeDocument(quiet.Name)
+        process()
+        assert open_after_panel is None and open_after_command is None, \
+            (open_after_panel, open_after_command)
+        assert levels == level + 1, (levels, level)
+        # the document with undo records its own step, named after the command
+        FreeCAD.setActiveDocument(doc.Name)
+        FreeCADGui.setActiveDocument(doc.Name)
+        process()
+        before = {o.Name for o in doc.Objects}
+        run("Subdiv_CagePlane")
+        plane_panel = panels.ACTIVE
+        plane_panel.accept()
+        process()
+        made = {o.Name for o in doc.Objects} - before
+        assert made and doc.UndoNames[0] == "Create cage primitive", (made, doc.UndoNames[:3])
+        assert FreeCAD.getActiveTransaction() is None
+        doc.undo()
+        process()
+        assert not made & {o.Name for o in doc.Objects}, made
+        return doc.UndoNames[:2]
+
     @check("Flat Lines draws the refined quads, not the triangle split")
     def _():
         import SubdivWorkbench as sw

@@ -22,6 +22,7 @@ EXPECTED = [
     "menu: groups with separators, primitives and cage-file sub-menus; distinct icons",
     "export dialogs open in FreeCAD's last-used folder",
     "primitive panel: Quantity fields, scheme choice, tooltips, fits the combo view",
+    "panels and commands on a document without undo leave no undo step open",
     "Flat Lines draws the refined quads, not the triangle split",
     "translations in resources/translations are loaded for the user's language",
     "opening a saved document does not mark it modified; results stay visible",
