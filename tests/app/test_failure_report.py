@@ -41,6 +41,17 @@ SCRIPT = textwrap.dedent("""
     good.Scheme = "loop"            # a quad cage: loop refuses it; the mesh is kept
     doc.recompute()
     say(f"KEPT {good.isValid()} {good.Mesh.CountFacets == facets} {good.Status!r}\\n")
+    say("STEP others\\n")
+    shape = sw.make_subdiv_shape(points=pts, faces=[(0, 1, 2, 3)], doc=doc, solid=False)
+    curve = sw.make_subdiv_curve(points=pts, doc=doc)
+    say(f"MADE {shape.isValid()} {curve.isValid()}\\n")
+    shape.Tolerance = -1.0          # not a distance: refused at recompute
+    curve.Points = [FreeCAD.Vector(0, 0, 0)]      # one point is no curve
+    doc.recompute()
+    say(f"OTHERS {shape.isValid()} {curve.isValid()} {shape.Shape.isNull()} "
+        f"{curve.Shape.isNull()}\\n")
+    doc.removeObject(shape.Name)
+    doc.removeObject(curve.Name)
     say("STEP debug\\n")
     prefs.set("DebugTracebacks", True)
     good.touch()
@@ -92,8 +103,23 @@ class TestOneLinePerFailure(unittest.TestCase):
         self.assertEqual(make[1:], ["STATE False True False"], self.out[-3000:])
         self.assertEqual(self.lines("object"), [why])
         self.assertEqual(self.lines("document"), [why])
-        seen = [ln for s in ("make", "object", "document", "kept") for ln in self.steps[s]]
+        seen = [ln for s in ("make", "object", "document", "kept", "others")
+                for ln in self.steps[s]]
         self.assertFalse([ln for ln in seen if "Traceback" in ln or "File " in ln], seen)
+
+    def test_b_rep_shapes_and_curves_too(self):
+        lines = self.lines("others")
+        # the surfaces that failed above fail again at each document recompute (one line each
+        # time: FreeCAD recomputes an invalid object until it computes)
+        again = [ln for ln in lines if ln.startswith(("SubdivSurface: ", "SubdivSurface001: "))]
+        rest = [ln for ln in lines if ln not in again]
+        self.assertEqual(len(again), 6, lines)
+        self.assertEqual(rest[0], "MADE True True", lines)
+        self.assertEqual(sorted(ln.split(": ")[0:2] for ln in rest[1:-1]),
+                         [["SubdivCurve", "recompute failed"], ["SubdivShape", "recompute failed"]],
+                         lines)
+        self.assertIn("Tolerance must be a distance", "".join(rest))
+        self.assertEqual(rest[-1], "OTHERS False False False False", lines)
 
     def test_errors_show_again_afterwards(self):
         self.assertEqual(self.lines("after"), ["an error printed after the failures"])
