@@ -229,6 +229,28 @@ try:
         doc.recompute()
         return text
 
+    @check("a failed B-rep conversion keeps its surface visible and says why in one line")
+    def _():
+        import SubdivWorkbench as sw
+        from SubdivWorkbench.app import primitives
+        pts, faces = primitives.cube(1e-7)          # below what OCCT's tolerances can sew
+        tiny = sw.make_subdiv_surface(points=pts, faces=faces, levels=1, doc=doc)
+        assert tiny.isValid(), tiny.Status
+        before = {o.Name for o in doc.Objects}
+        report_view().clear()
+        select(tiny)
+        run("Subdiv_ToShape")
+        made = [doc.getObject(n) for n in {o.Name for o in doc.Objects} - before]
+        assert len(made) == 1 and not made[0].isValid(), [o.Name for o in made]
+        assert tiny.ViewObject.Visibility, "the surface was hidden"
+        lines = report_lines()
+        assert len(lines) == 1 and lines[0].startswith(f"{made[0].Label}: recompute failed: ") \
+            and "too small" in lines[0], lines
+        doc.removeObject(made[0].Name)
+        doc.removeObject(tiny.Name)
+        doc.recompute()
+        return lines
+
     @check("DebugTracebacks shows the full traceback")
     def _():
         surf = state["surf"]

@@ -15,6 +15,7 @@ EXPECTED = [
     "B-rep and curve results are visible, with icons; sources hidden and nested",
     "deleting a B-rep result shows its surface again",
     "a failed surface keeps its source visible and says why in one line",
+    "a failed B-rep conversion keeps its surface visible and says why in one line",
     "DebugTracebacks shows the full traceback",
     "ignored values: one note in Status and the report view; colours follow the scheme",
     "long work shows progress; Cancel keeps the previous result",
