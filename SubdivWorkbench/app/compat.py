@@ -14,6 +14,8 @@ differences handled elsewhere, each with its test:
 - Plain Python start-up: 1.0's Part needs ``Mod/Part`` on ``sys.path``
   (:func:`SubdivWorkbench.headless.start_freecad`).
 - Qt: ``from PySide import QtCore, QtGui`` is FreeCAD's own shim in every version.
+- Recompute errors: 1.0 prints ``<Label>: <message>`` after a document recompute, 0.20.2 does
+  not (:func:`freecad_prints_recompute_errors`, used by :mod:`.failure`).
 """
 
 import FreeCAD
@@ -32,3 +34,30 @@ def translate(context, text):
 def QT_TRANSLATE_NOOP(context, text):   # noqa: N802 - Qt's name
     """Marks ``text`` for translation (lupdate reads it) and returns it unchanged."""
     return text
+
+
+def freecad_prints_recompute_errors():
+    """Whether ``Document.recompute`` prints ``<Label>: <message>`` for each object left in error
+    (FreeCAD 1.0; 0.20.2 prints only the traceback of a Python feature's exception)."""
+    try:
+        return int(FreeCAD.Version()[0]) >= 1
+    except (ValueError, IndexError, TypeError):
+        return True
+
+
+def open_transaction(doc, title):
+    """Open an undo step named ``title`` on ``doc`` unless one is open already; whether this call
+    opened it (then the caller commits or aborts it, else the outer step's owner does).
+
+    A document that keeps no undo (``UndoMode`` 0, the headless default) gets none: there
+    ``openTransaction`` leaves an application-wide active transaction that its
+    ``commitTransaction`` does not close (0.20.2 and 1.0), and the next document with undo
+    records its changes into that step."""
+    if not getattr(doc, "UndoMode", 1):
+        return False
+    active = FreeCAD.getActiveTransaction() if hasattr(FreeCAD, "getActiveTransaction") \
+        else (doc.HasPendingTransaction or None)
+    if active:
+        return False
+    doc.openTransaction(title)
+    return True
