@@ -51,10 +51,12 @@ Limit masks (:meth:`NurssCubic.limit_masks`):
 import warnings
 
 import numpy as np
+import scipy.sparse as sp
 
 from .._jit import njit
 from ..cage import Cage
-from ..stencils import Step, coo, rows_matrix
+from ..stencils import (Step, _limit_kernel, coo, csr_apply, limit_apply, rows_matrix,
+                        unit_normals)
 from ..topology import refine_primal
 from . import register
 from ._rings import csr_from_blocks
@@ -471,24 +473,370 @@ class NurssCubic(Subdivider):
             return tuple((x[:nv] @ M).tocsr() for x in self.limit_masks(child))
         return limit_masks_quads(cage)
 
+    def limit_operator(self, cage):
+        if not cage.topology.is_quad:
+            return self.limit_masks(cage)
+        return limit_operator_quads(cage)
+
 
 # ---- limit masks -----------------------------------------------------------------------------
 def limit_masks_quads(cage):
-    """``(L, T1, T2)`` of an all-quad cage (see the module docstring)."""
+    """``(L, T1, T2)`` of an all-quad cage (see the module docstring) as CSR matrices."""
+    return limit_operator_quads(cage).matrices()
+
+
+def limit_operator_quads(cage):
+    """The limit masks of an all-quad cage as a :class:`RingLimit` (applied without building the
+    matrices). Interior valence-4 vertices with positive intervals get their rows from
+    :func:`_quad_ring_limits` (compiled: the closed form on tensor-product nets, the local
+    refinement otherwise), the rest (boundaries, extraordinary vertices, zero intervals) from
+    the numpy rules below, as a few special rows."""
     t = cage.topology
     nv = t.n_vertices
     corner = _corners(cage)
     r = _Rules(t, _edge_intervals(cage), corner)
-    trip = [[[], [], []] for _ in range(3)]
-    _boundary_limits(t, r, corner, trip)
     r_off, r_he = t.vertex_rings()
     count = np.diff(r_off)
     interior = ~t.boundary_vertex_mask
-    for n in np.unique(count[interior]):
-        vs = np.flatnonzero(interior & (count == n))
-        for lo in range(0, len(vs), 100000):
-            _interior_limits(t, r, vs[lo:lo + 100000], int(n), r_off, r_he, trip)
-    return tuple(coo(*x, (nv, nv)) for x in trip)
+    fast = interior & (count == 4)
+    start = np.zeros(nv + 1, dtype=np.int64)
+    start[1:][fast] = 9
+    np.cumsum(start, out=start)
+    I = np.int32 if int(start[-1]) < 2 ** 31 - 1 else np.int64
+    start = start.astype(I)
+    idx = np.zeros(int(start[-1]), dtype=I)
+    vals = tuple(np.zeros(len(idx)) for _ in range(3))
+    # in the order of their first spoke: neighbouring rings share faces, so the gathers hit cache
+    first = np.full(t.n_halfedges, -1, dtype=np.int64)
+    fv = np.flatnonzero(fast)
+    first[r_he[r_off[fv]]] = fv
+    vs = first[first >= 0]
+    status = np.zeros(nv, dtype=np.int8)
+    if len(vs):
+        _quad_ring_limits(vs, r_off, r_he, t.he_next, t.he_prev, t.he_tip, t.face_indices,
+                          t.he_edge, np.ascontiguousarray(t.edge_he[:, 0]), r.dh, r.face_w,
+                          r.mu0, r.mu1, r.aL, r.aR, r.self_w, r.vP, r.vF, r.st, r.so,
+                          t.valence, t.boundary_vertex_mask, LIMIT_TOLERANCE, start, idx, *vals,
+                          status)
+    rows = np.flatnonzero(~fast | (status != 0))
+    trip = [[[], [], []] for _ in range(3)]
+    _boundary_limits(t, r, corner, trip)
+    inner = rows[interior[rows]]
+    for n in np.unique(count[inner]):
+        sel = inner[count[inner] == n]
+        for lo in range(0, len(sel), 100000):
+            _interior_limits(t, r, sel[lo:lo + 100000], int(n), r_off, r_he, trip)
+    q = np.full(nv, -1, dtype=np.int64)
+    q[rows] = np.arange(len(rows))
+    for x in trip:                                   # rows of the special vertices, compacted
+        if x[0]:
+            x[0] = [q[np.concatenate(x[0])]]
+    mats = tuple(coo(*x, (len(rows), nv)) for x in trip)
+    return RingLimit(start, idx, vals, rows, mats)
+
+
+class RingLimit:
+    """Limit masks as one CSR layout ``(start, idx)`` with three value arrays (positions and the
+    two tangents; rows of the compiled vertices, the others empty or ignored) plus the CSR rows
+    of a few special vertices ``rows`` (``special``: three matrices of ``len(rows)`` rows), which
+    replace theirs. :meth:`apply` uses them as they are; :meth:`matrices` merges them."""
+
+    def __init__(self, start, idx, vals, rows, special):
+        self.start, self.idx, self.vals = start, idx, vals
+        self.rows, self.special = rows, special
+        self.n_rows = len(start) - 1
+
+    def matrices(self):
+        """``(L, T1, T2)``: CSR matrices (rows and columns: this level's vertices)."""
+        nv = self.n_rows
+        replaced = np.zeros(nv, dtype=np.bool_)
+        replaced[self.rows] = True
+        out = []
+        for which in range(3):
+            m = self.special[which].tocsr()
+            length = np.diff(self.start).astype(np.int64)
+            length[self.rows] = np.diff(m.indptr)
+            indptr = np.zeros(nv + 1, dtype=np.int64)
+            np.cumsum(length, out=indptr[1:])
+            I = np.int32 if int(indptr[-1]) < 2 ** 31 - 1 else np.int64
+            indptr = indptr.astype(I)
+            idx = np.empty(int(indptr[-1]), dtype=I)
+            val = np.empty(len(idx))
+            _merge_rows(self.start, self.idx, self.vals[which], replaced, self.rows, m.indptr,
+                        m.indices, m.data, indptr, idx, val)
+            out.append(sp.csr_matrix((val, idx, indptr), shape=(nv, nv)))
+        return tuple(out)
+
+    def apply(self, points, normals=True):
+        """``(limit positions, unit normals or None)`` in one pass over the compiled rows, then
+        the special rows."""
+        p = np.ascontiguousarray(points, dtype=float)
+        if p.ndim != 2 or p.shape[1] != 3:
+            L, T1, T2 = self.matrices()
+            pos = csr_apply(L, p)
+            return pos, (unit_normals(csr_apply(T1, p), csr_apply(T2, p)) if normals else None)
+        n = self.n_rows
+        pos = np.empty((n, 3))
+        nrm = np.empty((n, 3))
+        s, i, v = self.start, self.idx, self.vals
+        _limit_kernel(s, i, v[0], s, i, v[1], s, i, v[2], p, pos, nrm)
+        if len(self.rows):
+            pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
+        return pos, (nrm if normals else None)
+
+
+@njit
+def _merge_rows(start, idx, val, replaced, rows, m_ptr, m_idx, m_val, indptr, out_idx, out_val):
+    """Rows of ``(start, idx, val)``, those marked ``replaced`` taken from the CSR rows
+    ``m_*`` instead (row ``k`` of ``m`` is row ``rows[k]``), written at ``indptr``."""
+    for v in range(len(start) - 1):
+        if replaced[v]:
+            continue
+        o = indptr[v]
+        for k in range(start[v], start[v + 1]):
+            out_idx[o] = idx[k]
+            out_val[o] = val[k]
+            o += 1
+    for k in range(len(rows)):
+        o = indptr[rows[k]]
+        for s in range(m_ptr[k], m_ptr[k + 1]):
+            out_idx[o] = m_idx[s]
+            out_val[o] = m_val[s]
+            o += 1
+
+
+# ---- the compiled valence-4 limit ------------------------------------------------------------
+@njit
+def _curve_limit_into(d_pp, d_p, d, d_n, L, T):
+    """:func:`curve_limit_weights` for one vertex, written into ``L`` and ``T`` (3 each)."""
+    s = d_p + d
+    if not s > 0:
+        L[0], L[1], L[2] = 0.0, 1.0, 0.0
+        T[0], T[1], T[2] = -1.0, 0.0, 1.0
+        return
+    dm, dp = d_pp + d_p + d, d_p + d + d_n
+    lm_prev = d / dm if dm > 0 else 0.0
+    lm_self = (d_pp + d_p) / dm if dm > 0 else 0.0
+    lp_self = (d + d_n) / dp if dp > 0 else 0.0
+    lp_next = d_p / dp if dp > 0 else 0.0
+    a, b = d / s, d_p / s
+    L[0], L[1], L[2] = a * lm_prev, a * lm_self + b * lp_self, b * lp_next
+    T[0], T[1], T[2] = -lm_prev, lp_self - lm_self, lp_next
+
+
+@njit
+def _tensor_into(u, v, out):
+    """:func:`_tensor_ring` of one vertex: ``u`` weights of ``(P_2, V, P_0)``, ``v`` of
+    ``(P_3, V, P_1)``, into ``out`` (9: ``[V, P_0..P_3, Q_0..Q_3]``)."""
+    out[0] = u[1] * v[1]
+    out[1] = u[2] * v[1]
+    out[2] = u[1] * v[2]
+    out[3] = u[0] * v[1]
+    out[4] = u[1] * v[0]
+    out[5] = u[2] * v[2]
+    out[6] = u[0] * v[2]
+    out[7] = u[0] * v[0]
+    out[8] = u[2] * v[0]
+
+
+@njit
+def _tensor_functionals(c, h, Lu, Tu, Lv, Tv, F):
+    """Limit and tangent rows (``F[0..2]``) of a tensor-product ring: spokes ``h``, intervals
+    ``c`` beyond the ring (:func:`_tensor_limit`)."""
+    _curve_limit_into(c[2], h[2], h[0], c[0], Lu, Tu)
+    _curve_limit_into(c[3], h[3], h[1], c[1], Lv, Tv)
+    _tensor_into(Lu, Lv, F[0])
+    _tensor_into(Tu, Lv, F[1])
+    _tensor_into(Lu, Tv, F[2])
+
+
+@njit
+def _ring_apply(F, G, fw, muV, muP, a_own, a_twin, vc, vP, vF, g, one):
+    """``G[t] = F[t] S`` for the three rows of ``F`` and the ring matrix ``S`` of the
+    coefficients (:func:`_left_apply_kernel` for one ring)."""
+    n = len(muV)
+    for t in range(3):
+        lV = F[t, 0]
+        for j in range(n):
+            j1 = j + 1 if j + 1 < n else 0
+            lE = F[t, 1 + j]
+            g[j] = lV * vF[j] + lE * a_own[j] + F[t, 1 + j1] * a_twin[j1] + F[t, 1 + n + j]
+            one[j] = lE * (1.0 - a_own[j] - a_twin[j])
+        s = lV * vc
+        for j in range(n):
+            s += one[j] * muV[j] + g[j] * fw[j, 0]
+        G[t, 0] = s
+        for j in range(n):
+            jm = j - 1 if j > 0 else n - 1
+            G[t, 1 + j] = lV * vP[j] + one[j] * muP[j] + g[j] * fw[j, 1] + g[jm] * fw[jm, 3]
+            G[t, 1 + n + j] = g[j] * fw[j, 2]
+
+
+@njit
+def _ring_faces_into(h, a, b, sV, fw, a_own, a_twin):
+    """:func:`_ring_face_weights` of one ring with positive intervals."""
+    n = len(h)
+    for j in range(n):
+        j1 = j + 1 if j + 1 < n else 0
+        jm = j - 1 if j > 0 else n - 1
+        d0, d1, d2, d3 = h[j], a[j], b[j], h[j1]
+        go0, go1, go2, go3 = d0 + sV[j], d1 + 2.0 * b[jm], d2 + 2.0 * b[j], d3 + 2.0 * h[j1]
+        gt0, gt1, gt2, gt3 = d0 + 2.0 * h[j], d1 + 2.0 * a[j], d2 + 2.0 * a[j1], d3 + sV[j1]
+        w0 = (gt0 + go2) * (go3 + gt1)
+        w1 = (gt1 + go3) * (go0 + gt2)
+        w2 = (gt2 + go0) * (go1 + gt3)
+        w3 = (gt3 + go1) * (go2 + gt0)
+        W = 1.0 / (w0 + w1 + w2 + w3)
+        fw[j, 0], fw[j, 1], fw[j, 2], fw[j, 3] = w0 * W, w1 * W, w2 * W, w3 * W
+        s_own = h[j1] + a[j]
+        s_twin = h[jm] + b[jm]
+        S = 0.5 / (s_own + s_twin)
+        a_own[j] = s_twin * S
+        a_twin[j] = s_own * S
+
+
+@njit
+def _keep_tangents_ring(F):
+    """:func:`_keep_tangents` of one ring's rows."""
+    m = F.shape[1]
+    for t in (1, 2):
+        s = 0.0
+        for i in range(m):
+            s += F[t, i]
+        big = 0.0
+        for i in range(m):
+            F[t, i] -= s * F[0, i]
+            big = max(big, abs(F[t, i]))
+        big = 1.0 / max(big, 1e-300)
+        for i in range(m):
+            F[t, i] *= big
+
+
+@njit
+def _quad_ring_limits(vs, r_off, r_he, nxt, prv, tip, fi, he_edge, edge_he0, dh, face_w, mu0,
+                      mu1, aL, aR, self_w, rvP, rvF, st, so, valence, bd, tolerance, start, idx,
+                      v0, v1, v2, status):
+    """Limit rows of the interior valence-4 vertices ``vs`` (see the module docstring), written
+    at ``start[v]`` over ``[V, P_0..P_3, Q_0..Q_3]``: the exact tensor-product limit where the
+    net is one, else ``l S_K .. S_1 S_0`` (:func:`_refined_functionals`) with ``K`` from this
+    ring's own non-stationarity. Rings with a zero interval are left (``status[v]`` 1) to the
+    numpy rules (their eps-limits)."""
+    n = 4
+    m = 2 * n + 1
+    R = np.empty(n, dtype=np.int64)
+    nR = np.empty(n, dtype=np.int64)
+    nnR = np.empty(n, dtype=np.int64)
+    h, a, b, c = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    ak, bk, sV = np.empty(n), np.empty(n), np.empty(n)
+    muV, muP, vP, vF = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    a_own, a_twin, g, one = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    fw = np.empty((n, 4))
+    F, G = np.empty((3, m)), np.empty((3, m))
+    Lu, Tu, Lv, Tv = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    log4 = np.log(4.0)
+    for i in range(len(vs)):
+        v = vs[i]
+        base = r_off[v]
+        scale = 1e-300
+        zero = False
+        for j in range(n):
+            e = r_he[base + j]
+            R[j] = e
+            nR[j] = nxt[e]
+            nnR[j] = nxt[nR[j]]
+            h[j], a[j], b[j] = dh[e], dh[nR[j]], dh[nnR[j]]
+            scale = max(scale, h[j], a[j], b[j])
+            if not (h[j] > 0 and a[j] > 0 and b[j] > 0):
+                zero = True
+        s = start[v]
+        idx[s] = v
+        for j in range(n):
+            idx[s + 1 + j] = tip[R[j]]
+            idx[s + 1 + n + j] = fi[nnR[j]]
+        dev = 0.0
+        for j in range(n):
+            j1 = j + 1 if j + 1 < n else 0
+            dev = max(dev, abs(a[j] - h[j1]) + abs(b[j] - h[j]))
+        # the exact tensor product: equal opposite sides, regular neighbours, matching beyond
+        tensor = dev <= 2e-12 * scale
+        if tensor:
+            cmax = 0.0
+            for j in range(n):
+                c[j] = 0.5 * st[R[j]]
+                cmax = max(cmax, abs(c[j]))
+            tl = 1e-12 * max(scale, cmax)
+            for j in range(n):
+                j1 = j + 1 if j + 1 < n else 0
+                P, Q = tip[R[j]], fi[nnR[j]]
+                if valence[P] != 4 or valence[Q] != 4 or bd[P] or bd[Q] \
+                        or abs(a[j] - h[j1]) > tl or abs(b[j] - h[j]) > tl \
+                        or abs(0.5 * st[nR[j]] - c[j1]) > tl or abs(0.5 * so[nnR[j]] - c[j]) > tl:
+                    tensor = False
+                    break
+        if tensor:
+            _tensor_functionals(c, h, Lu, Tu, Lv, Tv, F)
+        elif zero:
+            status[v] = 1
+            for t in range(m):
+                v0[s + t] = 0.0
+                v1[s + t] = 0.0
+                v2[s + t] = 0.0
+            continue
+        else:
+            dev /= scale
+            K = 0
+            if dev > tolerance:
+                K = int(min(40.0, np.ceil(np.log(dev / tolerance) / log4)))
+            _tensor_functionals(h, h, Lu, Tu, Lv, Tv, F)          # the stationary ring
+            # the vertex rule of the stationary spokes (_local_vertex)
+            total = 0.0
+            for j in range(n):
+                j1 = j + 1 if j + 1 < n else 0
+                jm = j - 1 if j > 0 else n - 1
+                j2 = (j + 2) % n
+                sV[j] = h[j2] + h[(j + n - 2) % n]
+                den = 4.0 * h[j] + sV[j]
+                muV[j] = 3.0 * h[j] / den
+                muP[j] = (h[j] + sV[j]) / den
+                vP[j] = 0.5 * (h[jm] + h[j1]) * sV[j]          # m_j for now
+                vF[j] = h[jm] * h[j2]                            # f_j for now
+                total += vP[j] + vF[j]
+            coef = 3.0 / (n * total)
+            vc = (n - 3.0) / n
+            for j in range(n):
+                cm = coef * vP[j]
+                vc += cm * muV[j]
+                vP[j] = cm * muP[j]
+                vF[j] *= coef
+            for k in range(K, 0, -1):
+                f = 0.5 ** k
+                for j in range(n):
+                    j1 = j + 1 if j + 1 < n else 0
+                    ak[j] = h[j1] + (a[j] - h[j1]) * f
+                    bk[j] = h[j] + (b[j] - h[j]) * f
+                _ring_faces_into(h, ak, bk, sV, fw, a_own, a_twin)
+                _ring_apply(F, G, fw, muV, muP, a_own, a_twin, vc, vP, vF, g, one)
+                F, G = G, F
+                if k % 4 == 0:
+                    _keep_tangents_ring(F)
+            # this level's own rules (S_0)
+            for j in range(n):
+                e = R[j]
+                fw[j, 0], fw[j, 1], fw[j, 2] = face_w[e], face_w[nR[j]], face_w[nnR[j]]
+                fw[j, 3] = face_w[prv[e]]
+                ed = he_edge[e]
+                if edge_he0[ed] == e:
+                    muV[j], muP[j], a_own[j], a_twin[j] = mu0[ed], mu1[ed], aL[ed], aR[ed]
+                else:
+                    muV[j], muP[j], a_own[j], a_twin[j] = mu1[ed], mu0[ed], aR[ed], aL[ed]
+                vP[j], vF[j] = rvP[e], rvF[e]
+            _ring_apply(F, G, fw, muV, muP, a_own, a_twin, self_w[v], vP, vF, g, one)
+            F, G = G, F
+            _keep_tangents_ring(F)
+        for t in range(m):
+            v0[s + t] = F[0, t]
+            v1[s + t] = F[1, t]
+            v2[s + t] = F[2, t]
 
 
 def _emit(trip, rows, cols, vectors):
