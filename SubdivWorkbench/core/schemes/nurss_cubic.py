@@ -606,110 +606,131 @@ def _merge_rows(start, idx, val, replaced, rows, m_ptr, m_idx, m_val, indptr, ou
 
 
 # ---- the compiled valence-4 limit ------------------------------------------------------------
+# One ring at a time, every quantity a tuple (kept in registers): the ring of V is
+# [V, P_0..P_3, Q_0..Q_3]; a face tuple f_j = (its four normalised weights A_i B_i / sum (eq.
+# 3.18) at V, P_j, Q_j, P_j+1; a_own_j, a_twin_j (eq. 3.21) of the edge point of spoke j from
+# face j and face j-1). The numpy functions further down (_local_coefficients, _left_apply) are
+# the same rules for rings of any valence, and the tests check the two against each other.
 @njit
-def _curve_limit_into(d_pp, d_p, d, d_n, L, T):
-    """:func:`curve_limit_weights` for one vertex, written into ``L`` and ``T`` (3 each)."""
+def _curve_limit1(d_pp, d_p, d, d_n):
+    """:func:`curve_limit_weights` of one vertex: ``(L, T)``, weights of ``(P_-1, P, P_+1)``."""
     s = d_p + d
     if not s > 0:
-        L[0], L[1], L[2] = 0.0, 1.0, 0.0
-        T[0], T[1], T[2] = -1.0, 0.0, 1.0
-        return
+        return (0.0, 1.0, 0.0), (-1.0, 0.0, 1.0)
     dm, dp = d_pp + d_p + d, d_p + d + d_n
     lm_prev = d / dm if dm > 0 else 0.0
     lm_self = (d_pp + d_p) / dm if dm > 0 else 0.0
     lp_self = (d + d_n) / dp if dp > 0 else 0.0
     lp_next = d_p / dp if dp > 0 else 0.0
     a, b = d / s, d_p / s
-    L[0], L[1], L[2] = a * lm_prev, a * lm_self + b * lp_self, b * lp_next
-    T[0], T[1], T[2] = -lm_prev, lp_self - lm_self, lp_next
+    return ((a * lm_prev, a * lm_self + b * lp_self, b * lp_next),
+            (-lm_prev, lp_self - lm_self, lp_next))
 
 
 @njit
-def _tensor_into(u, v, out):
-    """:func:`_tensor_ring` of one vertex: ``u`` weights of ``(P_2, V, P_0)``, ``v`` of
-    ``(P_3, V, P_1)``, into ``out`` (9: ``[V, P_0..P_3, Q_0..Q_3]``)."""
-    out[0] = u[1] * v[1]
-    out[1] = u[2] * v[1]
-    out[2] = u[1] * v[2]
-    out[3] = u[0] * v[1]
-    out[4] = u[1] * v[0]
-    out[5] = u[2] * v[2]
-    out[6] = u[0] * v[2]
-    out[7] = u[0] * v[0]
-    out[8] = u[2] * v[0]
+def _tensor9(u, v):
+    """:func:`_tensor_ring` of one vertex (``u``: weights of ``P_2, V, P_0``; ``v``: of
+    ``P_3, V, P_1``)."""
+    return (u[1] * v[1], u[2] * v[1], u[1] * v[2], u[0] * v[1], u[1] * v[0],
+            u[2] * v[2], u[0] * v[2], u[0] * v[0], u[2] * v[0])
 
 
 @njit
-def _tensor_functionals(c, h, Lu, Tu, Lv, Tv, F):
-    """Limit and tangent rows (``F[0..2]``) of a tensor-product ring: spokes ``h``, intervals
-    ``c`` beyond the ring (:func:`_tensor_limit`)."""
-    _curve_limit_into(c[2], h[2], h[0], c[0], Lu, Tu)
-    _curve_limit_into(c[3], h[3], h[1], c[1], Lv, Tv)
-    _tensor_into(Lu, Lv, F[0])
-    _tensor_into(Tu, Lv, F[1])
-    _tensor_into(Lu, Tv, F[2])
+def _tensor_rows(c, h):
+    """:func:`_tensor_limit` of one vertex: spokes ``h``, intervals ``c`` beyond the ring."""
+    Lu, Tu = _curve_limit1(c[2], h[2], h[0], c[0])
+    Lv, Tv = _curve_limit1(c[3], h[3], h[1], c[1])
+    return _tensor9(Lu, Lv), _tensor9(Tu, Lv), _tensor9(Lu, Tv)
 
 
 @njit
-def _ring_apply(F, G, fw, muV, muP, a_own, a_twin, vc, vP, vF, g, one):
-    """``G[t] = F[t] S`` for the three rows of ``F`` and the ring matrix ``S`` of the
-    coefficients (:func:`_left_apply_kernel` for one ring)."""
-    n = len(muV)
-    for t in range(3):
-        lV = F[t, 0]
-        for j in range(n):
-            j1 = j + 1 if j + 1 < n else 0
-            lE = F[t, 1 + j]
-            g[j] = lV * vF[j] + lE * a_own[j] + F[t, 1 + j1] * a_twin[j1] + F[t, 1 + n + j]
-            one[j] = lE * (1.0 - a_own[j] - a_twin[j])
-        s = lV * vc
-        for j in range(n):
-            s += one[j] * muV[j] + g[j] * fw[j, 0]
-        G[t, 0] = s
-        for j in range(n):
-            jm = j - 1 if j > 0 else n - 1
-            G[t, 1 + j] = lV * vP[j] + one[j] * muP[j] + g[j] * fw[j, 1] + g[jm] * fw[jm, 3]
-            G[t, 1 + n + j] = g[j] * fw[j, 2]
+def _face1(hj, aj, bj, hj1, sVj, sVj1, bjm, aj1, hjm):
+    """Face j of a stationary ring (:func:`_ring_face_weights`, positive intervals)."""
+    go0, go1, go2, go3 = hj + sVj, aj + 2.0 * bjm, 3.0 * bj, 3.0 * hj1
+    gt0, gt1, gt2, gt3 = 3.0 * hj, 3.0 * aj, bj + 2.0 * aj1, hj1 + sVj1
+    w0 = (gt0 + go2) * (go3 + gt1)
+    w1 = (gt1 + go3) * (go0 + gt2)
+    w2 = (gt2 + go0) * (go1 + gt3)
+    w3 = (gt3 + go1) * (go2 + gt0)
+    W = 1.0 / (w0 + w1 + w2 + w3)
+    s_own, s_twin = hj1 + aj, hjm + bjm
+    S = 0.5 / (s_own + s_twin)
+    return (w0 * W, w1 * W, w2 * W, w3 * W, s_twin * S, s_own * S)
 
 
 @njit
-def _ring_faces_into(h, a, b, sV, fw, a_own, a_twin):
-    """:func:`_ring_face_weights` of one ring with positive intervals."""
-    n = len(h)
-    for j in range(n):
-        j1 = j + 1 if j + 1 < n else 0
-        jm = j - 1 if j > 0 else n - 1
-        d0, d1, d2, d3 = h[j], a[j], b[j], h[j1]
-        go0, go1, go2, go3 = d0 + sV[j], d1 + 2.0 * b[jm], d2 + 2.0 * b[j], d3 + 2.0 * h[j1]
-        gt0, gt1, gt2, gt3 = d0 + 2.0 * h[j], d1 + 2.0 * a[j], d2 + 2.0 * a[j1], d3 + sV[j1]
-        w0 = (gt0 + go2) * (go3 + gt1)
-        w1 = (gt1 + go3) * (go0 + gt2)
-        w2 = (gt2 + go0) * (go1 + gt3)
-        w3 = (gt3 + go1) * (go2 + gt0)
-        W = 1.0 / (w0 + w1 + w2 + w3)
-        fw[j, 0], fw[j, 1], fw[j, 2], fw[j, 3] = w0 * W, w1 * W, w2 * W, w3 * W
-        s_own = h[j1] + a[j]
-        s_twin = h[jm] + b[jm]
-        S = 0.5 / (s_own + s_twin)
-        a_own[j] = s_twin * S
-        a_twin[j] = s_own * S
+def _faces4(h, a, b, sV):
+    return (_face1(h[0], a[0], b[0], h[1], sV[0], sV[1], b[3], a[1], h[3]),
+            _face1(h[1], a[1], b[1], h[2], sV[1], sV[2], b[0], a[2], h[0]),
+            _face1(h[2], a[2], b[2], h[3], sV[2], sV[3], b[1], a[3], h[1]),
+            _face1(h[3], a[3], b[3], h[0], sV[3], sV[0], b[2], a[0], h[2]))
 
 
 @njit
-def _keep_tangents_ring(F):
-    """:func:`_keep_tangents` of one ring's rows."""
-    m = F.shape[1]
-    for t in (1, 2):
-        s = 0.0
-        for i in range(m):
-            s += F[t, i]
-        big = 0.0
-        for i in range(m):
-            F[t, i] -= s * F[0, i]
-            big = max(big, abs(F[t, i]))
-        big = 1.0 / max(big, 1e-300)
-        for i in range(m):
-            F[t, i] *= big
+def _vertex4(h):
+    """The vertex rule of valence-4 spokes ``h`` (:func:`_local_vertex`): ``(muV, muP, vc, vP,
+    vF)``."""
+    sV = (2.0 * h[2], 2.0 * h[3], 2.0 * h[0], 2.0 * h[1])
+    den = (4.0 * h[0] + sV[0], 4.0 * h[1] + sV[1], 4.0 * h[2] + sV[2], 4.0 * h[3] + sV[3])
+    muV = (3.0 * h[0] / den[0], 3.0 * h[1] / den[1], 3.0 * h[2] / den[2], 3.0 * h[3] / den[3])
+    muP = ((h[0] + sV[0]) / den[0], (h[1] + sV[1]) / den[1], (h[2] + sV[2]) / den[2],
+           (h[3] + sV[3]) / den[3])
+    mw = (0.5 * (h[3] + h[1]) * sV[0], 0.5 * (h[0] + h[2]) * sV[1],
+          0.5 * (h[1] + h[3]) * sV[2], 0.5 * (h[2] + h[0]) * sV[3])
+    fv = (h[3] * h[2], h[0] * h[3], h[1] * h[0], h[2] * h[1])
+    total = mw[0] + mw[1] + mw[2] + mw[3] + fv[0] + fv[1] + fv[2] + fv[3]
+    coef = 3.0 / (4.0 * total)
+    vc = 0.25 + coef * (mw[0] * muV[0] + mw[1] * muV[1] + mw[2] * muV[2] + mw[3] * muV[3])
+    vP = (coef * mw[0] * muP[0], coef * mw[1] * muP[1], coef * mw[2] * muP[2],
+          coef * mw[3] * muP[3])
+    vF = (coef * fv[0], coef * fv[1], coef * fv[2], coef * fv[3])
+    return sV, muV, muP, vc, vP, vF
+
+
+@njit
+def _apply9(l, f0, f1, f2, f3, muV, muP, vc, vP, vF):
+    """``l S`` for one row ``l`` and the ring matrix ``S`` (:func:`_left_apply_kernel`)."""
+    lV = l[0]
+    g0 = lV * vF[0] + l[1] * f0[4] + l[2] * f1[5] + l[5]
+    g1 = lV * vF[1] + l[2] * f1[4] + l[3] * f2[5] + l[6]
+    g2 = lV * vF[2] + l[3] * f2[4] + l[4] * f3[5] + l[7]
+    g3 = lV * vF[3] + l[4] * f3[4] + l[1] * f0[5] + l[8]
+    o0 = l[1] * (1.0 - f0[4] - f0[5])
+    o1 = l[2] * (1.0 - f1[4] - f1[5])
+    o2 = l[3] * (1.0 - f2[4] - f2[5])
+    o3 = l[4] * (1.0 - f3[4] - f3[5])
+    V = (lV * vc + o0 * muV[0] + g0 * f0[0] + o1 * muV[1] + g1 * f1[0]
+         + o2 * muV[2] + g2 * f2[0] + o3 * muV[3] + g3 * f3[0])
+    return (V,
+            lV * vP[0] + o0 * muP[0] + g0 * f0[1] + g3 * f3[3],
+            lV * vP[1] + o1 * muP[1] + g1 * f1[1] + g0 * f0[3],
+            lV * vP[2] + o2 * muP[2] + g2 * f2[1] + g1 * f1[3],
+            lV * vP[3] + o3 * muP[3] + g3 * f3[1] + g2 * f2[3],
+            g0 * f0[2], g1 * f1[2], g2 * f2[2], g3 * f3[2])
+
+
+@njit
+def _keep9(L, T):
+    """:func:`_keep_tangents` of one tangent row ``T`` (``L`` the limit row)."""
+    s = T[0] + T[1] + T[2] + T[3] + T[4] + T[5] + T[6] + T[7] + T[8]
+    t = (T[0] - s * L[0], T[1] - s * L[1], T[2] - s * L[2], T[3] - s * L[3], T[4] - s * L[4],
+         T[5] - s * L[5], T[6] - s * L[6], T[7] - s * L[7], T[8] - s * L[8])
+    big = max(abs(t[0]), abs(t[1]), abs(t[2]), abs(t[3]), abs(t[4]), abs(t[5]), abs(t[6]),
+              abs(t[7]), abs(t[8]), 1e-300)
+    k = 1.0 / big
+    return (t[0] * k, t[1] * k, t[2] * k, t[3] * k, t[4] * k, t[5] * k, t[6] * k, t[7] * k,
+            t[8] * k)
+
+
+@njit
+def _level_face(e, ne, nne, pe, he_edge, edge_he0, face_w, mu0, mu1, aL, aR, rvP, rvF):
+    """Face tuple and ``(muV, muP, vP, vF)`` of spoke ``e`` from this level's rules (``S_0``)."""
+    ed = he_edge[e]
+    if edge_he0[ed] == e:
+        mv, mp, ao, at = mu0[ed], mu1[ed], aL[ed], aR[ed]
+    else:
+        mv, mp, ao, at = mu1[ed], mu0[ed], aR[ed], aL[ed]
+    return (face_w[e], face_w[ne], face_w[nne], face_w[pe], ao, at), (mv, mp, rvP[e], rvF[e])
 
 
 @njit
@@ -721,122 +742,91 @@ def _quad_ring_limits(vs, r_off, r_he, nxt, prv, tip, fi, he_edge, edge_he0, dh,
     net is one, else ``l S_K .. S_1 S_0`` (:func:`_refined_functionals`) with ``K`` from this
     ring's own non-stationarity. Rings with a zero interval are left (``status[v]`` 1) to the
     numpy rules (their eps-limits)."""
-    n = 4
-    m = 2 * n + 1
-    R = np.empty(n, dtype=np.int64)
-    nR = np.empty(n, dtype=np.int64)
-    nnR = np.empty(n, dtype=np.int64)
-    h, a, b, c = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    ak, bk, sV = np.empty(n), np.empty(n), np.empty(n)
-    muV, muP, vP, vF = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    a_own, a_twin, g, one = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    fw = np.empty((n, 4))
-    F, G = np.empty((3, m)), np.empty((3, m))
-    Lu, Tu, Lv, Tv = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     log4 = np.log(4.0)
     for i in range(len(vs)):
         v = vs[i]
         base = r_off[v]
-        scale = 1e-300
-        zero = False
-        for j in range(n):
-            e = r_he[base + j]
-            R[j] = e
-            nR[j] = nxt[e]
-            nnR[j] = nxt[nR[j]]
-            h[j], a[j], b[j] = dh[e], dh[nR[j]], dh[nnR[j]]
-            scale = max(scale, h[j], a[j], b[j])
-            if not (h[j] > 0 and a[j] > 0 and b[j] > 0):
-                zero = True
+        E = (r_he[base], r_he[base + 1], r_he[base + 2], r_he[base + 3])
+        N1 = (nxt[E[0]], nxt[E[1]], nxt[E[2]], nxt[E[3]])
+        N2 = (nxt[N1[0]], nxt[N1[1]], nxt[N1[2]], nxt[N1[3]])
+        h = (dh[E[0]], dh[E[1]], dh[E[2]], dh[E[3]])
+        a = (dh[N1[0]], dh[N1[1]], dh[N1[2]], dh[N1[3]])
+        b = (dh[N2[0]], dh[N2[1]], dh[N2[2]], dh[N2[3]])
         s = start[v]
         idx[s] = v
-        for j in range(n):
-            idx[s + 1 + j] = tip[R[j]]
-            idx[s + 1 + n + j] = fi[nnR[j]]
-        dev = 0.0
-        for j in range(n):
-            j1 = j + 1 if j + 1 < n else 0
-            dev = max(dev, abs(a[j] - h[j1]) + abs(b[j] - h[j]))
+        for j in range(4):
+            idx[s + 1 + j] = tip[E[j]]
+            idx[s + 5 + j] = fi[N2[j]]
+        scale = max(h[0], h[1], h[2], h[3], a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3],
+                    1e-300)
+        zero = not (min(h[0], h[1], h[2], h[3], a[0], a[1], a[2], a[3], b[0], b[1], b[2],
+                        b[3]) > 0)
+        dev = max(abs(a[0] - h[1]) + abs(b[0] - h[0]), abs(a[1] - h[2]) + abs(b[1] - h[1]),
+                  abs(a[2] - h[3]) + abs(b[2] - h[2]), abs(a[3] - h[0]) + abs(b[3] - h[3]))
         # the exact tensor product: equal opposite sides, regular neighbours, matching beyond
+        F0 = F1 = F2 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         tensor = dev <= 2e-12 * scale
         if tensor:
-            cmax = 0.0
-            for j in range(n):
-                c[j] = 0.5 * st[R[j]]
-                cmax = max(cmax, abs(c[j]))
-            tl = 1e-12 * max(scale, cmax)
-            for j in range(n):
-                j1 = j + 1 if j + 1 < n else 0
-                P, Q = tip[R[j]], fi[nnR[j]]
+            c = (0.5 * st[E[0]], 0.5 * st[E[1]], 0.5 * st[E[2]], 0.5 * st[E[3]])
+            tl = 1e-12 * max(scale, abs(c[0]), abs(c[1]), abs(c[2]), abs(c[3]))
+            for j in range(4):
+                j1 = (j + 1) % 4
+                P, Q = tip[E[j]], fi[N2[j]]
                 if valence[P] != 4 or valence[Q] != 4 or bd[P] or bd[Q] \
                         or abs(a[j] - h[j1]) > tl or abs(b[j] - h[j]) > tl \
-                        or abs(0.5 * st[nR[j]] - c[j1]) > tl or abs(0.5 * so[nnR[j]] - c[j]) > tl:
+                        or abs(0.5 * st[N1[j]] - c[j1]) > tl or abs(0.5 * so[N2[j]] - c[j]) > tl:
                     tensor = False
                     break
-        if tensor:
-            _tensor_functionals(c, h, Lu, Tu, Lv, Tv, F)
-        elif zero:
+            if tensor:
+                F0, F1, F2 = _tensor_rows(c, h)
+        if not tensor and zero:
             status[v] = 1
-            for t in range(m):
+            for t in range(9):
                 v0[s + t] = 0.0
                 v1[s + t] = 0.0
                 v2[s + t] = 0.0
             continue
-        else:
+        if not tensor:
             dev /= scale
             K = 0
             if dev > tolerance:
                 K = int(min(40.0, np.ceil(np.log(dev / tolerance) / log4)))
-            _tensor_functionals(h, h, Lu, Tu, Lv, Tv, F)          # the stationary ring
-            # the vertex rule of the stationary spokes (_local_vertex)
-            total = 0.0
-            for j in range(n):
-                j1 = j + 1 if j + 1 < n else 0
-                jm = j - 1 if j > 0 else n - 1
-                j2 = (j + 2) % n
-                sV[j] = h[j2] + h[(j + n - 2) % n]
-                den = 4.0 * h[j] + sV[j]
-                muV[j] = 3.0 * h[j] / den
-                muP[j] = (h[j] + sV[j]) / den
-                vP[j] = 0.5 * (h[jm] + h[j1]) * sV[j]          # m_j for now
-                vF[j] = h[jm] * h[j2]                            # f_j for now
-                total += vP[j] + vF[j]
-            coef = 3.0 / (n * total)
-            vc = (n - 3.0) / n
-            for j in range(n):
-                cm = coef * vP[j]
-                vc += cm * muV[j]
-                vP[j] = cm * muP[j]
-                vF[j] *= coef
+            F0, F1, F2 = _tensor_rows(h, h)                      # the stationary ring
+            sV, muV, muP, vc, vP, vF = _vertex4(h)
             for k in range(K, 0, -1):
                 f = 0.5 ** k
-                for j in range(n):
-                    j1 = j + 1 if j + 1 < n else 0
-                    ak[j] = h[j1] + (a[j] - h[j1]) * f
-                    bk[j] = h[j] + (b[j] - h[j]) * f
-                _ring_faces_into(h, ak, bk, sV, fw, a_own, a_twin)
-                _ring_apply(F, G, fw, muV, muP, a_own, a_twin, vc, vP, vF, g, one)
-                F, G = G, F
+                ak = (h[1] + (a[0] - h[1]) * f, h[2] + (a[1] - h[2]) * f,
+                      h[3] + (a[2] - h[3]) * f, h[0] + (a[3] - h[0]) * f)
+                bk = (h[0] + (b[0] - h[0]) * f, h[1] + (b[1] - h[1]) * f,
+                      h[2] + (b[2] - h[2]) * f, h[3] + (b[3] - h[3]) * f)
+                f0, f1, f2, f3 = _faces4(h, ak, bk, sV)
+                F0 = _apply9(F0, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+                F1 = _apply9(F1, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+                F2 = _apply9(F2, f0, f1, f2, f3, muV, muP, vc, vP, vF)
                 if k % 4 == 0:
-                    _keep_tangents_ring(F)
+                    F1, F2 = _keep9(F0, F1), _keep9(F0, F2)
             # this level's own rules (S_0)
-            for j in range(n):
-                e = R[j]
-                fw[j, 0], fw[j, 1], fw[j, 2] = face_w[e], face_w[nR[j]], face_w[nnR[j]]
-                fw[j, 3] = face_w[prv[e]]
-                ed = he_edge[e]
-                if edge_he0[ed] == e:
-                    muV[j], muP[j], a_own[j], a_twin[j] = mu0[ed], mu1[ed], aL[ed], aR[ed]
-                else:
-                    muV[j], muP[j], a_own[j], a_twin[j] = mu1[ed], mu0[ed], aR[ed], aL[ed]
-                vP[j], vF[j] = rvP[e], rvF[e]
-            _ring_apply(F, G, fw, muV, muP, a_own, a_twin, self_w[v], vP, vF, g, one)
-            F, G = G, F
-            _keep_tangents_ring(F)
-        for t in range(m):
-            v0[s + t] = F[0, t]
-            v1[s + t] = F[1, t]
-            v2[s + t] = F[2, t]
+            f0, c0 = _level_face(E[0], N1[0], N2[0], prv[E[0]], he_edge, edge_he0, face_w, mu0,
+                                 mu1, aL, aR, rvP, rvF)
+            f1, c1 = _level_face(E[1], N1[1], N2[1], prv[E[1]], he_edge, edge_he0, face_w, mu0,
+                                 mu1, aL, aR, rvP, rvF)
+            f2, c2 = _level_face(E[2], N1[2], N2[2], prv[E[2]], he_edge, edge_he0, face_w, mu0,
+                                 mu1, aL, aR, rvP, rvF)
+            f3, c3 = _level_face(E[3], N1[3], N2[3], prv[E[3]], he_edge, edge_he0, face_w, mu0,
+                                 mu1, aL, aR, rvP, rvF)
+            muV = (c0[0], c1[0], c2[0], c3[0])
+            muP = (c0[1], c1[1], c2[1], c3[1])
+            vP = (c0[2], c1[2], c2[2], c3[2])
+            vF = (c0[3], c1[3], c2[3], c3[3])
+            vc = self_w[v]
+            F0 = _apply9(F0, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+            F1 = _apply9(F1, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+            F2 = _apply9(F2, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+            F1, F2 = _keep9(F0, F1), _keep9(F0, F2)
+        for t in range(9):
+            v0[s + t] = F0[t]
+            v1[s + t] = F1[t]
+            v2[s + t] = F2[t]
 
 
 def _emit(trip, rows, cols, vectors):
