@@ -229,74 +229,43 @@ class _Rules:
         self.t = t
         nv, nh = t.n_vertices, t.n_halfedges
         nxt, prv, twin, tip, fi = t.he_next, t.he_prev, t.he_twin, t.he_tip, t.face_indices
-        quad = t.is_quad
         dh = self.dh = d[t.he_edge]
         bd = t.boundary_vertex_mask
         bh = self.boundary = np.flatnonzero(twin < 0)
         # ---- the spokes around the origin of every half-edge. A twin has its half-edge's
         # interval, so the next spoke counter-clockwise (twin(prev h)) has d(prev h), the next
         # clockwise (next(twin h)) d(next) of the twin, and two steps on d(prev) of rot(h).
-        if quad:
-            d4 = dh.reshape(-1, 4)
-            d_prev = np.concatenate([d4[:, 3:], d4[:, :3]], axis=1).ravel()
-            d_next = np.concatenate([d4[:, 1:], d4[:, :1]], axis=1).ravel()
-        else:
-            d_prev, d_next = dh[prv], dh[nxt]
-        side = d_prev + d_next                        # the two sides of its face touching it
-        rot = t.he_rot
-        tw = twin
-        if len(bh):
-            rot, tw = np.maximum(rot, 0), np.maximum(twin, 0)    # fixed below at the boundary
-        h_next, h_prev, h_next2 = d_prev, d_next[tw], d_prev[rot]
-        # two steps clockwise: the same spoke as two steps counter-clockwise at valence 4
-        other = np.flatnonzero(t.valence[fi] != 4)
-        h_prev2 = h_next2.copy()
-        if len(other):
-            rcw = np.maximum(t.he_rot_cw, 0)
-            h_prev2[other] = dh[rcw[rcw[other]]]
-        so = self.so = h_next2 + h_prev2                           # sigma at the origin
+        # h_next = d(prev h), h_prev = d(next twin h), h_next2 = d(prev rot h); two steps
+        # clockwise: the same spoke as two steps counter-clockwise at valence 4 (boundary
+        # vertices' values are fixed below)
+        h_next, h_prev, h_next2, h_prev2, so = (np.empty(nh) for _ in range(5))
+        _spoke_intervals(dh, prv, nxt, twin, t.he_rot, t.he_rot_cw if (t.valence != 4).any()
+                         else twin, t.valence[fi], h_next, h_prev, h_next2, h_prev2, so)
+        self.so = so                                               # sigma at the origin
         last = np.zeros(nv)
         if len(bh):
             _boundary_sigma(t, d, bh, so, last)
         st = self.st = (so[twin] if not len(bh) else
-                        np.where(twin >= 0, so[tw], last[tip]))
-        # ---- face points (3.17, 3.18): w_i = A_i B_i
-        go, gt = dh + so, dh + st
-        if quad:
-            # corner i: A_i = gt(side i) + go(side i-2), B_i = go(side i-1) + gt(side i+1)
-            g, e = go.reshape(-1, 4).T, gt.reshape(-1, 4).T
-            w = np.empty((4, t.n_faces))
-            for i in range(4):
-                np.multiply(e[i] + g[(i + 2) % 4], g[(i + 3) % 4] + e[(i + 1) % 4], out=w[i])
-            W = w[0] + w[1] + w[2] + w[3]
-            flat = np.flatnonzero(W <= 0)
-            if len(flat):
-                A = np.stack([e[i][flat] + g[(i + 2) % 4][flat] for i in range(4)], axis=1)
-                B = np.stack([g[(i + 3) % 4][flat] + e[(i + 1) % 4][flat] for i in range(4)], 1)
-                w[:, flat] = _eps_face_weights(A, B).T
-                W = w[0] + w[1] + w[2] + w[3]
-            self.face_w = _div(w, W, 0.25).T.ravel()
-        else:
-            A, B = gt + go[prv[prv]], go[prv] + gt[nxt]
-            w = A * B
-            W = np.add.reduceat(w, t.face_offsets[:-1])
-            flat = np.flatnonzero(W <= 0)
-            if len(flat):
-                sel = np.flatnonzero(np.isin(t.he_face, flat))
-                w[sel] = _eps_face_weights(A[sel], B[sel], t.he_face[sel])
-                W = np.add.reduceat(w, t.face_offsets[:-1])
-            self.face_w = _div(w, W[t.he_face], 1.0 / t.face_sizes[t.he_face])
+                        np.where(twin >= 0, so[np.maximum(twin, 0)], last[tip]))
+        # ---- face points (3.17, 3.18): w_i = A_i B_i, with go = d + sigma at the origin of a
+        # side, gt = d + sigma at its tip: A_i = gt(side i) + go(side i-2),
+        # B_i = go(side i-1) + gt(side i+1)
+        face_w = self.face_w = np.empty(nh)
+        flat_f = np.zeros(t.n_faces, dtype=np.bool_)
+        _face_weights(t.face_offsets, nxt, prv, dh, so, st, face_w, flat_f)
+        flat = np.flatnonzero(flat_f)
+        if len(flat):                                 # zero intervals: the eps-limit
+            sel = np.flatnonzero(np.isin(t.he_face, flat))
+            go, gt = dh[sel] + so[sel], dh[sel] + st[sel]
+            pp, p1, n1 = prv[prv[sel]], prv[sel], nxt[sel]
+            A = gt + dh[pp] + so[pp]
+            B = dh[p1] + so[p1] + dh[n1] + st[n1]
+            w = _eps_face_weights(A, B, t.he_face[sel])
+            W = np.bincount(t.he_face[sel], weights=w, minlength=t.n_faces)
+            face_w[sel] = _div(w, W[t.he_face[sel]], 1.0 / t.face_sizes[t.he_face[sel]])
         # ---- edge points (3.19-3.21)
-        a, b = t.edge_he[:, 0], t.edge_he[:, 1]
-        inner = b >= 0
-        bb = np.where(inner, b, a) if len(bh) else b
-        soa, sta = so[a], st[a]
-        den = 2.0 * d + soa + sta
-        mu0, mu1 = _div(d + sta, den, 0.5), _div(d + soa, den, 0.5)
-        sL = side[a]
-        sR = side[bb] if not len(bh) else np.where(inner, side[bb], 0.0)
-        S = 2.0 * (sL + sR)
-        aL, aR = _div(sR, S), _div(sL, S)
+        mu0, mu1, aL, aR = (np.empty(t.n_edges) for _ in range(4))
+        _edge_weights(t.edge_he, d, dh, so, st, prv, nxt, mu0, mu1, aL, aR)
         # boundary: the 1-D rule along each loop
         out_he = np.full(nv, -1, dtype=np.int64)
         in_he = np.full(nv, -1, dtype=np.int64)
@@ -315,9 +284,8 @@ class _Rules:
             self.bw0[bh], self.bw1[bh] = bw0, bw1
         self.mu0, self.mu1, self.aL, self.aR = mu0, mu1, aL, aR
         # ---- vertex points (3.22), per outgoing half-edge (spoke j of its origin)
-        mw = 0.5 * (h_prev + h_next) * so
-        fw = h_prev * h_next2                         # its face, between spokes j and j+1
-        total = np.bincount(fi, weights=mw + fw, minlength=nv)
+        mw, fw, total = np.empty(nh), np.empty(nh), np.zeros(nv)
+        _vertex_sums(fi, h_prev, h_next, h_next2, so, mw, fw, total)  # fw: face j, j+1
         flat = np.flatnonzero((total <= 0) & ~bd)
         if len(flat):                                 # zero intervals: the eps-limit
             sel = np.flatnonzero(np.isin(fi, flat))
@@ -328,13 +296,9 @@ class _Rules:
         coef = _div(3.0, nval * total)
         if len(bh):
             coef[bd] = 0.0
-        cf = coef[fi]
-        cM = cf * mw
-        den = go + gt                                 # 2 d + sigma_origin + sigma_tip
-        muV, muP = _div(gt, den, 0.5), _div(go, den, 0.5)
         self_w = np.where(total > 0, (nval - 3.0) / np.maximum(nval, 1.0), 1.0)
-        self_w += np.bincount(fi, weights=cM * muV, minlength=nv)
-        self.vP, self.vF = cM * muP, cf * fw
+        self.vP, self.vF = np.empty(nh), np.empty(nh)
+        _vertex_weights(fi, coef, mw, fw, dh, so, st, self_w, self.vP, self.vF)
         # boundary vertices: V = wv V + wa E_{i-1} + wb E_i along the loop
         bv = self.boundary_vertices = np.flatnonzero(bd)
         self.b_out_w = self.b_in_w = np.zeros(0)
@@ -405,6 +369,101 @@ class _Rules:
         muP = np.where(prim, self.mu1[e], self.mu0[e])
         return muV, muP, np.where(prim, self.aL[e], self.aR[e]), np.where(prim, self.aR[e],
                                                                           self.aL[e])
+
+@njit
+def _spoke_intervals(dh, prv, nxt, twin, rot, rot_cw, val_o, h_next, h_prev, h_next2, h_prev2,
+                     so):
+    """Per half-edge h (spoke of its origin): the intervals of the spokes one step
+    counter-clockwise (``h_next``) and clockwise (``h_prev``), two steps (``h_next2``,
+    ``h_prev2``) and sigma = ``h_next2 + h_prev2`` (missing neighbours at a boundary read
+    index 0: those are fixed by :func:`_boundary_sigma`)."""
+    for h in range(len(dh)):
+        tw = max(twin[h], 0)
+        r = max(rot[h], 0)
+        h_next[h] = dh[prv[h]]
+        h_prev[h] = dh[nxt[tw]]
+        n2 = dh[prv[r]]
+        h_next2[h] = n2
+        if val_o[h] != 4:
+            c = max(rot_cw[max(rot_cw[h], 0)], 0)
+            p2 = dh[c]
+        else:
+            p2 = n2
+        h_prev2[h] = p2
+        so[h] = n2 + p2
+
+
+@njit
+def _face_weights(offsets, nxt, prv, dh, so, st, face_w, flat):
+    """Face-point weights ``A_i B_i / sum`` (eq. 3.18) per corner; faces whose weights all
+    vanish get ``1/n`` and are marked in ``flat`` (for the eps-limit)."""
+    for f in range(len(offsets) - 1):
+        lo, hi = offsets[f], offsets[f + 1]
+        W = 0.0
+        for h in range(lo, hi):
+            p = prv[h]
+            pp = prv[p]
+            n = nxt[h]
+            A = (dh[h] + st[h]) + (dh[pp] + so[pp])
+            B = (dh[p] + so[p]) + (dh[n] + st[n])
+            face_w[h] = A * B
+            W += A * B
+        if W > 0:
+            for h in range(lo, hi):
+                face_w[h] /= W
+        else:
+            flat[f] = True
+            for h in range(lo, hi):
+                face_w[h] = 1.0 / (hi - lo)
+
+
+@njit
+def _edge_weights(edge_he, d, dh, so, st, prv, nxt, mu0, mu1, aL, aR):
+    """Edge points (3.19-3.21): the M weights ``mu0, mu1`` of the edge's two vertices and the
+    weights ``aL, aR`` of its two face points (boundary edges: set after, by the curve rule)."""
+    for e in range(len(d)):
+        a, b = edge_he[e, 0], edge_he[e, 1]
+        soa, sta = so[a], st[a]
+        den = 2.0 * d[e] + soa + sta
+        if den > 0:
+            mu0[e], mu1[e] = (d[e] + sta) / den, (d[e] + soa) / den
+        else:
+            mu0[e], mu1[e] = 0.5, 0.5
+        sL = dh[prv[a]] + dh[nxt[a]]
+        sR = dh[prv[b]] + dh[nxt[b]] if b >= 0 else 0.0
+        S = 2.0 * (sL + sR)
+        if S > 0:
+            aL[e], aR[e] = sR / S, sL / S
+        else:
+            aL[e], aR[e] = 0.0, 0.0
+
+
+@njit
+def _vertex_sums(fi, h_prev, h_next, h_next2, so, mw, fw, total):
+    """Vertex rule (3.22) per spoke: ``m_j = (h_prev + h_next) sigma / 2``, ``f_j = h_prev
+    h_next2`` and their sum per vertex."""
+    for h in range(len(fi)):
+        m = 0.5 * (h_prev[h] + h_next[h]) * so[h]
+        f = h_prev[h] * h_next2[h]
+        mw[h] = m
+        fw[h] = f
+        total[fi[h]] += m + f
+
+
+@njit
+def _vertex_weights(fi, coef, mw, fw, dh, so, st, self_w, vP, vF):
+    """Vertex rule (3.22): the weights of each spoke's tip (``vP``, through its edge point's
+    midpoint part) and face point (``vF``), and the vertex's own weight added into
+    ``self_w``."""
+    for h in range(len(fi)):
+        c = coef[fi[h]]
+        cm = c * mw[h]
+        go, gt = dh[h] + so[h], dh[h] + st[h]
+        den = go + gt                                 # 2 d + sigma_origin + sigma_tip
+        mv, mp = (gt / den, go / den) if den > 0 else (0.5, 0.5)
+        self_w[fi[h]] += cm * mv
+        vP[h] = cm * mp
+        vF[h] = c * fw[h]
 
 
 def child_knots(t, d, dh):
