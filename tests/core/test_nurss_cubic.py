@@ -167,9 +167,16 @@ def test_grid_refinement_is_bicubic_knot_insertion(zeros):
             assert np.abs(net[:, r + 1] - net[:, r]).max() < 1e-12
 
 
-def test_regular_limit_points_and_normals_are_the_bicubic():
+@pytest.mark.parametrize("zeros", [False, True])
+def test_regular_limit_points_and_normals_are_the_bicubic(zeros):
+    """The closed-form tensor-product limit (compiled, every interior valence-4 vertex of a
+    tensor-product net) against scipy's B-spline of the net, with a double knot in u and a
+    triple knot in v when ``zeros`` (normals there only where the surface is C1)."""
     rng = np.random.default_rng(4)
     du, dv = rng.uniform(0.3, 2.0, M - 1), rng.uniform(0.3, 2.0, M - 1)
+    if zeros:
+        du[5] = 0.0                     # a double knot in u
+        dv[4] = dv[5] = 0.0             # a triple knot in v
     cage, G = grid_net(du, dv, seed=1)
     tu, tv = knot_vector(du), knot_vector(dv)
     H = refined_grid(cage.topology, G)
@@ -187,8 +194,10 @@ def test_regular_limit_points_and_normals_are_the_bicubic():
     net = cage.points[G]
     assert np.abs(out.points[ids] - tensor_eval(net, tu, tv, u, v)).max() < 1e-12
     n = np.cross(tensor_eval(net, tu, tv, u, v, du=1), tensor_eval(net, tu, tv, u, v, dv=1))
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    assert np.abs(out.normals[ids] - n).max() < 1e-9
+    smooth = np.abs(v - Y[5]) > 1e-12 if zeros else np.ones(len(v), dtype=bool)   # the C0 line
+    n[smooth] /= np.linalg.norm(n[smooth], axis=1, keepdims=True)
+    assert smooth.sum() >= 66
+    assert np.abs(out.normals[ids][smooth] - n[smooth]).max() < 1e-9
 
 
 # ---- the 1-D rules -------------------------------------------------------------------------
@@ -408,6 +417,106 @@ def test_local_ring_matrix_is_the_scheme():
         cols = np.concatenate([[v], t.he_tip[R], t.face_indices[t.he_next[t.he_next[R]]]])
         assert np.abs(S[np.ix_(rows, cols)] - local).max() < 1e-13
         assert np.abs(S[rows].sum(1) - 1).max() < 1e-12 and n == len(cols) // 2
+
+
+def test_compiled_valence4_limit_is_the_ring_rules():
+    """The compiled valence-4 limit rows (non-tensor rings: the local refinement of
+    ``_quad_ring_limits``) are the numpy ring rules' ``l S_K .. S_1 S_0``
+    (:func:`_refined_functionals`, any valence) with the same ``K`` per ring, to 1e-12."""
+    pts, faces = mixed_cage()
+    cage = NC.refine(random_knots(pts, faces, seed=5), 2)
+    t = cage.topology
+    r = ncmod._Rules(t, ncmod._edge_intervals(cage), ncmod._corners(cage))
+    L, T1, T2 = (x.toarray() for x in ncmod.limit_masks_quads(cage))
+    r_off, r_he = t.vertex_rings()
+    vs = np.flatnonzero((np.diff(r_off) == 4) & ~t.boundary_vertex_mask)
+    R = r_he[r_off[vs][:, None] + np.arange(4)]
+    nR, nnR = t.he_next[R], t.he_next[t.he_next[R]]
+    h, a, b = r.dh[R], r.dh[nR], r.dh[nnR]
+    scale = np.maximum.reduce([h.max(1), a.max(1), b.max(1)])
+    dev = (np.abs(a - np.roll(h, -1, axis=1)) + np.abs(b - h)).max(1) / scale
+    assert dev.min() > 1e-3 and len(vs) > 100           # random knots: no tensor-product ring
+    K = np.ceil(np.log(dev / ncmod.LIMIT_TOLERANCE) / np.log(4.0)).astype(int)
+    fw = np.stack([r.face_w[R], r.face_w[nR], r.face_w[nnR], r.face_w[t.he_prev[R]]], -1)
+    co0 = (fw, *r.spoke_coefficients(R), r.self_w[vs], r.vP[R], r.vF[R])
+    cols = np.concatenate([vs[:, None], t.he_tip[R], t.face_indices[nnR]], axis=1)
+    for k in np.unique(K):
+        sel = np.flatnonzero(K == k)
+        ref = ncmod._refined_functionals(h[sel], a[sel], b[sel], tuple(x[sel] for x in co0), k)
+        for M_, F in zip((L, T1, T2), ref):
+            got = M_[vs[sel][:, None], cols[sel]]
+            assert np.abs(got - F).max() < 1e-12, k
+
+
+def _sigma(ring, d, v, w):
+    """sigma_v of spoke v->w: the intervals of the spokes two steps either way around v."""
+    spokes = ring[v]
+    j = spokes.index(w)
+    n = len(spokes)
+    return d[frozenset((v, spokes[(j + 2) % n]))] + d[frozenset((v, spokes[(j - 2) % n]))]
+
+
+def test_one_step_is_the_spec_formulas():
+    """One level on closed cages (n-gons, valences 3-5, random intervals) against SPEC 5's
+    face, edge and vertex formulas evaluated point by point from the face list."""
+    for pts, faces in (mixed_cage(), torus(4, 5)):
+        cage = random_knots(pts, faces, seed=7)
+        k = cage.edge_knot()
+        d = {frozenset(map(int, e)): float(x) for e, x in zip(cage.edges, k)}
+        P = cage.points
+        nxt = {}                                    # (v, w) -> face, for the half-edge v->w
+        for fi, f in enumerate(faces):
+            for i in range(len(f)):
+                nxt[(f[i], f[(i + 1) % len(f)])] = fi
+        ring = {}                                   # spokes counter-clockwise
+        for v in range(len(P)):
+            w0 = next(w for (a_, w) in nxt if a_ == v)
+            spokes, w = [], w0
+            while True:
+                spokes.append(w)
+                f = faces[nxt[(v, w)]]
+                w = f[(f.index(v) - 1) % len(f)]     # the previous corner: next spoke ccw
+                if w == w0:
+                    break
+            ring[v] = spokes
+        F = []
+        for f in faces:
+            n = len(f)
+            side = [d[frozenset((f[i], f[(i + 1) % n]))] for i in range(n)]
+            sig_o = [_sigma(ring, d, f[i], f[(i + 1) % n]) for i in range(n)]
+            sig_t = [_sigma(ring, d, f[(i + 1) % n], f[i]) for i in range(n)]
+            w = [(side[i] + sig_t[i] + side[i - 2] + sig_o[i - 2])
+                 * (side[i - 1] + sig_o[i - 1] + side[(i + 1) % n] + sig_t[(i + 1) % n])
+                 for i in range(n)]
+            F.append(sum(wi * P[c] for wi, c in zip(w, f)) / sum(w))
+        F = np.array(F)
+
+        def M(v, w):
+            dd, sv, sw = d[frozenset((v, w))], _sigma(ring, d, v, w), _sigma(ring, d, w, v)
+            return ((dd + sw) * P[v] + (dd + sv) * P[w]) / (2 * dd + sv + sw)
+
+        E = []
+        for v, w in cage.edges:
+            fl, fr = nxt[(v, w)], nxt[(w, v)]
+            s = [sum(d[frozenset(e)] for e in zip(faces[x], faces[x][1:] + faces[x][:1])
+                     if len({v, w} & set(e)) == 1) for x in (fl, fr)]
+            al, ar = s[1] / (2 * sum(s)), s[0] / (2 * sum(s))
+            E.append(al * F[fl] + ar * F[fr] + (1 - al - ar) * M(v, w))
+        V = []
+        for v in range(len(P)):
+            sp = ring[v]
+            n = len(sp)
+            h = [d[frozenset((v, w))] for w in sp]
+            acc, tot = np.zeros(3), 0.0
+            for j in range(n):
+                m_ = 0.5 * (h[j - 1] + h[(j + 1) % n]) * (h[j - 2] + h[(j + 2) % n])
+                f_ = h[j - 1] * h[(j + 2) % n]
+                acc += m_ * M(v, sp[j]) + f_ * F[nxt[(v, sp[j])]]
+                tot += m_ + f_
+            V.append((n - 3) / n * P[v] + 3 * acc / (n * tot))
+        ref = np.vstack([V, E, F])
+        got = NC.refine(cage, 1).points
+        assert np.abs(got - ref).max() < 1e-12 * np.abs(P).max()
 
 
 # ---- thesis figure 3.29 ----------------------------------------------------------------------
