@@ -32,6 +32,7 @@ Loop output lists the faces in order, so ``cage.triangles()[visible_faces(cage)]
 import numpy as np
 import scipy.sparse as sp
 
+from .._jit import njit
 from ..cage import Cage
 from ..errors import fail
 from ..stencils import Step
@@ -345,24 +346,26 @@ def loop_limit_masks(t, rule, sharp):
     s0 = start[:-1]
     sv = ev.ravel()                                   # owner of each spoke (edge end)
     pos = A["rank"].ravel()
-    slot = start[sv] + 1 + pos
-    idx = np.empty(int(start[-1]), dtype=np.int64)
-    idx[s0] = np.arange(nv)
-    idx[slot] = ev[:, ::-1].ravel()
-    L, T1, T2 = (np.zeros(len(idx)) for _ in range(3))
     sp_sharp = np.repeat(sharp, 2)
-    n_sharp = np.bincount(sv[sp_sharp], minlength=nv)
-    rule = np.where((rule == SMOOTH) & (n_sharp == 1), -1, rule).astype(np.int8)   # -1: dart
-    rule_sp = rule[sv]
-    every = not rule.any()                            # all smooth, no darts: no masks needed
+    if sharp.any():
+        n_sharp = np.bincount(sv[sp_sharp], minlength=nv)
+        rule = np.where((rule == SMOOTH) & (n_sharp == 1), -1, rule)   # -1: dart
+    rule = rule.astype(np.int8)
+    plain = not rule.any()                            # all smooth, no darts: no special rows
 
     # ---- smooth (and darts): positions and cos/sin tangents, from tables by (valence, position)
     beta = _BETA[n] if n.max(initial=0) < len(_BETA) else loop_beta(n)
     chi = 1.0 / (n + 3.0 / (8.0 * np.where(beta > 0, beta, 1.0)))
-    regular = rule == SMOOTH
-    L[s0[regular]] = (1.0 - n * chi)[regular]
-    on = slice(None) if every else np.flatnonzero(rule_sp == SMOOTH)
-    L[slot[on]] = chi[sv[on]]
+    nmax = int(n.max(initial=0)) + 1
+    m = np.arange(nmax, dtype=float)[:, None]
+    ang = 2.0 * np.pi * np.arange(nmax)[None, :] / np.maximum(m, 1.0)
+    idx = np.empty(int(start[-1]), dtype=np.int32 if start[-1] < 2 ** 31 - 1 else np.int64)
+    L, T1, T2 = (np.zeros(len(idx)) for _ in range(3))
+    _smooth_limit_rows(start, ev, A["rank"], n, chi, rule, np.cos(ang).ravel(),
+                       np.sin(ang).ravel(), nmax, idx, L, T1, T2)
+    if not plain:
+        slot = start[sv] + 1 + pos
+        rule_sp = rule[sv]
     dart = rule == -1
     if dart.any():
         d_sp = np.flatnonzero(rule_sp == -1)
@@ -376,13 +379,6 @@ def loop_limit_masks(t, rule, sharp):
             L[s0[dart & (n == k)]] = w[0]
             sel = k_sp == k
             L[slot[d_sp[sel]]] = w[1 + rel[sel]]
-    on = slice(None) if every else np.flatnonzero(rule_sp <= SMOOTH)
-    nmax = int(n.max(initial=0)) + 1
-    m = np.arange(nmax, dtype=float)[:, None]
-    ang = 2.0 * np.pi * np.arange(nmax)[None, :] / np.maximum(m, 1.0)
-    code = n[sv[on]] * nmax + pos[on]
-    T1[slot[on]] = np.cos(ang).ravel()[code]
-    T2[slot[on]] = np.sin(ang).ravel()[code]
 
     # ---- corners: V; tangents along the first two spokes
     corner = rule == CORNER
@@ -423,12 +419,35 @@ def loop_limit_masks(t, rule, sharp):
         i = (pos[inside] - ce0[iv]).astype(float)
         T2[slot[inside]] = np.select([ki == 1, ki == 2], [3.0, root3],
                                      6.0 * (1.0 - np.cos(th)) * np.sin(i * th))
-    small = len(idx) < 2 ** 31 - 1 and nv < 2 ** 31 - 1
-    dt = np.int32 if small else np.int64
-    indptr, indices = start.astype(dt), idx.astype(dt)
+    indptr = start.astype(idx.dtype)
     out = []
     for data in (L, T1, T2):
-        mat = sp.csr_matrix((data, indices.copy(), indptr.copy()), shape=(nv, nv))
-        mat.eliminate_zeros()
+        mat = sp.csr_matrix((data, idx if plain else idx.copy(), indptr if plain else
+                             indptr.copy()), shape=(nv, nv))
+        if not plain:
+            mat.eliminate_zeros()
         out.append(mat)
     return tuple(out)
+
+
+@njit
+def _smooth_limit_rows(start, ev, rank, n, chi, rule, cos_t, sin_t, nmax, idx, L, T1, T2):
+    """The rows ``[V, spokes counter-clockwise]`` of every vertex (columns into ``idx``) and
+    the smooth weights: ``1 - n chi`` and ``chi`` at smooth vertices (rule 0), the cos / sin
+    tangents at smooth vertices and darts (rule -1); other rules are filled in after."""
+    for v in range(len(n)):
+        idx[start[v]] = v
+        if rule[v] == 0:
+            L[start[v]] = 1.0 - n[v] * chi[v]
+    for e in range(len(ev)):
+        for end in range(2):
+            v = ev[e, end]
+            k = rank[e, end]
+            slot = start[v] + 1 + k
+            idx[slot] = ev[e, 1 - end]
+            r = rule[v]
+            if r == 0:
+                L[slot] = chi[v]
+            if r <= 0:
+                T1[slot] = cos_t[n[v] * nmax + k]
+                T2[slot] = sin_t[n[v] * nmax + k]
