@@ -117,46 +117,12 @@ def refine_loop(t):
     n_ce = 2 * ne + nh
 
     def arrays():
-        h = np.arange(nh, dtype=INDEX)
-        e_ids = np.arange(ne, dtype=INDEX)
-        # child half-edge -> child edge, and which half-edges are their edge's first
-        p_prv = prim[prv]
         che = np.empty(4 * nh, dtype=INDEX)
-        che[0:3 * nh:3] = 2 * edge + ~prim              # V -> E(h): 2e at edge_vertices[e, 0]
-        che[1:3 * nh:3] = 2 * ne + h                    # E(h) -> E(prev h)
-        che[2:3 * nh:3] = 2 * edge[prv] + p_prv         # E(prev h) -> V
-        che[3 * nh:] = 2 * ne + nxt                     # middle: E(h) -> E(next h)
-        cprim = np.zeros(4 * nh, dtype=bool)
-        cprim[0:3 * nh:3] = prim
-        cprim[1:3 * nh:3] = True
-        cprim[2:3 * nh:3] = p_prv
-        a, b = eh[:, 0], eh[:, 1]
-        inner = b >= 0
-        bb = np.maximum(b, 0)
+        cprim = np.empty(4 * nh, dtype=bool)
         ceh = np.empty((n_ce, 2), dtype=INDEX)
-        ceh[0:2 * ne:2, 0] = 3 * a
-        ceh[0:2 * ne:2, 1] = np.where(inner, 3 * nxt[bb] + 2, -1)
-        ceh[1:2 * ne:2, 0] = 3 * nxt[a] + 2
-        ceh[1:2 * ne:2, 1] = np.where(inner, 3 * bb, -1)
-        ceh[2 * ne:, 0] = 3 * h + 1
-        ceh[2 * ne:, 1] = 3 * nh + prv
         cev = np.empty((n_ce, 2), dtype=INDEX)
-        cev[0:2 * ne:2, 0] = ev[:, 0]
-        cev[0:2 * ne:2, 1] = nv + e_ids
-        cev[1:2 * ne:2, 0] = nv + e_ids
-        cev[1:2 * ne:2, 1] = ev[:, 1]
-        cev[2 * ne:, 0] = nv + edge
-        cev[2 * ne:, 1] = nv + edge[prv]
-        # counter-clockwise around E(e), from the spoke to edge_vertices[e, 1] (outgoing on a
-        # boundary): 2e + 1, inner(next a), inner(a), 2e, inner(next b), inner(b); an old vertex
-        # keeps its spokes' positions
         crank = np.empty((n_ce, 2), dtype=INDEX)
-        crank[0:2 * ne:2, 0] = rank[:, 0]
-        crank[0:2 * ne:2, 1] = 3
-        crank[1:2 * ne:2, 0] = 0
-        crank[1:2 * ne:2, 1] = rank[:, 1]
-        crank[2 * ne:, 0] = np.where(prim, 2, 5)       # inner(h) at E(edge h)
-        crank[2 * ne:, 1] = np.where(p_prv, 1, 4)      # inner(h) at E(edge prev h)
+        _child_arrays(nv, nxt, prv, edge, prim, eh, rank, ev, che, cprim, ceh, cev, crank)
         known = {"he_edge": che, "edge_vertices": cev,
                  "bd_edges": np.concatenate([np.repeat(bd, 2), np.zeros(nh, dtype=bool)]),
                  "valence": np.concatenate([valence, np.where(bd, 4, 6)]),
@@ -177,6 +143,52 @@ def refine_loop(t):
     return child
 
 
+@njit
+def _child_arrays(nv, nxt, prv, edge, prim, eh, rank, ev, che, cprim, ceh, cev, crank):
+    """The child's arrays of :func:`refine_loop` (see there for the numbering), in one pass:
+    child half-edge -> child edge ``che`` and whether it is its edge's first ``cprim``; per child
+    edge its half-edges ``ceh``, ends ``cev`` and counter-clockwise ranks at both ends ``crank``
+    (around ``E(e)``, from the spoke to ``edge_vertices[e, 1]``: ``2e + 1``, inner(next a),
+    inner(a), ``2e``, inner(next b), inner(b); an old vertex keeps its spokes' positions)."""
+    nh, ne = len(edge), len(ev)
+    for h in range(nh):
+        p = prv[h]
+        pp = prim[p]
+        che[3 * h] = 2 * edge[h] + (0 if prim[h] else 1)     # V -> E(h): 2e at ev[e, 0]
+        che[3 * h + 1] = 2 * ne + h                          # E(h) -> E(prev h)
+        che[3 * h + 2] = 2 * edge[p] + (1 if pp else 0)      # E(prev h) -> V
+        che[3 * nh + h] = 2 * ne + nxt[h]                    # middle: E(h) -> E(next h)
+        cprim[3 * h] = prim[h]
+        cprim[3 * h + 1] = True
+        cprim[3 * h + 2] = pp
+        cprim[3 * nh + h] = False
+        i = 2 * ne + h
+        ceh[i, 0] = 3 * h + 1
+        ceh[i, 1] = 3 * nh + p
+        cev[i, 0] = nv + edge[h]
+        cev[i, 1] = nv + edge[p]
+        crank[i, 0] = 2 if prim[h] else 5                    # inner(h) at E(edge h)
+        crank[i, 1] = 1 if pp else 4                         # inner(h) at E(edge prev h)
+    for e in range(ne):
+        a, b = eh[e, 0], eh[e, 1]
+        ceh[2 * e, 0] = 3 * a
+        ceh[2 * e + 1, 0] = 3 * nxt[a] + 2
+        if b >= 0:
+            ceh[2 * e, 1] = 3 * nxt[b] + 2
+            ceh[2 * e + 1, 1] = 3 * b
+        else:
+            ceh[2 * e, 1] = -1
+            ceh[2 * e + 1, 1] = -1
+        cev[2 * e, 0] = ev[e, 0]
+        cev[2 * e, 1] = nv + e
+        cev[2 * e + 1, 0] = nv + e
+        cev[2 * e + 1, 1] = ev[e, 1]
+        crank[2 * e, 0] = rank[e, 0]
+        crank[2 * e, 1] = 3
+        crank[2 * e + 1, 0] = 0
+        crank[2 * e + 1, 1] = rank[e, 1]
+
+
 def loop_beta(n):
     """Loop's vertex weight ``beta = (5/8 - (3/8 + 1/4 cos(2 pi / n))^2) / n`` (SPEC §7)."""
     n = np.maximum(np.asarray(n, dtype=float), 1.0)
@@ -184,69 +196,66 @@ def loop_beta(n):
     return (0.625 - c * c) / n
 
 
-def edge_rows(t, w):
-    """Edge points, 4 slots a row ``[P_i, P_j, P_k, P_l]`` (k, l opposite the edge):
-    ``(3/8 + w/8) (P_i + P_j) + (1 - w)/8 (P_k + P_l)`` (w = 0 smooth, 1 sharp)."""
-    A = level_arrays(t)
-    ev = t.edge_vertices
-    fi, prv = t.face_indices, t.he_prev
-    a, b = A["edge_he"][:, 0], A["edge_he"][:, 1]
-    inner = b >= 0
-    opp_a = fi[prv[a]]
-    opp_b = np.where(inner, fi[prv[np.maximum(b, 0)]], opp_a)
-    vw = 0.375 + 0.125 * w
-    ow = 0.125 * (1.0 - w)
-    idx = np.stack([ev[:, 0], ev[:, 1], opp_a, opp_b], axis=1)
-    val = np.stack([vw, vw, ow, np.where(inner, ow, 0.0)], axis=1)
-    return 4 * np.arange(t.n_edges + 1, dtype=np.int64), idx.ravel(), val.ravel()
-
-
 _BETA = loop_beta(np.arange(64))
 
 
-def vertex_rows(t, coef_smooth, coef_crease, coef_corner, ends):
-    """Vertex points, one row per vertex ``[V, spokes counter-clockwise]``: the smooth rule
-    ``(1 - n beta) V + beta sum(neighbours)``, crease ``3/4 V + 1/8 (P_a + P_b)`` over the edge
-    ends in ``ends`` (n_e, 2), corner ``V``, each with its per-vertex weight."""
+def step_matrix(t, coef_smooth, coef_crease, coef_corner, ends, w):
+    """The level's (n_v + n_e, n_v) matrix, its rows built in one compiled pass
+    (:func:`_step_rows`): vertex points, one row per vertex ``[V, spokes counter-clockwise]``:
+    the smooth rule ``(1 - n beta) V + beta sum(neighbours)``, crease ``3/4 V + 1/8 (P_a + P_b)``
+    over the edge ends in ``ends`` (n_e, 2), corner ``V``, each with its per-vertex weight; then
+    edge points, 4 slots a row ``[P_i, P_j, P_k, P_l]`` (k, l opposite the edge):
+    ``(3/8 + w/8) (P_i + P_j) + (1 - w)/8 (P_k + P_l)`` (w = 0 smooth, 1 sharp). Zeros dropped."""
     A = level_arrays(t)
-    nv = t.n_vertices
+    nv, ne = t.n_vertices, t.n_edges
     n = t.valence
-    ev = t.edge_vertices
-    rank = A["rank"]
-    start = np.zeros(nv + 1, dtype=np.int64)
-    np.cumsum(n + 1, out=start[1:])
     beta = _BETA[n] if n.max(initial=0) < len(_BETA) else loop_beta(n)
-    bs = coef_smooth * beta
-    idx = np.empty(int(start[-1]), dtype=INDEX)
-    val = np.empty(int(start[-1]))
-    s0 = start[:-1]
-    idx[s0] = np.arange(nv, dtype=INDEX)
-    val[s0] = coef_smooth - n * bs + 0.75 * coef_crease + coef_corner
-    for end in (0, 1):
-        v = ev[:, end]
-        slot = start[v] + 1 + rank[:, end]
-        idx[slot] = ev[:, 1 - end]
-        w = bs[v]
-        if ends is not None:
-            w = w + np.where(ends[:, end], 0.125 * coef_crease[v], 0.0)
-        val[slot] = w
-    return start, idx, val
-
-
-def csr_rows(blocks, shape):
-    """CSR matrix of consecutive row blocks ``(row offsets, indices, data)``, zeros dropped."""
-    indptr, base = [np.zeros(1, dtype=np.int64)], 0
-    for off, _, _ in blocks:
-        indptr.append(base + off[1:])
-        base += int(off[-1])
-    small = base < 2 ** 31 - 1 and max(shape) < 2 ** 31 - 1
-    dt = np.int32 if small else np.int64
-    data = np.concatenate([b[2] for b in blocks])
-    m = sp.csr_matrix((data, np.concatenate([b[1] for b in blocks]).astype(dt, copy=False),
-                       np.concatenate(indptr).astype(dt, copy=False)), shape=shape)
-    if not data.all():
+    indptr = np.empty(nv + ne + 1, dtype=np.int64)
+    indptr[0] = 0
+    np.cumsum(n + 1, out=indptr[1:nv + 1])
+    indptr[nv + 1:] = indptr[nv] + 4 * np.arange(1, ne + 1)
+    nnz = int(indptr[-1])
+    dt = np.int32 if nnz < 2 ** 31 - 1 and nv < 2 ** 31 - 1 else np.int64
+    idx = np.empty(nnz, dtype=dt)
+    val = np.empty(nnz)
+    _step_rows(n, beta, coef_smooth, coef_crease, coef_corner,
+               np.zeros((0, 2), dtype=bool) if ends is None else ends, t.edge_vertices,
+               A["rank"], A["edge_he"], t.face_indices, t.he_prev,
+               np.broadcast_to(np.asarray(w, dtype=float), (ne,)), indptr, idx, val)
+    m = sp.csr_matrix((val, idx, indptr.astype(dt)), shape=(nv + ne, nv))
+    if not val.all():
         m.eliminate_zeros()
     return m
+
+
+@njit
+def _step_rows(n, beta, cs, cc, cn, ends, ev, rank, eh, fi, prv, w, indptr, idx, val):
+    nv, ne = len(n), len(ev)
+    for v in range(nv):
+        s = indptr[v]
+        idx[s] = v
+        val[s] = cs[v] - n[v] * (cs[v] * beta[v]) + 0.75 * cc[v] + cn[v]
+    for e in range(ne):
+        for end in range(2):
+            v = ev[e, end]
+            slot = indptr[v] + 1 + rank[e, end]
+            idx[slot] = ev[e, 1 - end]
+            x = cs[v] * beta[v]
+            if len(ends) and ends[e, end]:
+                x = x + 0.125 * cc[v]
+            val[slot] = x
+    for e in range(ne):
+        o = indptr[nv + e]
+        a, b = eh[e, 0], eh[e, 1]
+        opp_a = fi[prv[a]]
+        vw = 0.375 + 0.125 * w[e]
+        ow = 0.125 * (1.0 - w[e])
+        idx[o], idx[o + 1], idx[o + 2] = ev[e, 0], ev[e, 1], opp_a
+        val[o], val[o + 1], val[o + 2] = vw, vw, ow
+        if b >= 0:
+            idx[o + 3], val[o + 3] = fi[prv[b]], ow
+        else:
+            idx[o + 3], val[o + 3] = opp_a, 0.0
 
 
 @register
@@ -275,9 +284,8 @@ class Loop(Subdivider):
         nv, ne = t.n_vertices, t.n_edges
         sh = LevelSharpness(cage)
         coef = {rule: (c, ends) for rule, c, ends in sh.vertex_terms()}
-        B = csr_rows([vertex_rows(t, coef[SMOOTH][0], coef[CREASE][0], coef[CORNER][0],
-                                  coef[CREASE][1]),
-                      edge_rows(t, sh.edge_weight)], (nv + ne, nv))
+        B = step_matrix(t, coef[SMOOTH][0], coef[CREASE][0], coef[CORNER][0], coef[CREASE][1],
+                        sh.edge_weight)
         child_topo = refine_loop(t)
         edge_s = vert_s = holes = None          # None: all default, made by the child if asked
         cs = sh.child_edge_values()
@@ -335,7 +343,7 @@ def loop_limit_masks(t, rule, sharp):
 
     ``rule`` per vertex (SMOOTH, CREASE, CORNER as from ``_sharp.classify``), ``sharp`` per edge.
     The three matrices share one CSR layout, a row ``[V, spokes counter-clockwise]`` per vertex
-    (the rows of :func:`vertex_rows`), built without sorting.
+    (the vertex rows of :func:`step_matrix`), built without sorting.
     """
     A = level_arrays(t)
     nv = t.n_vertices
