@@ -38,14 +38,23 @@ Limit masks (:meth:`NurssCubic.limit_masks`):
   second level on its intervals follow exactly ``h -> h/2``, ``a_j -> (h_{j+1} + a_j)/4``,
   ``b_j -> (h_j + b_j)/4`` and converge geometrically to a stationary pattern. The limit row is
   ``l_inf S_K ... S_1 S_0``: ``S_0`` from this level's actual rules, ``S_1..S_K`` from the
-  interval recursion, ``K`` chosen so that the remaining non-stationarity is below ``1e-8`` of the
-  ring (the error shrinks like ``4^-K``), and ``l_inf`` the limit functional of the stationary
+  interval recursion, ``K`` chosen so that the remaining non-stationarity is below
+  ``LIMIT_TOLERANCE`` of the ring (the error shrinks like ``4^-K``; ``K`` per ring on the
+  compiled path, per batch otherwise), and ``l_inf`` the limit functional of the stationary
   matrix (valence 4: exact tensor product; otherwise the vertex row of ``S_inf^(2^14)``). Tangents
   the same way from ``S_inf``'s two subdominant left eigenvectors (real and imaginary parts of a
   complex pair), oriented counter-clockwise.
 - Boundary vertex: the exact 1-D limit point and tangent of the boundary B-spline; across, the
   uniform Catmull-Clark boundary tangent (exact for equal intervals, approximate otherwise).
   Corner: ``V``, tangents along its two boundary edges.
+
+Interior valence-4 vertices with positive intervals (almost all of them after a level or two)
+take both of the first two cases in one compiled pass (:func:`_quad_ring_limits`, every ring
+quantity a tuple); the others (boundaries, extraordinary vertices, zero intervals with their
+eps-limits) the numpy functions, batched by valence. The masks are kept as a :class:`RingLimit`
+(one CSR layout for the three, applied in one pass; matrices made when asked for). A level's
+rules are compiled too (:func:`_spoke_intervals`, :func:`_face_weights`, :func:`_edge_weights`,
+:func:`_vertex_sums`, :func:`_vertex_weights`); the eps-limits stay numpy.
 """
 
 import warnings
