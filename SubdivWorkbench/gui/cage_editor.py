@@ -364,6 +364,8 @@ class CageEditor:
         self.preview = None
         self.drags = 0
         self.live_updates = 0
+        self._redirect = None                     # the viewer's redirect before a dragger press
+        self._release_pending = False
         self.rebuild()
         import FreeCADGui
         FreeCADGui.Selection.addObserver(self)
@@ -387,6 +389,7 @@ class CageEditor:
         self.closed = True
         self.end_box()
         self._timer.stop()
+        self._restore_redirect()
         try:
             self._gl.removeEventFilter(self._watch)
         except RuntimeError:              # the view was closed first
@@ -626,18 +629,65 @@ class CageEditor:
         return ids
 
     # ---- live drag ---------------------------------------------------------------------------
-    def _pressed(self):
-        """Left button down in the view: it may grab the dragger. Coin then sends the dragger
-        every event until the release, so the drag is followed by reading the dragger from a
-        timer between the press and the release (seen here, at the Qt level)."""
+    def _pressed(self, pos):
+        """Left button down in the view (``pos``: Qt widget position), seen before FreeCAD's
+        viewer translates it. A press on the dragger goes straight to the scene graph until the
+        release (the viewer's redirect): FreeCAD's navigation styles hold back a left press that
+        comes within the double-click interval (400 ms) of the previous one and hand it on only
+        at the release, so a vertex clicked and its dragger grabbed at once (a fast user) gave a
+        dragger that never moved and then kept every later event (it had its press, at the
+        release, and no release); a click on the dragger also cleared the selection, as the
+        navigation style does for a click that nothing took. Coin then sends the dragger every
+        event until the release, so the drag is followed by reading the dragger from a timer
+        between the press and the release."""
+        self._restore_redirect()
+        if self.dragger.visible() and not self.closed and self._on_dragger(pos):
+            viewer = self.view.getViewer()
+            self._redirect = bool(viewer.isRedirectedToSceneGraph())
+            viewer.setRedirectToSceneGraph(True)
         self._last = None
         self._timer.start()
 
+    def _on_dragger(self, pos):
+        """Whether a press at the Qt widget position ``pos`` picks the dragger: the nearest hit
+        of a ray pick at the viewer's pick radius, as Coin's event handling picks."""
+        from pivy import coin
+        try:
+            viewer = self.view.getViewer()
+            render = viewer.getSoRenderManager()
+            region = render.getViewportRegion()
+            size = region.getWindowSize()
+            w = self._gl
+            sx, sy = size[0] / float(max(w.width(), 1)), size[1] / float(max(w.height(), 1))
+            at = coin.SbVec2s(int(pos.x() * sx), int((w.height() - pos.y() - 1) * sy))
+            pick = coin.SoRayPickAction(region)
+            pick.setPoint(at)
+            pick.setRadius(float(viewer.getPickRadius()))
+            pick.apply(render.getSceneGraph())
+            pp = pick.getPickedPoint()
+            return pp is not None and pp.getPath().containsNode(self.dragger.root)
+        except Exception as exc:          # no pick: leave the press to the navigation style
+            import FreeCAD
+            FreeCAD.Console.PrintWarning(f"SubdivWorkbench: dragger pick failed: {exc}\n")
+            return False
+
+    def _restore_redirect(self):
+        self._release_pending = False
+        if self._redirect is None:
+            return
+        was, self._redirect = self._redirect, None
+        try:
+            self.view.getViewer().setRedirectToSceneGraph(was)
+        except Exception:                 # the view was closed
+            pass
+
     def _released(self):
         from PySide import QtCore
+        self._release_pending = True
         QtCore.QTimer.singleShot(0, self._after_release)   # after Coin handled the release
 
     def _after_release(self):
+        self._restore_redirect()
         self._timer.stop()
         self._poll_drag()
 
@@ -700,18 +750,23 @@ class CageEditor:
 
 
 def _mouse_watch(editor):
-    """A Qt event filter telling ``editor`` of left-button presses and releases in the view."""
+    """A Qt event filter telling ``editor`` of left-button presses and releases in the view
+    (before the viewer sees them); an event after a release that the editor has not yet seen
+    through hands the view back to the navigation style first."""
     from PySide import QtCore
+    press = (QtCore.QEvent.MouseButtonPress, QtCore.QEvent.MouseButtonDblClick)
 
     class MouseWatch(QtCore.QObject):
         def eventFilter(self, obj, event):      # noqa: N802 - Qt's name
             t = event.type()
-            if t in (QtCore.QEvent.MouseButtonPress, QtCore.QEvent.MouseButtonRelease) \
+            if t in press + (QtCore.QEvent.MouseButtonRelease,) \
                     and event.button() == QtCore.Qt.LeftButton:
-                if t == QtCore.QEvent.MouseButtonPress:
-                    editor._pressed()
+                if t in press:
+                    editor._pressed(event.pos())
                 else:
                     editor._released()
+            elif t == QtCore.QEvent.MouseMove and editor._release_pending:
+                editor._restore_redirect()
             return False
 
     return MouseWatch()
