@@ -366,6 +366,7 @@ class CageEditor:
         self.live_updates = 0
         self._redirect = None                     # the viewer's redirect before a dragger press
         self._release_pending = False
+        self._press_moved = False
         self.rebuild()
         import FreeCADGui
         FreeCADGui.Selection.addObserver(self)
@@ -645,6 +646,7 @@ class CageEditor:
             viewer = self.view.getViewer()
             self._redirect = bool(viewer.isRedirectedToSceneGraph())
             viewer.setRedirectToSceneGraph(True)
+            self._press_moved = False
         self._last = None
         self._timer.start()
 
@@ -680,6 +682,30 @@ class CageEditor:
             self.view.getViewer().setRedirectToSceneGraph(was)
         except Exception:                 # the view was closed
             pass
+
+    def _dragger_clicked(self):
+        """The left button released on the dragger with no move since the press. A Coin
+        dragger grabs the events only from its first move on and does not take a release
+        without one, so this release would go through the whole scene: FreeCAD's selection
+        node would take it as a click on what lies behind the dragger, and the dragger would
+        stay active, following the mouse with no button held. It goes to the dragger alone
+        instead; the selection stays (what a Blender or Rhino user expects of a click on the
+        gizmo)."""
+        from pivy import coin
+        d = self.dragger.dragger
+        try:
+            ev = coin.SoMouseButtonEvent()
+            ev.setButton(coin.SoMouseButtonEvent.BUTTON1)
+            ev.setState(coin.SoButtonEvent.UP)
+            ev.setTime(coin.SbTime.getTimeOfDay())
+            action = coin.SoHandleEventAction(
+                self.view.getViewer().getSoRenderManager().getViewportRegion())
+            action.setEvent(ev)
+            action.apply(d)
+        finally:
+            if d.isActive.getValue():
+                d.isActive = False
+        self._released()
 
     def _released(self):
         from PySide import QtCore
@@ -763,10 +789,17 @@ def _mouse_watch(editor):
                     and event.button() == QtCore.Qt.LeftButton:
                 if t in press:
                     editor._pressed(event.pos())
+                elif editor._redirect is not None and not editor._press_moved \
+                        and editor.dragger.active():
+                    editor._dragger_clicked()
+                    return True                  # nobody else sees this release
                 else:
                     editor._released()
-            elif t == QtCore.QEvent.MouseMove and editor._release_pending:
-                editor._restore_redirect()
+            elif t == QtCore.QEvent.MouseMove:
+                if editor._release_pending:
+                    editor._restore_redirect()
+                elif editor._redirect is not None:
+                    editor._press_moved = True   # the dragger has it: it grabs the events
             return False
 
     return MouseWatch()

@@ -6,6 +6,7 @@ stands in for a click. Writes ``{check: [ok, detail]}`` to ``$SUBDIV_GUI_RESULT`
 each step go to ``$SUBDIV_GUI_SHOTS``.
 """
 
+import contextlib
 import json
 import math
 import os
@@ -309,6 +310,182 @@ try:
         assert not panel.lasso_button.isChecked()
         shot("cage_07c_lasso_selected")
         return selection()
+
+    def ray(xy):
+        """The mouse ray at Coin pixel ``xy``: a point on the focal plane, the view direction
+        (FreeCAD's camera mapping, independent of the dragger)."""
+        o = view.getPoint(int(round(xy[0])), int(round(xy[1])))
+        d = view.getViewDirection()
+        return (o.x, o.y, o.z), (d.x, d.y, d.z)
+
+    def dot(a, b):
+        return sum(x * y for x, y in zip(a, b))
+
+    def on_axis(xy, axis):
+        """Parameter t along the line through the origin with direction ``axis`` closest to the
+        mouse ray (the translation a 1D dragger shows is a difference of two such t: for the
+        orthographic camera it does not depend on where the line passes)."""
+        o, d = ray(xy)
+        aa, ad, dd = dot(axis, axis), dot(axis, d), dot(d, d)
+        return (dot(o, axis) * dd - ad * dot(o, d)) / (aa * dd - ad * ad)
+
+    def on_plane(xy, normal):
+        """Where the mouse ray meets the plane through the origin with ``normal``."""
+        o, d = ray(xy)
+        s = -dot(o, normal) / dot(d, normal)
+        return tuple(a + s * b for a, b in zip(o, d))
+
+    def expected(a, b, fn):
+        """(value of fn(b) - fn(a), its spread over +-1.5 px at both ends: the Qt widget's
+        integer positions at a fractional device pixel ratio)."""
+        want = fn(b, a)
+        spread = 0.0
+        for da in ((0, 0), (1.5, 0), (-1.5, 0), (0, 1.5), (0, -1.5)):
+            for db in ((0, 0), (1.5, 0), (-1.5, 0), (0, 1.5), (0, -1.5)):
+                got = fn((b[0] + db[0], b[1] + db[1]), (a[0] + da[0], a[1] + da[1]))
+                spread = max(spread, math.dist(got, want))
+        return want, spread
+
+    class fast_clicks:
+        """Within this block every press comes inside the double-click interval of the one
+        before it (a fast user; FreeCAD's navigation styles hold such a press back until the
+        release): set to 10 s, so the drag right after the click is such a press however busy
+        the machine is."""
+        def __enter__(self):
+            self.was = QtGui.QApplication.doubleClickInterval()
+            QtGui.QApplication.setDoubleClickInterval(10000)
+
+        def __exit__(self, *exc):
+            QtGui.QApplication.setDoubleClickInterval(self.was)
+
+    @check("dragging a vertex moves exactly that point; surface follows live; undo restores")
+    def _():
+        out = {}
+        d = editor.dragger
+        params = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Mod/SubdivWorkbench")
+        for fast in (False, True):
+            FreeCADGui.Selection.clearSelection()
+            panel.mode.setCurrentIndex(panel.mode.findData("x"))
+            process()
+            time.sleep(0.5)                  # past the double-click interval of the last press
+            with fast_clicks() if fast else contextlib.nullcontext():
+                click(P[V])
+                assert selection() == [f"Vertex{V + 1}"], selection()
+                assert d.visible() and d.mode == "x"
+                size = d.size
+                before_mesh = mesh_points_of(surf)
+                undo = doc.UndoCount
+                grab = tuple(a + (0.5 * size if c == 0 else 0) for c, a in enumerate(P[V]))
+                to = tuple(a + (1.5 if c == 0 else 0) for c, a in enumerate(grab))
+                a, b = on_screen(grab), on_screen(to)
+                want, spread = expected(a, b, lambda q, r: (on_axis(q, (1, 0, 0))
+                                                            - on_axis(r, (1, 0, 0)), 0, 0))
+                live = {}
+                if not fast:
+                    time.sleep(0.5)          # the press comes after the double-click interval
+                # the preview level cap (preference): level 1 while dragging, the full 2 on release
+                params.SetInt("PreviewLevel", 1)
+                full_facets = surf.Mesh.CountFacets
+
+                def during():
+                    live["mesh"] = mesh_points_of(surf)
+                    live["updates"] = editor.live_updates
+                    live["facets"] = surf.Mesh.CountFacets
+                updates = editor.live_updates
+                drag(a, b, steps=8, during=during)
+            params.RemInt("PreviewLevel")
+            after = points(surf)
+            moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+            assert moved == [V], (fast, moved, d.dragging, list(d.delta()), editor.live_updates,
+                                  bool(d.dragger.isActive.getValue()), a, b, panel.message)
+            assert not d.dragger.isActive.getValue()
+            delta = tuple(p - q for p, q in zip(after[V], P[V]))
+            assert math.dist(delta, want) <= spread + 1e-6 and abs(delta[0]) > 1.0, \
+                (delta, want, spread)
+            assert live["updates"] > updates, live
+            # the live surface is the preview level of the moved cage: 6 quads x 4 x 2 triangles,
+            # its points pulled towards +x (the cube's level-1 points are symmetric about its centre)
+            cx = sum(p[0] for p in P) / len(P)
+            assert live["facets"] == 6 * 4 * 2, live["facets"]
+            assert sum(p[0] for p in live["mesh"]) / len(live["mesh"]) > cx + 1e-3
+            assert full_facets == 6 * 16 * 2 and surf.Mesh.CountFacets == full_facets
+            assert surf.isValid(), surf.Status
+            now_mesh = mesh_points_of(surf)
+            assert len(now_mesh) == len(before_mesh)
+            assert max(math.dist(p, q) for p, q in zip(now_mesh, before_mesh)) > 0.1
+            assert doc.UndoCount == undo + 1, (undo, doc.UndoCount)
+            assert selection() == [f"Vertex{V + 1}"], selection()      # the drag keeps it
+            shot("cage_09_dragged" + ("_fast" if fast else ""))
+            doc.undo()
+            doc.recompute()
+            process()
+            assert points(surf) == P
+            back = mesh_points_of(surf)
+            assert max(math.dist(p, q) for p, q in zip(back, before_mesh)) < 1e-9
+            out["x fast" if fast else "x"] = {"moved": delta, "expected": want, "spread": spread}
+        shot("cage_10_undone")
+        # in a plane: the XY dragger follows the mouse ray onto the plane z = const
+        FreeCADGui.Selection.clearSelection()
+        with fast_clicks():
+            click(P[V])
+            panel.mode.setCurrentIndex(panel.mode.findData("xy"))
+            process()
+            assert d.visible() and d.mode == "xy", d.mode
+            off = 0.5 * d.size
+            grab = (P[V][0] + off, P[V][1], P[V][2])       # on the x arm of the cross
+            move = (-1.0, 2.0)
+            to = (grab[0] + move[0], grab[1] + move[1], grab[2])
+            a, b = on_screen(grab), on_screen(to)
+            want, spread = expected(a, b, lambda q, r: tuple(
+                x - y for x, y in zip(on_plane(q, (0, 0, 1)), on_plane(r, (0, 0, 1)))))
+            undo = doc.UndoCount
+            drag(a, b, steps=6)
+        after = points(surf)
+        moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+        plane = tuple(p - q for p, q in zip(after[V], P[V]))
+        assert moved == [V], moved
+        assert abs(plane[2]) < 1e-9 and abs(want[2]) < 1e-9, (plane, want)
+        assert math.dist(plane, want) <= spread + 1e-6 and math.dist(plane[:2], move) < 0.2, \
+            (plane, want, spread)
+        assert doc.UndoCount == undo + 1
+        shot("cage_10a_dragged_in_plane")
+        doc.undo()
+        doc.recompute()
+        process()
+        assert points(surf) == P
+        out["xy"] = {"moved": plane, "expected": want, "spread": spread}
+        panel.mode.setCurrentIndex(panel.mode.findData("free"))
+        return out
+
+    @check("a click on the dragger keeps the selection and moves nothing")
+    def _():
+        d = editor.dragger
+        out = []
+        for fast in (False, True):
+            FreeCADGui.Selection.clearSelection()
+            panel.mode.setCurrentIndex(panel.mode.findData("x"))
+            process()
+            time.sleep(0.5)
+            with fast_clicks() if fast else contextlib.nullcontext():
+                click(P[V])
+                assert selection() == [f"Vertex{V + 1}"], selection()
+                undo = doc.UndoCount
+                grab = tuple(a + (0.5 * d.size if c == 0 else 0) for c, a in enumerate(P[V]))
+                if not fast:
+                    time.sleep(0.5)
+                click(grab)                  # press and release on the dragger's arm
+                settle()
+            assert selection() == [f"Vertex{V + 1}"], (fast, selection())
+            assert points(surf) == P and doc.UndoCount == undo
+            assert d.visible() and not d.dragger.isActive.getValue() and not d.dragging
+            # the view is the navigation style's again: a click on another vertex selects it
+            other = next(i for i in range(len(P)) if i != V and FACES[F].count(i))
+            click(P[other])
+            assert selection() == [f"Vertex{other + 1}"], (fast, selection())
+            out.append(selection())
+        shot("cage_10c_dragger_clicked")
+        panel.mode.setCurrentIndex(panel.mode.findData("free"))
+        return out
 
     @check("typed move with units: one undo step")
     def _():

@@ -18,6 +18,8 @@ EXPECTED = [
     "pre-selection highlight on hover",
     "box selection selects the vertices inside the rectangle",
     "lasso selection selects the vertices inside the drawn path",
+    "dragging a vertex moves exactly that point; surface follows live; undo restores",
+    "a click on the dragger keeps the selection and moves nothing",
     "typed move with units: one undo step",
     "scale / rotate about the centroid from the panel: one undo step",
     "extrude / loop cut / delete through the panel buttons: counts, edge values kept",
