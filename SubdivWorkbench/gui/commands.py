@@ -134,9 +134,12 @@ class CagePrimitive(_Command):
 
 class EditEdges(_Command):
     icon = "EditEdges.svg"
-    menu = QT_TRANSLATE_NOOP("Subdiv_EditEdges", "Edit cage edges")
-    tip = QT_TRANSLATE_NOOP("Subdiv_EditEdges", "Knot spacings and sharpness of the selected "
-                            "surface's cage edges (0 spacing or infinite sharpness = crease)")
+    # the internal name stays Subdiv_EditEdges (toolbars and macros saved with it keep working)
+    menu = QT_TRANSLATE_NOOP("Subdiv_EditEdges", "Edit cage")
+    tip = QT_TRANSLATE_NOOP("Subdiv_EditEdges", "Cage edit mode of the selected surface: pick, "
+                            "move and reshape its cage vertices, edges and faces in the 3D view; "
+                            "sharpness, knot spacing, corners and holes in the panel (also by "
+                            "double-click)")
 
     def IsActive(self):
         return len(selected_surfaces()) == 1

@@ -1042,12 +1042,12 @@
     <name>Subdiv_EditEdges</name>
     <message>
         <location filename="../../SubdivWorkbench/gui/commands.py"/>
-        <source>Edit cage edges</source>
+        <source>Cage edit mode of the selected surface: pick, move and reshape its cage vertices, edges and faces in the 3D view; sharpness, knot spacing, corners and holes in the panel (also by double-click)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
         <location filename="../../SubdivWorkbench/gui/commands.py"/>
-        <source>Knot spacings and sharpness of the selected surface's cage edges (0 spacing or infinite sharpness = crease)</source>
+        <source>Edit cage</source>
         <translation type="unfinished"></translation>
     </message>
 </context>

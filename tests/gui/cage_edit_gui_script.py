@@ -199,6 +199,12 @@ try:
         assert vp.editor is not None and isinstance(panels.ACTIVE, type(vp.editor.panel))
         assert vp.switch.whichChild.getValue() == -1          # the plain cage gives way
         shot("cage_01_edit_mode")
+        # the command keeps its internal name (saved toolbars) and shows the mode's name
+        texts = {a.text().replace("&", "") for a in
+                 FreeCADGui.getMainWindow().findChildren(QtGui.QAction)
+                 if a.objectName() == "Subdiv_EditEdges"}
+        assert texts == {"Edit cage"}, texts
+        assert vp.editor.panel.form.windowTitle() == "Edit cage"
         return view.getSize()
 
     editor = surf.ViewObject.Proxy.editor
