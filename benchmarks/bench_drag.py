@@ -3,10 +3,13 @@
     /usr/bin/python3 benchmarks/bench_drag.py [--levels 3 5] [--updates 20]
 
 One update = the moved cage points -> surface points through the cached plan
-(:class:`SubdivWorkbench.app.live.LivePreview`) + the hand-over to the view: the editor's route
-(coordinates into the Coin preview node) and, for comparison, a ``Mesh.Mesh`` built the way a
-recompute hands it over; a point-edit recompute (``set_cage_points``) is timed in the same run as
-the reference. Target (issue 10): >= 15 updates/s at level 3; level 5 with the preview cap off is
+(:class:`SubdivWorkbench.app.live.LivePreview`) + the hand-over to the view. The editor's route is
+:class:`SubdivWorkbench.app.live.DragMesh` (the preview is linear in the moved points: only the
+surface points the drag moves are written into one ``Mesh.Mesh``, which is assigned to the
+surface's ``Mesh`` as the editor does), for one dragged vertex and for four; for comparison a whole
+``Mesh.Mesh`` per update (the file hand-over a recompute makes), the points into a Coin
+coordinate node, and a point-edit recompute (``set_cage_points``), all in the same run. Target
+(issue 10): >= 15 updates/s at level 3 on the editor's route; level 5 with the preview cap off is
 reported.
 """
 
@@ -65,7 +68,22 @@ def measure(levels, updates):
     def recompute(k):                  # what an edit without the live path costs
         api.set_cage_points(surf, points_at(k))
 
+    def editor(ids):
+        t0 = time.perf_counter()
+        drag = live.DragMesh(preview, base, ids, surf.Placement)
+        surf.Mesh = drag.mesh((0.0, 0.0, 0.0))            # the first update: the whole mesh
+        first = time.perf_counter() - t0
+
+        def update(k):
+            surf.Mesh = drag.mesh((0.01 * (k + 1), 0.0, 0.0))
+        return first, rate(update, updates), drag
+
+    first1, editor1, drag1 = editor([40])
+    first4, editor4, drag4 = editor(moved)
     out = {"levels": levels, "points": int(preview.plan.n_out),
+           "editor 1 vertex/s": editor1, "editor 4 vertices/s": editor4,
+           "rows 1": len(drag1.rows), "rows 4": len(drag4.rows), "partial": drag4.partial,
+           "editor first update s": round(max(first1, first4), 3),
            "triangles": int(len(preview.triangles)), "drag start s": round(t_start, 3),
            "positions/s": rate(positions_only, updates),
            "positions + Coin/s": rate(coin_update, updates),
@@ -79,14 +97,17 @@ def run(levels=(3, 5), updates=20):
     rows = [measure(lv, updates) for lv in levels]
     for r in rows:
         flag = "" if r["levels"] != 3 else (
-            "  (target >= 15/s: " + ("met" if min(r["positions + Coin/s"],
-                                                  r["positions + Mesh.Mesh/s"]) >= TARGET
-                                     else "NOT met") + ")")
+            "  (target >= 15/s on the editor's route: " + (
+                "met" if r["editor 4 vertices/s"] >= TARGET else "NOT met") + ")")
         print(f"rook level {r['levels']} (cap off): {r['points']:,} points, "
-              f"{r['triangles']:,} triangles; drag start {r['drag start s']} s; updates/s: "
-              f"positions {r['positions/s']:.1f}, + Coin coordinates "
-              f"{r['positions + Coin/s']:.1f}, + Mesh.Mesh {r['positions + Mesh.Mesh/s']:.1f}"
-              f"; a point-edit recompute {r['recompute/s']:.1f}/s{flag}")
+              f"{r['triangles']:,} triangles; drag start {r['drag start s']} s, first update "
+              f"{r['editor first update s']} s; updates/s on the editor's route (only the moved "
+              f"surface points written): 1 vertex {r['editor 1 vertex/s']:.1f} "
+              f"({r['rows 1']:,} points), 4 vertices {r['editor 4 vertices/s']:.1f} "
+              f"({r['rows 4']:,} points{'' if r['partial'] else ', whole mesh'}){flag}")
+        print(f"    same run: positions only {r['positions/s']:.1f}, + whole Mesh.Mesh "
+              f"{r['positions + Mesh.Mesh/s']:.1f}, + Coin coordinates "
+              f"{r['positions + Coin/s']:.1f}; a point-edit recompute {r['recompute/s']:.1f}/s")
     return rows
 
 

@@ -114,3 +114,72 @@ class LivePreview:
         if mesh.CountPoints != len(pos) or mesh.CountFacets != len(self.triangles):
             mesh = convert.mesh_from_arrays(pos, self.triangles, neighbours=self.neighbours)
         return mesh
+
+
+#: a drag writes only the surface points it moves when they are at most this share of them
+PARTIAL_SHARE = 0.2
+
+
+class DragMesh:
+    """The preview meshes of one drag: the cage points ``ids`` of ``points`` (stored, local)
+    moved by one delta, as the cage editor's dragger moves them.
+
+    The preview is linear in the cage points (subdivision and limit stencils, sharpness and knot
+    values fixed while dragging) and has no constant part, so the surface points for a delta d
+    are ``base + w d``, with ``w`` the preview of 1 at the moved points: computed once, with the
+    rows it touches. When those are few (at most :data:`PARTIAL_SHARE` of the points: a vertex
+    or a face of a large cage) each update writes only them into one ``Mesh.Mesh`` made at the
+    first update (the file hand-over of a whole mesh, most of an update's cost at 50k points, is
+    then paid once per drag); otherwise each update is a fresh :meth:`LivePreview.mesh`.
+    ``placement``: the surface's Placement, given to the meshes."""
+
+    def __init__(self, preview, points, ids, placement=None):
+        import FreeCAD
+        import Mesh
+        self.preview = preview
+        self.points = np.array(points, dtype=float)
+        self.ids = np.asarray(sorted(set(int(i) for i in ids)), dtype=np.int64)
+        self.placement = placement if placement is not None else FreeCAD.Placement()
+        self.base = preview.positions(self.points)
+        unit = np.zeros_like(self.points)
+        unit[self.ids] = 1.0
+        w = preview.positions(unit)[:, 0]
+        self.rows = np.flatnonzero(w)
+        self.weights = w[self.rows]
+        self.partial = bool(hasattr(Mesh.Mesh, "setPoint")
+                            and len(self.rows) <= PARTIAL_SHARE * len(w))
+        m = np.array(self.placement.toMatrix().A, dtype=float).reshape(4, 4)
+        self._rot, self._shift = m[:3, :3], m[:3, 3]
+        self._mesh = None
+        self.updates = 0
+
+    def positions(self, delta):
+        """(m, 3) surface points (local) for the moved points shifted by ``delta``."""
+        out = self.base.copy()
+        out[self.rows] += np.outer(self.weights, np.asarray(delta, dtype=float))
+        return out
+
+    def mesh(self, delta):
+        """The preview ``Mesh.Mesh`` for ``delta``; with :attr:`partial` the same object each
+        time (assign it to the surface's ``Mesh``, which copies it)."""
+        import FreeCAD
+        from ..core import CageError
+        delta = np.asarray(delta, dtype=float).reshape(3)
+        self.updates += 1
+        if not self.partial:
+            pts = self.points.copy()
+            pts[self.ids] += delta
+            mesh = self.preview.mesh(pts)
+            mesh.Placement = self.placement
+            return mesh
+        if self._mesh is None:
+            self._mesh = self.preview.mesh(self.points)
+            self._mesh.Placement = self.placement
+        new = self.base[self.rows] + np.outer(self.weights, delta)
+        world = new @ self._rot.T + self._shift      # Mesh.setPoint takes placed coordinates
+        if not np.isfinite(world.astype(np.float32)).all():
+            raise CageError("live preview: NaN, infinite or too large surface points")
+        mesh, vec = self._mesh, FreeCAD.Vector
+        for i, p in zip(self.rows.tolist(), world.tolist()):
+            mesh.setPoint(i, vec(*p))
+        return mesh

@@ -11,7 +11,8 @@ from 1 (FreeCAD 1.0 drops an index 0 from element names): ``Vertex<k>`` is store
 
 Moving: a Coin dragger sits at the centroid of the selected elements' vertices (free, along an
 axis, or in a plane). While it is dragged the limit surface follows from the cached plan
-(:class:`~SubdivWorkbench.app.live.LivePreview`, capped at the ``PreviewLevel`` preference);
+(:class:`~SubdivWorkbench.app.live.LivePreview`, capped at the ``PreviewLevel`` preference;
+:class:`~SubdivWorkbench.app.live.DragMesh` writes only the surface points the drag moves);
 on release one call of the macro API moves the points (one undo step) and recomputes at the
 full level.
 """
@@ -731,12 +732,13 @@ class CageEditor:
             self._drag_finish()
 
     def _drag_start(self):
-        from ..app.live import LivePreview
+        from ..app.live import DragMesh, LivePreview
         self.drag_ids = self.vertices()
         self.drag_base = cage_points(self.obj)
         self.drag_mesh = self.obj.Mesh.copy()
         try:
-            self.preview = LivePreview(self.obj)
+            self.preview = DragMesh(LivePreview(self.obj), self.drag_base, self.drag_ids,
+                                    self.obj.Placement)
         except Exception as exc:           # a broken cage: drag the overlay only
             import FreeCAD
             FreeCAD.Console.PrintWarning(f"SubdivWorkbench: no live preview: {exc}\n")
@@ -751,9 +753,8 @@ class CageEditor:
         pts = self._moved(delta)
         self.overlay.set_points(pts)
         if self.preview is not None:
-            mesh = self.preview.mesh(pts)
-            mesh.Placement = self.obj.Placement
-            self.obj.Mesh = mesh          # no transaction is open: not an undo step
+            # no transaction is open: not an undo step
+            self.obj.Mesh = self.preview.mesh(delta)
             self.live_updates += 1
 
     def _drag_finish(self):

@@ -70,3 +70,54 @@ class TestLivePreview(DocCase):
         preview = live.LivePreview(self.surf, cap=None)
         with self.assertRaisesRegex(ValueError, "expected 8 cage points"):
             preview.positions(np.zeros((7, 3)))
+
+
+class TestDragMesh(DocCase):
+    """live.DragMesh: the meshes of one drag (a few cage points moved by one delta), written
+    point by point when the drag moves few surface points; checked against the core refining
+    the moved cage, with the surface's placement applied."""
+
+    def setUp(self):
+        super().setUp()
+        self.points, self.faces = primitives.make("cube", size=10.0, divisions=4)
+        self.surf = sw.make_cage_primitive("cube", doc=self.doc, levels=3, size=10.0,
+                                           divisions=4)
+        self.assertTrue(self.surf.isValid(), self.surf.Status)
+        self.place = FreeCAD.Placement(FreeCAD.Vector(5, -2, 1),
+                                       FreeCAD.Rotation(FreeCAD.Vector(1, 2, 3), 40))
+
+    def placed(self, pts):
+        return np.array([tuple(self.place.multVec(FreeCAD.Vector(*p))) for p in pts])
+
+    def check(self, ids, deltas, partial):
+        preview = live.LivePreview(self.surf, cap=None)
+        drag = live.DragMesh(preview, self.points, ids, self.place)
+        self.assertEqual(drag.partial, partial)
+        meshes = []
+        for delta in deltas:
+            mesh = drag.mesh(delta)
+            meshes.append(mesh)
+            moved = np.array(self.points, dtype=float)
+            moved[ids] += delta
+            want = core_points(moved, self.faces, 3)
+            np.testing.assert_allclose(drag.positions(delta), want, atol=1e-9)
+            np.testing.assert_allclose(mesh_points(mesh), self.placed(want), atol=1e-4)
+            self.assertEqual(mesh.CountFacets, len(preview.triangles))
+        # partial: one mesh written in place (the surface's Mesh property copies it)
+        self.assertEqual(len({id(m) for m in meshes}) == 1, partial)
+        return drag
+
+    def test_one_vertex_writes_only_the_points_it_moves(self):
+        drag = self.check([0], [(1.0, 0.0, 0.0), (0.5, -2.0, 0.25), (0.0, 0.0, 0.0)], True)
+        self.assertLess(len(drag.rows), 0.2 * len(drag.base))
+        # the rows are exactly the surface points that move (an independent count: the core's
+        # points of a cage with the vertex moved, compared with the unmoved cage)
+        moved = np.array(self.points, dtype=float)
+        moved[0] += (1.0, 1.0, 1.0)
+        changed = np.flatnonzero(np.abs(core_points(moved, self.faces, 3)
+                                        - core_points(self.points, self.faces, 3)).max(axis=1)
+                                 > 1e-12)
+        np.testing.assert_array_equal(drag.rows, changed)
+
+    def test_many_points_take_the_whole_mesh(self):
+        self.check(list(range(0, len(self.points), 2)), [(0.0, 0.0, 1.5), (1.0, 1.0, 1.0)], False)
