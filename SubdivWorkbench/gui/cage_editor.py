@@ -280,9 +280,15 @@ class MoveDragger:
                       "2d": coin.SoTranslate2Dragger()}
         for d in self.kinds.values():
             self.choice.addChild(d)
+        # the free dragger is a composite: its line and plane draggers take the press, its own
+        # isActive stays False while one of them is held
+        self.parts = {"free": [self.kinds["free"].getPart(f"{axes}Translator", False)
+                               for axes in ("x", "y", "z", "xy", "xz", "yz")],
+                      "1d": [], "2d": []}
+        self.parts["free"] = [p for p in self.parts["free"] if p is not None]
         self.sep.addChild(self.choice)
         self.dragger = None
-        self.mode = None
+        self.mode = self.kind = None
         self.size = 1.0
         self.dragging = False
         self.root.whichChild = -1
@@ -293,7 +299,7 @@ class MoveDragger:
         if mode not in MODES:
             raise ValueError(f"unknown dragger mode {mode!r}; use one of {MODES}")
         kind = "free" if mode == "free" else ("1d" if len(mode) == 1 else "2d")
-        self.dragger, self.mode = self.kinds[kind], mode
+        self.dragger, self.mode, self.kind = self.kinds[kind], mode, kind
         self.choice.whichChild = list(self.kinds).index(kind)
         # the dragger moves along its local x (1D) or in its local xy plane (2D)
         rot = {"free": coin.SbRotation(), "x": coin.SbRotation(),
@@ -317,8 +323,10 @@ class MoveDragger:
 
     def active(self):
         """Whether the user holds the dragger (Coin's ``isActive``)."""
-        return self.dragger is not None and self.visible() and \
-            bool(self.dragger.isActive.getValue())
+        if self.dragger is None or not self.visible():
+            return False
+        return bool(self.dragger.isActive.getValue()) or any(
+            bool(p.isActive.getValue()) for p in self.parts[self.kind])
 
     def delta(self):
         """The displacement the dragger shows, in the surface's local coordinates."""
@@ -704,8 +712,9 @@ class CageEditor:
             action.setEvent(ev)
             action.apply(d)
         finally:
-            if d.isActive.getValue():
-                d.isActive = False
+            for node in [d] + self.dragger.parts[self.dragger.kind]:
+                if node.isActive.getValue():
+                    node.isActive = False
         self._released()
 
     def _released(self):

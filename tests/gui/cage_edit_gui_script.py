@@ -404,7 +404,7 @@ try:
             moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
             assert moved == [V], (fast, moved, d.dragging, list(d.delta()), editor.live_updates,
                                   bool(d.dragger.isActive.getValue()), a, b, panel.message)
-            assert not d.dragger.isActive.getValue()
+            assert not d.active()
             delta = tuple(p - q for p, q in zip(after[V], P[V]))
             assert math.dist(delta, want) <= spread + 1e-6 and abs(delta[0]) > 1.0, \
                 (delta, want, spread)
@@ -460,6 +460,35 @@ try:
         process()
         assert points(surf) == P
         out["xy"] = {"moved": plane, "expected": want, "spread": spread}
+        # along z (the 1D dragger turned onto z) and free (the default: a composite dragger,
+        # grabbed on its x line)
+        for mode, axis in (("z", (0, 0, 1)), ("free", (1, 0, 0))):
+            FreeCADGui.Selection.clearSelection()
+            panel.mode.setCurrentIndex(panel.mode.findData(mode))
+            process()
+            with fast_clicks():
+                click(P[V])
+                assert d.visible() and d.mode == mode, d.mode
+                grab = tuple(p + 0.5 * d.size * c for p, c in zip(P[V], axis))
+                to = tuple(p + 1.5 * c for p, c in zip(grab, axis))
+                a, b = on_screen(grab), on_screen(to)
+                want, spread = expected(a, b, lambda q, r: tuple(
+                    (on_axis(q, axis) - on_axis(r, axis)) * c for c in axis))
+                undo = doc.UndoCount
+                drag(a, b, steps=6)
+            after = points(surf)
+            moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+            delta = tuple(p - q for p, q in zip(after[V], P[V]))
+            assert moved == [V], (mode, moved)
+            # the free dragger's x line moves in x only up to float noise of Coin's projector
+            assert math.dist(delta, want) <= spread + 1e-3 and abs(max(delta, key=abs)) > 1.0, \
+                (mode, delta, want, spread)
+            assert doc.UndoCount == undo + 1 and not d.active()
+            doc.undo()
+            doc.recompute()
+            process()
+            assert points(surf) == P
+            out[mode] = {"moved": delta, "expected": want, "spread": spread}
         panel.mode.setCurrentIndex(panel.mode.findData("free"))
         return out
 
@@ -483,7 +512,7 @@ try:
                 settle()
             assert selection() == [f"Vertex{V + 1}"], (fast, selection())
             assert points(surf) == P and doc.UndoCount == undo
-            assert d.visible() and not d.dragger.isActive.getValue() and not d.dragging
+            assert d.visible() and not d.active() and not d.dragging
             # the view is the navigation style's again: a click on another vertex selects it
             other = next(i for i in range(len(P)) if i != V and FACES[F].count(i))
             click(P[other])
