@@ -103,6 +103,9 @@ class TestDragMesh(DocCase):
             np.testing.assert_allclose(drag.positions(delta), want, atol=1e-9)
             np.testing.assert_allclose(mesh_points(mesh), self.placed(want), atol=1e-4)
             self.assertEqual(mesh.CountFacets, len(preview.triangles))
+            self.surf.Mesh = mesh                      # as the editor hands it over
+            np.testing.assert_allclose(mesh_points(self.surf.Mesh), self.placed(want),
+                                       atol=1e-4)
         # partial: one mesh written in place (the surface's Mesh property copies it)
         self.assertEqual(len({id(m) for m in meshes}) == 1, partial)
         return drag
