@@ -9,6 +9,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PYTHON=/usr/bin/python3      # FreeCAD's interpreter; the python3 on PATH may be another one
 PACKAGES=(freecad-python3 python3-numpy python3-scipy python3-pytest python3-hypothesis
           python3-matplotlib python3-numba python3-pip python3-dev cmake g++ make xvfb xauth
+          xdotool       # X-server mouse events: tests/gui/cage_edit_gui_script.py
           libosd-dev)   # OpenSubdiv: benchmarks/bench_opensubdiv.py, tests/core/osd_reference
 
 say() { echo "setup: $*"; }

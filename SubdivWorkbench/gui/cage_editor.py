@@ -718,7 +718,11 @@ class CageEditor:
         self._released()
 
     def _released(self):
+        """Left button up, before the viewer has it: the dragger still holds every move it got,
+        so it is read now too (a drag quicker than POLL_MS is then not lost), and once more
+        after Coin took the release."""
         from PySide import QtCore
+        self._poll_drag()
         self._release_pending = True
         QtCore.QTimer.singleShot(0, self._after_release)   # after Coin handled the release
 

@@ -10,6 +10,7 @@ import contextlib
 import json
 import math
 import os
+import subprocess
 import time
 import traceback
 
@@ -105,6 +106,26 @@ def drag(a, b, steps=6, mods=Qt.NoModifier, during=None):
         if during is not None and k == steps // 2:
             during()
     mouse("release", b, mods)
+    settle()
+
+
+def x_screen(xy):
+    """Coin pixel position -> X screen pixel, where xdotool puts the pointer."""
+    w = gl()
+    dpr = w.devicePixelRatioF()
+    o = w.mapToGlobal(QtCore.QPoint(0, 0))
+    height = FreeCADGui.ActiveDocument.ActiveView.getSize()[1]
+    return str(int(round(o.x() * dpr + xy[0]))), str(int(round(o.y() * dpr + height - 1 - xy[1])))
+
+
+def xdo(*steps):
+    """Run ``xdotool`` with these steps: events from the X server, as a mouse makes them, read
+    by Qt's event loop, which runs meanwhile."""
+    proc = subprocess.Popen(["xdotool"] + [str(s) for s in steps])
+    end = time.monotonic() + 30
+    while proc.poll() is None and time.monotonic() < end:
+        process(1)
+    assert proc.poll() == 0, ("xdotool", proc.poll())
     settle()
 
 
@@ -341,13 +362,14 @@ try:
         s = -dot(o, normal) / dot(d, normal)
         return tuple(a + s * b for a, b in zip(o, d))
 
-    def expected(a, b, fn):
-        """(value of fn(b) - fn(a), its spread over +-1.5 px at both ends: the Qt widget's
-        integer positions at a fractional device pixel ratio)."""
+    def expected(a, b, fn, px=1.5):
+        """(fn(b, a): what a drag from a to b gives, its spread over +-px at both ends: the Qt
+        widget's integer positions at a fractional device pixel ratio)."""
         want = fn(b, a)
         spread = 0.0
-        for da in ((0, 0), (1.5, 0), (-1.5, 0), (0, 1.5), (0, -1.5)):
-            for db in ((0, 0), (1.5, 0), (-1.5, 0), (0, 1.5), (0, -1.5)):
+        offsets = ((0, 0), (px, 0), (-px, 0), (0, px), (0, -px))
+        for da in offsets:
+            for db in offsets:
                 got = fn((b[0] + db[0], b[1] + db[1]), (a[0] + da[0], a[1] + da[1]))
                 spread = max(spread, math.dist(got, want))
         return want, spread
@@ -491,6 +513,53 @@ try:
             out[mode] = {"moved": delta, "expected": want, "spread": spread}
         panel.mode.setCurrentIndex(panel.mode.findData("free"))
         return out
+
+    @check("xdotool: click a vertex and drag its dragger at once (events from the X server)")
+    def _():
+        d = editor.dragger
+        FreeCADGui.Selection.clearSelection()
+        panel.mode.setCurrentIndex(panel.mode.findData("x"))
+        process()
+        time.sleep(0.5)
+        undo = doc.UndoCount
+        with fast_clicks():
+            xdo("mousemove", *x_screen(on_screen(P[V])), "sleep", "0.2", "click", "1")
+            assert selection() == [f"Vertex{V + 1}"], selection()
+            assert d.visible() and d.mode == "x"
+            size = d.size
+            grab = tuple(a + (0.5 * size if c == 0 else 0) for c, a in enumerate(P[V]))
+            to = tuple(a + (1.5 if c == 0 else 0) for c, a in enumerate(grab))
+            a, b = on_screen(grab), on_screen(to)
+            steps = ["mousemove", *x_screen(a), "sleep", "0.1", "mousedown", "1"]
+            for k in range(1, 7):
+                t = k / 6
+                steps += ["sleep", "0.05", "mousemove",
+                          *x_screen((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])))]
+            xdo(*(steps + ["sleep", "0.1", "mouseup", "1"]))
+        after = points(surf)
+        moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+        assert moved == [V], (moved, d.dragging, d.active(), list(d.delta()))
+        # X pixels -> Qt's logical positions -> Coin's: up to 2 px off either end
+        want, spread = expected(a, b, lambda q, r: (on_axis(q, (1, 0, 0))
+                                                    - on_axis(r, (1, 0, 0)), 0, 0), px=2.0)
+        delta = tuple(p - q for p, q in zip(after[V], P[V]))
+        assert math.dist(delta, want) <= spread + 1e-6 and abs(delta[0]) > 1.0, \
+            (delta, want, spread)
+        assert doc.UndoCount == undo + 1 and not d.active()
+        assert selection() == [f"Vertex{V + 1}"], selection()
+        shot("cage_09b_dragged_xdotool")
+        doc.undo()
+        doc.recompute()
+        process()
+        assert points(surf) == P
+        # and a click on the dragger: the selection stays, nothing moves
+        with fast_clicks():
+            xdo("mousemove", *x_screen(on_screen(P[V])), "sleep", "0.2", "click", "1",
+                "sleep", "0.2", "mousemove", *x_screen(a), "sleep", "0.1", "click", "1")
+        assert selection() == [f"Vertex{V + 1}"], selection()
+        assert points(surf) == P and doc.UndoCount == undo and not d.active()
+        panel.mode.setCurrentIndex(panel.mode.findData("free"))
+        return {"moved": delta, "expected": want, "spread": spread}
 
     @check("a click on the dragger keeps the selection and moves nothing")
     def _():

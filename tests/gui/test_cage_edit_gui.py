@@ -19,6 +19,7 @@ EXPECTED = [
     "box selection selects the vertices inside the rectangle",
     "lasso selection selects the vertices inside the drawn path",
     "dragging a vertex moves exactly that point; surface follows live; undo restores",
+    "xdotool: click a vertex and drag its dragger at once (events from the X server)",
     "a click on the dragger keeps the selection and moves nothing",
     "typed move with units: one undo step",
     "scale / rotate about the centroid from the panel: one undo step",
