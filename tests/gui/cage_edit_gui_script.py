@@ -419,6 +419,10 @@ try:
                     live["mesh"] = mesh_points_of(surf)
                     live["updates"] = editor.live_updates
                     live["facets"] = surf.Mesh.CountFacets
+                    # the live preview mid-drag (an offscreen render while the dragger is held
+                    # does not disturb it: the drags that stopped were the navigation style's
+                    # double-click hold, see cage_editor.CageEditor._pressed)
+                    shot("cage_08_live_drag" + ("_fast" if fast else ""))
                 updates = editor.live_updates
                 drag(a, b, steps=8, during=during)
             params.RemInt("PreviewLevel")
@@ -710,6 +714,65 @@ try:
         doc.recompute()
         process()
         assert counts() == (8, 6)
+        return out
+
+    @check("inset / split edge / merge through the panel buttons: counts, edge values kept")
+    def _():
+        values = edge_values()                     # the sharp edge away from face F
+        assert len(values) == 1, values
+        out = {}
+
+        def sizes():
+            return sorted(surf.CageFaceSizes)
+
+        def back():
+            doc.undo()
+            doc.recompute()
+            process()
+            assert counts() == (8, 6) and points(surf) == P
+
+        FreeCADGui.Selection.clearSelection()
+        click(centre(FACES[F]))
+        undo = doc.UndoCount
+        panel.inset_button.click()
+        process()
+        assert panel.message == "", panel.message
+        assert counts() == (12, 10) and sizes() == [4] * 10, (counts(), sizes())
+        assert edge_values() == values and doc.UndoCount == undo + 1 and surf.isValid()
+        out["inset"] = counts()
+        shot("cage_13b_inset")
+        back()
+        click(mid(*EDGES[E], 0.4))
+        assert selection() == [f"Edge{E + 1}"], selection()
+        panel.split_button.click()
+        process()
+        assert panel.message == "", panel.message
+        # the new point on the edge, at the panel's fraction; its two faces get a fifth corner
+        assert counts() == (9, 6) and sizes() == [4, 4, 4, 4, 5, 5], (counts(), sizes())
+        i, j = EDGES[E]
+        t = float(panel.fraction.value())
+        new = points(surf)[8]
+        assert min(math.dist(new, mid(i, j, t)), math.dist(new, mid(j, i, t))) < 1e-9, new
+        assert edge_values() == values and doc.UndoCount == undo + 1 and surf.isValid()
+        out["split edge"] = counts()
+        shot("cage_13c_split")
+        back()
+        # two vertices of an edge of face F, picked by click and Ctrl-click
+        j = next(b if a == V else a for a, b in EDGES if V in (a, b)
+                 and {a, b} <= set(FACES[F]))
+        FreeCADGui.Selection.clearSelection()
+        click(P[V])
+        click(P[j], Qt.ControlModifier)
+        assert selection() == sorted([f"Vertex{V + 1}", f"Vertex{j + 1}"]), selection()
+        panel.merge_button.click()
+        process()
+        assert panel.message == "", panel.message
+        # the edge collapses: its two quads become triangles
+        assert counts() == (7, 6) and sizes() == [3, 3, 4, 4, 4, 4], (counts(), sizes())
+        assert edge_values() == values and doc.UndoCount == undo + 1 and surf.isValid()
+        out["merge"] = counts()
+        shot("cage_13d_merged")
+        back()
         return out
 
     @check("a refused operation says why and changes nothing")

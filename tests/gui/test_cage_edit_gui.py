@@ -24,6 +24,7 @@ EXPECTED = [
     "typed move with units: one undo step",
     "scale / rotate about the centroid from the panel: one undo step",
     "extrude / loop cut / delete through the panel buttons: counts, edge values kept",
+    "inset / split edge / merge through the panel buttons: counts, edge values kept",
     "a refused operation says why and changes nothing",
     "panel fits the default combo view (264 px) and keeps in step after undo",
     "corner sharpness on a vertex and a hole on a face from the panel",
