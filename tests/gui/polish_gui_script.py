@@ -51,6 +51,19 @@ def report_text():
     return report_view().toPlainText()
 
 
+#: FreeCAD 0.20.2's own note after any recompute that left an object in error (1.0 instead
+#: prints "<Label>: <message>" for each such object, which is the line the workbench prints on
+#: 0.20.2)
+FREECAD_NOTE = "Recompute failed! Please check report view."
+
+
+def report_lines():
+    """The report view's lines without their time stamps and FreeCAD's note above."""
+    import re
+    lines = [re.sub(r"^\d\d:\d\d:\d\d(\.\d+)?\s+", "", ln) for ln in report_text().splitlines()]
+    return [ln for ln in lines if ln.strip() and ln.strip() != FREECAD_NOTE]
+
+
 def run(name):
     FreeCADGui.runCommand(name, 0)
     process()
@@ -188,14 +201,55 @@ try:
         assert not surf.isValid()
         assert sphere.ViewObject.Visibility, "the sphere was hidden"
         text = report_text()
-        ours = [ln for ln in text.splitlines() if "curved faces cannot be a cage" in ln]
-        assert ours and "curved faces cannot be a cage" in surf.Status, (text, surf.Status)
-        assert "undefined curve type" not in text, text
-        assert text.count("Traceback") <= 1 and len(text.splitlines()) <= 7, text
+        lines = report_lines()
+        # one line, naming the object and the reason; no traceback, no internal TypeError
+        assert len(lines) == 1, text
+        assert lines[0].startswith(f"{surf.Label}: ") and \
+            "curved faces cannot be a cage" in lines[0], text
+        assert "curved faces cannot be a cage" in surf.Status, surf.Status
+        assert "Traceback" not in text and "undefined curve type" not in text, text
+        shot("failed_surface_source_shown")
+        # the same once more for a recompute of that object alone, and for a document recompute
+        report_view().clear()
+        surf.touch()
+        surf.recompute()
+        again = report_lines()
+        report_view().clear()
+        surf.touch()
+        doc.recompute()
+        third = report_lines()
+        assert again == lines and third == lines, (again, third, lines)
+        assert not surf.isValid() and "Invalid" in surf.State, surf.State
+        # the report view shows other errors again afterwards
+        FreeCAD.Console.PrintError("an error printed after the failure\n")
+        assert "an error printed after the failure" in report_text()
+        report_view().clear()
         doc.removeObject(surf.Name)
         doc.removeObject(sphere.Name)
         doc.recompute()
         return text
+
+    @check("a failed B-rep conversion keeps its surface visible and says why in one line")
+    def _():
+        import SubdivWorkbench as sw
+        from SubdivWorkbench.app import primitives
+        pts, faces = primitives.cube(1e-7)          # below what OCCT's tolerances can sew
+        tiny = sw.make_subdiv_surface(points=pts, faces=faces, levels=1, doc=doc)
+        assert tiny.isValid(), tiny.Status
+        before = {o.Name for o in doc.Objects}
+        report_view().clear()
+        select(tiny)
+        run("Subdiv_ToShape")
+        made = [doc.getObject(n) for n in {o.Name for o in doc.Objects} - before]
+        assert len(made) == 1 and not made[0].isValid(), [o.Name for o in made]
+        assert tiny.ViewObject.Visibility, "the surface was hidden"
+        lines = report_lines()
+        assert len(lines) == 1 and lines[0].startswith(f"{made[0].Label}: recompute failed: ") \
+            and "too small" in lines[0], lines
+        doc.removeObject(made[0].Name)
+        doc.removeObject(tiny.Name)
+        doc.recompute()
+        return lines
 
     @check("DebugTracebacks shows the full traceback")
     def _():
@@ -207,7 +261,7 @@ try:
             surf.Scheme = "loop"        # a quad cage: loop refuses it
             doc.recompute()
             text = report_text()
-            assert "Traceback" in text and "build_cage" in text or "_compute" in text, text
+            assert "Traceback" in text and ("build_cage" in text or "_compute" in text), text
         finally:
             prefs.reset("DebugTracebacks")
             surf.Scheme = "catmull-clark"
@@ -428,6 +482,46 @@ try:
         assert obj.isValid() and obj.Scheme == "doo-sabin", obj.Status
         assert max(abs(p.x) for p in obj.CagePoints) > 13.9      # 12 + 2
         return {"width": width, "need": need, "text": text}
+
+    @check("panels and commands on a document without undo leave no undo step open")
+    def _():
+        quiet = FreeCAD.newDocument("NoUndo")
+        quiet.UndoMode = 0
+        process()
+        run("Subdiv_CageCube")
+        panel = panels.ACTIVE
+        assert isinstance(panel, panels.PrimitivePanel), panel
+        panel.accept()                           # panels.transaction
+        process()
+        cube = panel.created
+        assert cube is not None and cube.isValid() and cube.Document == quiet, cube
+        open_after_panel = FreeCAD.getActiveTransaction()
+        level = cube.Levels
+        select(cube)
+        run("Subdiv_LevelUp")                    # commands.cancellable_step
+        open_after_command = FreeCAD.getActiveTransaction()
+        levels = cube.Levels
+        FreeCAD.closeDocument(quiet.Name)
+        process()
+        assert open_after_panel is None and open_after_command is None, \
+            (open_after_panel, open_after_command)
+        assert levels == level + 1, (levels, level)
+        # the document with undo records its own step, named after the command
+        FreeCAD.setActiveDocument(doc.Name)
+        FreeCADGui.setActiveDocument(doc.Name)
+        process()
+        before = {o.Name for o in doc.Objects}
+        run("Subdiv_CagePlane")
+        plane_panel = panels.ACTIVE
+        plane_panel.accept()
+        process()
+        made = {o.Name for o in doc.Objects} - before
+        assert made and doc.UndoNames[0] == "Create cage primitive", (made, doc.UndoNames[:3])
+        assert FreeCAD.getActiveTransaction() is None
+        doc.undo()
+        process()
+        assert not made & {o.Name for o in doc.Objects}, made
+        return doc.UndoNames[:2]
 
     @check("Flat Lines draws the refined quads, not the triangle split")
     def _():
