@@ -6,9 +6,11 @@ stands in for a click. Writes ``{check: [ok, detail]}`` to ``$SUBDIV_GUI_RESULT`
 each step go to ``$SUBDIV_GUI_SHOTS``.
 """
 
+import contextlib
 import json
 import math
 import os
+import subprocess
 import time
 import traceback
 
@@ -107,6 +109,26 @@ def drag(a, b, steps=6, mods=Qt.NoModifier, during=None):
     settle()
 
 
+def x_screen(xy):
+    """Coin pixel position -> X screen pixel, where xdotool puts the pointer."""
+    w = gl()
+    dpr = w.devicePixelRatioF()
+    o = w.mapToGlobal(QtCore.QPoint(0, 0))
+    height = FreeCADGui.ActiveDocument.ActiveView.getSize()[1]
+    return str(int(round(o.x() * dpr + xy[0]))), str(int(round(o.y() * dpr + height - 1 - xy[1])))
+
+
+def xdo(*steps):
+    """Run ``xdotool`` with these steps: events from the X server, as a mouse makes them, read
+    by Qt's event loop, which runs meanwhile."""
+    proc = subprocess.Popen(["xdotool"] + [str(s) for s in steps])
+    end = time.monotonic() + 30
+    while proc.poll() is None and time.monotonic() < end:
+        process(1)
+    assert proc.poll() == 0, ("xdotool", proc.poll())
+    settle()
+
+
 def settle(timeout=3.0):
     """Let the editors see the release (a held dragger is read every POLL_MS) before checking."""
     from SubdivWorkbench.gui import cage_editor
@@ -198,6 +220,12 @@ try:
         assert vp.editor is not None and isinstance(panels.ACTIVE, type(vp.editor.panel))
         assert vp.switch.whichChild.getValue() == -1          # the plain cage gives way
         shot("cage_01_edit_mode")
+        # the command keeps its internal name (saved toolbars) and shows the mode's name
+        texts = {a.text().replace("&", "") for a in
+                 FreeCADGui.getMainWindow().findChildren(QtGui.QAction)
+                 if a.objectName() == "Subdiv_EditEdges"}
+        assert texts == {"Edit cage"}, texts
+        assert vp.editor.panel.form.windowTitle() == "Edit cage"
         return view.getSize()
 
     editor = surf.ViewObject.Proxy.editor
@@ -309,6 +337,263 @@ try:
         assert not panel.lasso_button.isChecked()
         shot("cage_07c_lasso_selected")
         return selection()
+
+    def ray(xy):
+        """The mouse ray at Coin pixel ``xy``: a point on the focal plane, the view direction
+        (FreeCAD's camera mapping, independent of the dragger)."""
+        o = view.getPoint(int(round(xy[0])), int(round(xy[1])))
+        d = view.getViewDirection()
+        return (o.x, o.y, o.z), (d.x, d.y, d.z)
+
+    def dot(a, b):
+        return sum(x * y for x, y in zip(a, b))
+
+    def on_axis(xy, axis):
+        """Parameter t along the line through the origin with direction ``axis`` closest to the
+        mouse ray (the translation a 1D dragger shows is a difference of two such t: for the
+        orthographic camera it does not depend on where the line passes)."""
+        o, d = ray(xy)
+        aa, ad, dd = dot(axis, axis), dot(axis, d), dot(d, d)
+        return (dot(o, axis) * dd - ad * dot(o, d)) / (aa * dd - ad * ad)
+
+    def on_plane(xy, normal):
+        """Where the mouse ray meets the plane through the origin with ``normal``."""
+        o, d = ray(xy)
+        s = -dot(o, normal) / dot(d, normal)
+        return tuple(a + s * b for a, b in zip(o, d))
+
+    def expected(a, b, fn, px=1.5):
+        """(fn(b, a): what a drag from a to b gives, its spread over +-px at both ends: the Qt
+        widget's integer positions at a fractional device pixel ratio)."""
+        want = fn(b, a)
+        spread = 0.0
+        offsets = ((0, 0), (px, 0), (-px, 0), (0, px), (0, -px))
+        for da in offsets:
+            for db in offsets:
+                got = fn((b[0] + db[0], b[1] + db[1]), (a[0] + da[0], a[1] + da[1]))
+                spread = max(spread, math.dist(got, want))
+        return want, spread
+
+    class fast_clicks:
+        """Within this block every press comes inside the double-click interval of the one
+        before it (a fast user; FreeCAD's navigation styles hold such a press back until the
+        release): set to 10 s, so the drag right after the click is such a press however busy
+        the machine is."""
+        def __enter__(self):
+            self.was = QtGui.QApplication.doubleClickInterval()
+            QtGui.QApplication.setDoubleClickInterval(10000)
+
+        def __exit__(self, *exc):
+            QtGui.QApplication.setDoubleClickInterval(self.was)
+
+    @check("dragging a vertex moves exactly that point; surface follows live; undo restores")
+    def _():
+        out = {}
+        d = editor.dragger
+        params = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Mod/SubdivWorkbench")
+        for fast in (False, True):
+            FreeCADGui.Selection.clearSelection()
+            panel.mode.setCurrentIndex(panel.mode.findData("x"))
+            process()
+            time.sleep(0.5)                  # past the double-click interval of the last press
+            with fast_clicks() if fast else contextlib.nullcontext():
+                click(P[V])
+                assert selection() == [f"Vertex{V + 1}"], selection()
+                assert d.visible() and d.mode == "x"
+                size = d.size
+                before_mesh = mesh_points_of(surf)
+                undo = doc.UndoCount
+                grab = tuple(a + (0.5 * size if c == 0 else 0) for c, a in enumerate(P[V]))
+                to = tuple(a + (1.5 if c == 0 else 0) for c, a in enumerate(grab))
+                a, b = on_screen(grab), on_screen(to)
+                want, spread = expected(a, b, lambda q, r: (on_axis(q, (1, 0, 0))
+                                                            - on_axis(r, (1, 0, 0)), 0, 0))
+                live = {}
+                if not fast:
+                    time.sleep(0.5)          # the press comes after the double-click interval
+                # the preview level cap (preference): level 1 while dragging, the full 2 on release
+                params.SetInt("PreviewLevel", 1)
+                full_facets = surf.Mesh.CountFacets
+
+                def during():
+                    live["mesh"] = mesh_points_of(surf)
+                    live["updates"] = editor.live_updates
+                    live["facets"] = surf.Mesh.CountFacets
+                    # the live preview mid-drag (an offscreen render while the dragger is held
+                    # does not disturb it: the drags that stopped were the navigation style's
+                    # double-click hold, see cage_editor.CageEditor._pressed)
+                    shot("cage_08_live_drag" + ("_fast" if fast else ""))
+                updates = editor.live_updates
+                drag(a, b, steps=8, during=during)
+            params.RemInt("PreviewLevel")
+            after = points(surf)
+            moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+            assert moved == [V], (fast, moved, d.dragging, list(d.delta()), editor.live_updates,
+                                  bool(d.dragger.isActive.getValue()), a, b, panel.message)
+            assert not d.active()
+            delta = tuple(p - q for p, q in zip(after[V], P[V]))
+            assert math.dist(delta, want) <= spread + 1e-6 and abs(delta[0]) > 1.0, \
+                (delta, want, spread)
+            assert live["updates"] > updates, live
+            # the live surface is the preview level of the moved cage: 6 quads x 4 x 2 triangles,
+            # its points pulled towards +x (the cube's level-1 points are symmetric about its centre)
+            cx = sum(p[0] for p in P) / len(P)
+            assert live["facets"] == 6 * 4 * 2, live["facets"]
+            assert sum(p[0] for p in live["mesh"]) / len(live["mesh"]) > cx + 1e-3
+            assert full_facets == 6 * 16 * 2 and surf.Mesh.CountFacets == full_facets
+            assert surf.isValid(), surf.Status
+            now_mesh = mesh_points_of(surf)
+            assert len(now_mesh) == len(before_mesh)
+            assert max(math.dist(p, q) for p, q in zip(now_mesh, before_mesh)) > 0.1
+            assert doc.UndoCount == undo + 1, (undo, doc.UndoCount)
+            assert selection() == [f"Vertex{V + 1}"], selection()      # the drag keeps it
+            shot("cage_09_dragged" + ("_fast" if fast else ""))
+            doc.undo()
+            doc.recompute()
+            process()
+            assert points(surf) == P
+            back = mesh_points_of(surf)
+            assert max(math.dist(p, q) for p, q in zip(back, before_mesh)) < 1e-9
+            out["x fast" if fast else "x"] = {"moved": delta, "expected": want, "spread": spread}
+        shot("cage_10_undone")
+        # in a plane: the XY dragger follows the mouse ray onto the plane z = const
+        FreeCADGui.Selection.clearSelection()
+        with fast_clicks():
+            click(P[V])
+            panel.mode.setCurrentIndex(panel.mode.findData("xy"))
+            process()
+            assert d.visible() and d.mode == "xy", d.mode
+            off = 0.5 * d.size
+            grab = (P[V][0] + off, P[V][1], P[V][2])       # on the x arm of the cross
+            move = (-1.0, 2.0)
+            to = (grab[0] + move[0], grab[1] + move[1], grab[2])
+            a, b = on_screen(grab), on_screen(to)
+            want, spread = expected(a, b, lambda q, r: tuple(
+                x - y for x, y in zip(on_plane(q, (0, 0, 1)), on_plane(r, (0, 0, 1)))))
+            undo = doc.UndoCount
+            drag(a, b, steps=6)
+        after = points(surf)
+        moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+        plane = tuple(p - q for p, q in zip(after[V], P[V]))
+        assert moved == [V], moved
+        assert abs(plane[2]) < 1e-9 and abs(want[2]) < 1e-9, (plane, want)
+        assert math.dist(plane, want) <= spread + 1e-6 and math.dist(plane[:2], move) < 0.2, \
+            (plane, want, spread)
+        assert doc.UndoCount == undo + 1
+        shot("cage_10a_dragged_in_plane")
+        doc.undo()
+        doc.recompute()
+        process()
+        assert points(surf) == P
+        out["xy"] = {"moved": plane, "expected": want, "spread": spread}
+        # along z (the 1D dragger turned onto z) and free (the default: a composite dragger,
+        # grabbed on its x line)
+        for mode, axis in (("z", (0, 0, 1)), ("free", (1, 0, 0))):
+            FreeCADGui.Selection.clearSelection()
+            panel.mode.setCurrentIndex(panel.mode.findData(mode))
+            process()
+            with fast_clicks():
+                click(P[V])
+                assert d.visible() and d.mode == mode, d.mode
+                grab = tuple(p + 0.5 * d.size * c for p, c in zip(P[V], axis))
+                to = tuple(p + 1.5 * c for p, c in zip(grab, axis))
+                a, b = on_screen(grab), on_screen(to)
+                want, spread = expected(a, b, lambda q, r: tuple(
+                    (on_axis(q, axis) - on_axis(r, axis)) * c for c in axis))
+                undo = doc.UndoCount
+                drag(a, b, steps=6)
+            after = points(surf)
+            moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+            delta = tuple(p - q for p, q in zip(after[V], P[V]))
+            assert moved == [V], (mode, moved)
+            # the free dragger's x line moves in x only up to float noise of Coin's projector
+            assert math.dist(delta, want) <= spread + 1e-3 and abs(max(delta, key=abs)) > 1.0, \
+                (mode, delta, want, spread)
+            assert doc.UndoCount == undo + 1 and not d.active()
+            doc.undo()
+            doc.recompute()
+            process()
+            assert points(surf) == P
+            out[mode] = {"moved": delta, "expected": want, "spread": spread}
+        panel.mode.setCurrentIndex(panel.mode.findData("free"))
+        return out
+
+    @check("xdotool: click a vertex and drag its dragger at once (events from the X server)")
+    def _():
+        d = editor.dragger
+        FreeCADGui.Selection.clearSelection()
+        panel.mode.setCurrentIndex(panel.mode.findData("x"))
+        process()
+        time.sleep(0.5)
+        undo = doc.UndoCount
+        with fast_clicks():
+            xdo("mousemove", *x_screen(on_screen(P[V])), "sleep", "0.2", "click", "1")
+            assert selection() == [f"Vertex{V + 1}"], selection()
+            assert d.visible() and d.mode == "x"
+            size = d.size
+            grab = tuple(a + (0.5 * size if c == 0 else 0) for c, a in enumerate(P[V]))
+            to = tuple(a + (1.5 if c == 0 else 0) for c, a in enumerate(grab))
+            a, b = on_screen(grab), on_screen(to)
+            steps = ["mousemove", *x_screen(a), "sleep", "0.1", "mousedown", "1"]
+            for k in range(1, 7):
+                t = k / 6
+                steps += ["sleep", "0.05", "mousemove",
+                          *x_screen((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])))]
+            xdo(*(steps + ["sleep", "0.1", "mouseup", "1"]))
+        after = points(surf)
+        moved = [i for i in range(len(P)) if math.dist(after[i], P[i]) > 1e-9]
+        assert moved == [V], (moved, d.dragging, d.active(), list(d.delta()))
+        # X pixels -> Qt's logical positions -> Coin's: up to 2 px off either end
+        want, spread = expected(a, b, lambda q, r: (on_axis(q, (1, 0, 0))
+                                                    - on_axis(r, (1, 0, 0)), 0, 0), px=2.0)
+        delta = tuple(p - q for p, q in zip(after[V], P[V]))
+        assert math.dist(delta, want) <= spread + 1e-6 and abs(delta[0]) > 1.0, \
+            (delta, want, spread)
+        assert doc.UndoCount == undo + 1 and not d.active()
+        assert selection() == [f"Vertex{V + 1}"], selection()
+        shot("cage_09b_dragged_xdotool")
+        doc.undo()
+        doc.recompute()
+        process()
+        assert points(surf) == P
+        # and a click on the dragger: the selection stays, nothing moves
+        with fast_clicks():
+            xdo("mousemove", *x_screen(on_screen(P[V])), "sleep", "0.2", "click", "1",
+                "sleep", "0.2", "mousemove", *x_screen(a), "sleep", "0.1", "click", "1")
+        assert selection() == [f"Vertex{V + 1}"], selection()
+        assert points(surf) == P and doc.UndoCount == undo and not d.active()
+        panel.mode.setCurrentIndex(panel.mode.findData("free"))
+        return {"moved": delta, "expected": want, "spread": spread}
+
+    @check("a click on the dragger keeps the selection and moves nothing")
+    def _():
+        d = editor.dragger
+        out = []
+        for fast in (False, True):
+            FreeCADGui.Selection.clearSelection()
+            panel.mode.setCurrentIndex(panel.mode.findData("x"))
+            process()
+            time.sleep(0.5)
+            with fast_clicks() if fast else contextlib.nullcontext():
+                click(P[V])
+                assert selection() == [f"Vertex{V + 1}"], selection()
+                undo = doc.UndoCount
+                grab = tuple(a + (0.5 * d.size if c == 0 else 0) for c, a in enumerate(P[V]))
+                if not fast:
+                    time.sleep(0.5)
+                click(grab)                  # press and release on the dragger's arm
+                settle()
+            assert selection() == [f"Vertex{V + 1}"], (fast, selection())
+            assert points(surf) == P and doc.UndoCount == undo
+            assert d.visible() and not d.active() and not d.dragging
+            # the view is the navigation style's again: a click on another vertex selects it
+            other = next(i for i in range(len(P)) if i != V and FACES[F].count(i))
+            click(P[other])
+            assert selection() == [f"Vertex{other + 1}"], (fast, selection())
+            out.append(selection())
+        shot("cage_10c_dragger_clicked")
+        panel.mode.setCurrentIndex(panel.mode.findData("free"))
+        return out
 
     @check("typed move with units: one undo step")
     def _():
@@ -429,6 +714,65 @@ try:
         doc.recompute()
         process()
         assert counts() == (8, 6)
+        return out
+
+    @check("inset / split edge / merge through the panel buttons: counts, edge values kept")
+    def _():
+        values = edge_values()                     # the sharp edge away from face F
+        assert len(values) == 1, values
+        out = {}
+
+        def sizes():
+            return sorted(surf.CageFaceSizes)
+
+        def back():
+            doc.undo()
+            doc.recompute()
+            process()
+            assert counts() == (8, 6) and points(surf) == P
+
+        FreeCADGui.Selection.clearSelection()
+        click(centre(FACES[F]))
+        undo = doc.UndoCount
+        panel.inset_button.click()
+        process()
+        assert panel.message == "", panel.message
+        assert counts() == (12, 10) and sizes() == [4] * 10, (counts(), sizes())
+        assert edge_values() == values and doc.UndoCount == undo + 1 and surf.isValid()
+        out["inset"] = counts()
+        shot("cage_13b_inset")
+        back()
+        click(mid(*EDGES[E], 0.4))
+        assert selection() == [f"Edge{E + 1}"], selection()
+        panel.split_button.click()
+        process()
+        assert panel.message == "", panel.message
+        # the new point on the edge, at the panel's fraction; its two faces get a fifth corner
+        assert counts() == (9, 6) and sizes() == [4, 4, 4, 4, 5, 5], (counts(), sizes())
+        i, j = EDGES[E]
+        t = float(panel.fraction.value())
+        new = points(surf)[8]
+        assert min(math.dist(new, mid(i, j, t)), math.dist(new, mid(j, i, t))) < 1e-9, new
+        assert edge_values() == values and doc.UndoCount == undo + 1 and surf.isValid()
+        out["split edge"] = counts()
+        shot("cage_13c_split")
+        back()
+        # two vertices of an edge of face F, picked by click and Ctrl-click
+        j = next(b if a == V else a for a, b in EDGES if V in (a, b)
+                 and {a, b} <= set(FACES[F]))
+        FreeCADGui.Selection.clearSelection()
+        click(P[V])
+        click(P[j], Qt.ControlModifier)
+        assert selection() == sorted([f"Vertex{V + 1}", f"Vertex{j + 1}"]), selection()
+        panel.merge_button.click()
+        process()
+        assert panel.message == "", panel.message
+        # the edge collapses: its two quads become triangles
+        assert counts() == (7, 6) and sizes() == [3, 3, 4, 4, 4, 4], (counts(), sizes())
+        assert edge_values() == values and doc.UndoCount == undo + 1 and surf.isValid()
+        out["merge"] = counts()
+        shot("cage_13d_merged")
+        back()
         return out
 
     @check("a refused operation says why and changes nothing")
