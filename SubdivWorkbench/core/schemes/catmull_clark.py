@@ -353,9 +353,11 @@ class QuadLimit:
     Smooth: ``(n^2 V + 4 sum e_k + sum f_k) / (n (n + 5))`` and the tangents
     ``sum A_n cos(2 pi k/n) e_k + (cos(2 pi k/n) + cos(2 pi (k+1)/n)) f_k`` (and shifted by one
     spoke). These weights depend only on the valence and the slot: they are read from small
-    tables (:func:`smooth_limit_tables`) by :func:`_smooth_limit_rows`, which either writes them
-    or applies them to points straight away, over the columns of every row laid out once
-    (:func:`_limit_columns`: ``[V, spokes, opposite corners]`` as :class:`RingRows`). The few
+    tables (:func:`smooth_limit_tables`) and applied to points straight from the rings
+    (:func:`_smooth_limit_apply`, or from the parent level's rings and edges on a closed smooth
+    level, :func:`_smooth_limit_from_parent`), or written by :func:`_smooth_limit_rows` over
+    the columns of :func:`_limit_columns` (``[V, spokes, opposite corners]`` as
+    :class:`RingRows`) when the matrices are asked for. The few
     feature vertices (darts, creases, boundaries, corners) get their rows from
     :func:`feature_masks`, kept as small CSR matrices (``rows``: their vertices).
     :meth:`matrices` gives the three masks as CSR matrices on one index array. ``rule`` None: a
@@ -453,8 +455,7 @@ class QuadLimit:
 
     def _weights(self, start, idx):
         vals = tuple(np.empty(len(idx)) for _ in range(3))  # scipy copies views
-        _smooth_limit_rows(start, idx, self._r_off, self._bd, self.nmax, *self.tables,
-                           True, False, vals, _NO_POINTS, _NO_POINTS, _NO_POINTS)
+        _smooth_limit_rows(start, idx, self._r_off, self._bd, self.nmax, *self.tables, vals)
         return vals
 
     def matrices(self):
@@ -490,7 +491,6 @@ class QuadLimit:
         return pos, (nrm if normals else None)
 
 
-_NO_VALS = (np.zeros(0), np.zeros(0), np.zeros(0))
 _NO_POINTS = np.zeros((0, 3))
 
 
@@ -681,12 +681,11 @@ def _smooth_limit_from_parent(r_off, r_he, fi, he_edge, edge_he, nv, ne, nf, nma
 
 
 @njit
-def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, normals, vals, x, pos,
-                       nrm):
+def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, vals):
     """The smooth limit weights on the rows ``start, idx`` of :func:`_limit_columns`, from
-    :func:`smooth_limit_tables` by valence and slot. ``write``: into ``vals`` (3, nnz); else
-    applied to the points ``x``: limit positions ``pos`` and (``normals``) unit normals
-    ``nrm``."""
+    :func:`smooth_limit_tables` by valence and slot, written into ``vals`` (3, nnz) (applied
+    without writing them by :func:`_smooth_limit_apply` and :func:`_smooth_limit_from_parent`,
+    slot for slot the same weights)."""
     K = nmax + 1
     W = 2 * K + 1
     for q in range(len(start) - 1):
@@ -695,36 +694,11 @@ def _smooth_limit_rows(start, idx, r_off, bd, nmax, L, T1, T2, write, normals, v
         m = r_off[v + 1] - r_off[v]
         n = m + (1 if bd[v] else 0)
         base = n * W
-        p0 = p1 = p2 = u0 = u1 = u2 = t0 = t1 = t2 = 0.0
         for o in range(1 + n + m):
             e = base + o if o <= n else base + K + o - n
-            w0, w1, w2 = L[e], T1[e], T2[e]
-            if write:
-                vals[0][k + o] = w0
-                vals[1][k + o] = w1
-                vals[2][k + o] = w2
-            else:
-                j = np.uintp(idx[k + o])
-                x0, x1, x2 = x[j, 0], x[j, 1], x[j, 2]
-                p0 += w0 * x0
-                p1 += w0 * x1
-                p2 += w0 * x2
-                if normals:
-                    u0 += w1 * x0
-                    u1 += w1 * x1
-                    u2 += w1 * x2
-                    t0 += w2 * x0
-                    t1 += w2 * x1
-                    t2 += w2 * x2
-        if not write:
-            pos[q, 0] = p0
-            pos[q, 1] = p1
-            pos[q, 2] = p2
-        if normals:
-            n0, n1, n2 = _unit_cross(u0, u1, u2, t0, t1, t2)
-            nrm[q, 0] = n0
-            nrm[q, 1] = n1
-            nrm[q, 2] = n2
+            vals[0][k + o] = L[e]
+            vals[1][k + o] = T1[e]
+            vals[2][k + o] = T2[e]
 
 
 def smooth_limit_tables(nmax):
