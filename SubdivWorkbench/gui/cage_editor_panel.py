@@ -232,7 +232,8 @@ class CageEditPanel:
         layout.addWidget(box)
 
     def _transform_box(self, layout):
-        box = self.transform_box = QtGui.QGroupBox(tr("Scale / rotate about the centroid"))
+        box = self.transform_box = QtGui.QGroupBox(tr("Scale / rotate"))
+        box.setToolTip(tr("Scale or rotate the selection about its centroid"))
         grid = QtGui.QGridLayout(box)
         self.scale = _spin(1.0, -1e3, 1e3, 4, 0.1)
         grid.addWidget(_label("Scale"), 0, 0)

@@ -798,6 +798,11 @@ try:
                for b in panel.body.findChildren(QtGui.QPushButton)
                if b.isVisible() and b.width() < b.sizeHint().width()]
         assert not cut, cut
+        # nor a group title (it sits an inset in from the frame, whose line shows on its right)
+        metrics = [(g.title(), g.width(), g.fontMetrics().boundingRect(g.title()).width())
+                   for g in panel.body.findChildren(QtGui.QGroupBox) if g.isVisible()]
+        clipped = [m for m in metrics if m[2] + 24 > m[1]]
+        assert metrics and not clipped, clipped
         if SHOTS:
             FreeCADGui.getMainWindow().grab().save(os.path.join(SHOTS, "cage_panel_window.png"))
             panel.body.grab().save(os.path.join(SHOTS, "cage_panel_body.png"))
@@ -819,7 +824,7 @@ try:
         assert "inf" not in row, row
         assert not panel.infinite.isChecked() and panel.sharpness.value() == 0.0
         shot("cage_14_after_undo")
-        return {"min width": hint, "form width": form.width()}
+        return {"min width": hint, "form width": form.width(), "titles": metrics}
 
     @check("corner sharpness on a vertex and a hole on a face from the panel")
     def _():
