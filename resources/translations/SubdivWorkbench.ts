@@ -746,12 +746,17 @@
     </message>
     <message>
         <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
-        <source>Scale / rotate about the centroid</source>
+        <source>Scale / rotate</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
         <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
         <source>Scale and rotate the selection about its centroid</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../SubdivWorkbench/gui/cage_editor_panel.py"/>
+        <source>Scale or rotate the selection about its centroid</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
