@@ -276,22 +276,28 @@ class _Classes:
         owner = np.repeat(np.arange(nv), counts)
         self.sector[r_he] = np.where(smooth_v[owner], counts[owner], -1)
         self.sector_id[r_he] = np.where(smooth_v[owner], 0, -1)
-        for v in np.flatnonzero(~smooth_v):
-            corners = r_he[r_off[v]:r_off[v + 1]]
-            m = len(corners)
-            # spoke k = outgoing edge of corner k; spoke k+1 = incoming edge of corner k (prev)
+        # the other vertices, all at once: corner k of a ring starts a new sector where spoke k
+        # (its outgoing edge) or spoke k (the incoming edge of corner k-1) is sharp; on a closed
+        # ring without a break between the last and the first corner the last sector wraps
+        # around to the first
+        sel = ~smooth_v[owner]
+        if sel.any():
+            corners, own = r_he[sel], owner[sel]
+            first = np.r_[True, own[1:] != own[:-1]]
             sh_out = self.sharp[he_edge[corners]]
             sh_in = self.sharp[he_edge[prev[corners]]]
-            labels = np.zeros(m, dtype=np.int64)
-            lab = 0
-            for k in range(1, m):
-                if sh_in[k - 1] or sh_out[k]:
-                    lab += 1
-                labels[k] = lab
-            if not bd[v] and not (sh_in[m - 1] or sh_out[0]):
-                labels[labels == labels[-1]] = 0          # the last sector wraps to the first
-            sizes = np.bincount(labels)
-            self.sector[corners] = sizes[labels]
+            brk = np.zeros(len(corners), dtype=np.int64)
+            brk[1:] = (sh_in[:-1] | sh_out[1:]) & ~first[1:]
+            labels = np.cumsum(brk)
+            start = np.flatnonzero(first)
+            labels -= np.repeat(labels[start], np.diff(np.r_[start, len(corners)]))
+            last = np.r_[start[1:], len(corners)] - 1
+            wrap = ~bd[own[start]] & ~(sh_in[last] | sh_out[start])
+            wl = np.repeat(np.where(wrap, labels[last], -1), np.diff(np.r_[start, len(corners)]))
+            labels = np.where(labels == wl, 0, labels)
+            key = own * (int(counts.max()) + 1) + labels
+            _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+            self.sector[corners] = cnt[inv]
             self.sector_id[corners] = labels
         v_of = t.face_indices
         self.corner_regular = (self.interior_regular[v_of]
@@ -424,34 +430,81 @@ def pack(cage, cls=None, holes=None, accept=None, refused=None, gallop=False):
     return rects
 
 
-def _gallop(g, cls, H, d, taken):
-    """``H`` grown in direction ``d`` by as many rows as stay valid (doubling, then bisection:
-    a sub-rectangle of a valid rectangle is valid), or None."""
-    def grow(H, k):
-        for _ in range(k):
-            H = _step(g, cls, H, d)
-            if H is None:
-                return None
-        return H
-
-    best, k = None, 1
-    while True:
-        H2 = grow(H, k) if best is None else grow(best[1], k - best[0])
-        if H2 is None or not _valid(g, cls, H2, taken):
+def _walk(g, cls, H, d, taken, limit=None):
+    """The rows (columns) beyond side ``d`` of ``H`` that :func:`_step` would add one by one, as
+    far as the edges crossed are smooth interior edges and the faces reached are free (not
+    ``taken``, not in ``H`` nor reached before): ``H`` grown by all of them (one concatenation),
+    and their count."""
+    twin, nxt, prv, sharp, edge, face = g.twin, g.nxt, g.prv, cls.sharp, g.edge, g.face
+    seen = set(face[H].ravel().tolist())
+    if d == 0:
+        last = H[-1, :]
+    elif d == 1:
+        last = H[:, -1]
+    elif d == 2:
+        last = H[0, :]
+    else:
+        last = H[:, 0]
+    rows = []
+    while limit is None or len(rows) < limit:
+        e = nxt[last] if d == 0 else nxt[nxt[last]] if d == 1 else prv[last] if d == 2 else last
+        tw = twin[e]
+        if (tw < 0).any() or sharp[edge[e]].any():
             break
-        best = (k, H2)
-        k *= 2
-    if best is None:
+        new = nxt[tw] if d == 0 else tw if d == 1 else prv[tw] if d == 2 else nxt[nxt[tw]]
+        f = face[new]
+        fl = f.tolist()
+        if taken[f].any() or any(x in seen for x in fl) or len(set(fl)) != len(fl):
+            break
+        seen.update(fl)
+        rows.append(new)
+        last = new
+    k = len(rows)
+    if not k:
+        return H, 0
+    R = np.stack(rows)                         # (k, width)
+    if d == 0:
+        return np.concatenate([H, R], axis=0), k
+    if d == 1:
+        return np.concatenate([H, R.T], axis=1), k
+    if d == 2:
+        return np.concatenate([R[::-1], H], axis=0), k
+    return np.concatenate([R.T[:, ::-1], H], axis=1), k
+
+
+def _prefix(H, H0, d, j):
+    """``H0`` (a sub-grid of ``H`` at its side opposite ``d``) grown by the first ``j`` rows of
+    ``H`` beyond it in direction ``d``."""
+    A, B = H0.shape
+    if d == 0:
+        return H[:A + j]
+    if d == 1:
+        return H[:, :B + j]
+    if d == 2:
+        return H[H.shape[0] - A - j:]
+    return H[:, H.shape[1] - B - j:]
+
+
+def _gallop(g, cls, H, d, taken):
+    """``H`` grown in direction ``d`` by as many rows as stay valid, or None: the free rows are
+    walked once (:func:`_walk`), then the longest valid prefix is found by doubling and bisection
+    (a sub-rectangle of a valid rectangle is valid)."""
+    full, k = _walk(g, cls, H, d, taken)
+    if not k:
         return None
-    lo, hi, Hlo = best[0], k, best[1]        # lo valid, hi not
+    best, j = 0, 1
+    while j <= k and _valid(g, cls, _prefix(full, H, d, j), taken):
+        best, j = j, 2 * j
+    if best == 0:
+        return None
+    lo, hi = best, min(j, k + 1)                 # lo valid, hi not (or past the walk)
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        H2 = grow(Hlo, mid - lo)
-        if H2 is not None and _valid(g, cls, H2, taken):
-            lo, Hlo = mid, H2
+        if _valid(g, cls, _prefix(full, H, d, mid), taken):
+            lo = mid
         else:
             hi = mid
-    return Hlo
+    return _prefix(full, H, d, lo)
 
 
 def refine_grid(H):
@@ -750,9 +803,33 @@ def _reduction_uncached(n_level_cells, scale, depth, lo, hi):
 
 
 def _apply2(Mu, W, Mv):
-    """``Mu W Mv^T`` on a (a, b, 3) pole grid (two matrix products, not one 5-index einsum)."""
-    X = np.tensordot(Mu, W, axes=(1, 0))                   # (i, b, 3)
-    return np.ascontiguousarray(np.tensordot(Mv, X, axes=(1, 1)).transpose(1, 0, 2))
+    """``Mu W Mv^T`` on a (a, b, 3) pole grid (two matrix products, not one 5-index einsum; long
+    strips' matrices, an identity but for a few end rows, as sparse products)."""
+    a, b = W.shape[:2]
+    X = _matmul(Mu, W.reshape(a, -1)).reshape(-1, b, 3)     # (i, b, 3)
+    i = X.shape[0]
+    Y = _matmul(Mv, X.transpose(1, 0, 2).reshape(b, -1)).reshape(-1, i, 3)
+    return np.ascontiguousarray(Y.transpose(1, 0, 2))
+
+
+def _matmul(M, X):
+    if M.shape[1] > 48:
+        return _sparse(M) @ X
+    return M @ X
+
+
+_SPARSE = {}
+
+
+def _sparse(M):
+    import scipy.sparse as sp
+    key = id(M)
+    hit = _SPARSE.get(key)
+    if hit is None or hit[0] is not M:
+        if len(_SPARSE) > 256:
+            _SPARSE.clear()
+        hit = _SPARSE[key] = (M, sp.csr_matrix(M))
+    return hit[1]
 
 
 def _limit(sub, cage):
