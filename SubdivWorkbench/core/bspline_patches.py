@@ -316,6 +316,14 @@ class _Grid:
         self.org = t.face_indices
         self.face = t.he_face
         self.edge = t.he_edge
+        self._lists = None
+
+    def lists(self, cls):
+        """``(twin, next, prev, sharp per half-edge, face)`` as Python lists (walks of strips)."""
+        if self._lists is None:
+            self._lists = (self.twin.tolist(), self.nxt.tolist(), self.prv.tolist(),
+                           cls.sharp[self.edge].tolist(), self.face.tolist())
+        return self._lists
 
     def vertices(self, H):
         A, B = H.shape
@@ -430,31 +438,38 @@ def pack(cage, cls=None, holes=None, accept=None, refused=None, gallop=False):
     return rects
 
 
-def _walk(g, cls, H, d, taken, limit=None):
-    """The rows (columns) beyond side ``d`` of ``H`` that :func:`_step` would add one by one, as
-    far as the edges crossed are smooth interior edges and the faces reached are free (not
-    ``taken``, not in ``H`` nor reached before): ``H`` grown by all of them (one concatenation),
-    and their count."""
-    twin, nxt, prv, sharp, edge, face = g.twin, g.nxt, g.prv, cls.sharp, g.edge, g.face
-    seen = set(face[H].ravel().tolist())
-    if d == 0:
-        last = H[-1, :]
-    elif d == 1:
-        last = H[:, -1]
-    elif d == 2:
-        last = H[0, :]
-    else:
-        last = H[:, 0]
+def _walk(g, cls, H, d, taken, limit):
+    """Up to ``limit`` rows (columns) beyond side ``d`` of ``H`` that :func:`_step` would add
+    one by one, as far as the edges crossed are smooth interior edges and the faces reached are
+    free (not ``taken``, not in ``H`` nor reached before): ``H`` grown by them (one
+    concatenation), and their count. Plain Python on lists: a row is one or two faces wide."""
+    twin, nxt, prv, sharp, face = g.lists(cls)
+    seen = set(g.face[H].ravel().tolist())
+    last = (H[-1, :] if d == 0 else H[:, -1] if d == 1 else H[0, :] if d == 2 else
+            H[:, 0]).tolist()
     rows = []
-    while limit is None or len(rows) < limit:
-        e = nxt[last] if d == 0 else nxt[nxt[last]] if d == 1 else prv[last] if d == 2 else last
-        tw = twin[e]
-        if (tw < 0).any() or sharp[edge[e]].any():
+    while len(rows) < limit:
+        if d == 0:
+            e = [nxt[h] for h in last]
+        elif d == 1:
+            e = [nxt[nxt[h]] for h in last]
+        elif d == 2:
+            e = [prv[h] for h in last]
+        else:
+            e = last
+        tw = [twin[h] for h in e]
+        if min(tw) < 0 or any(sharp[h] for h in e):
             break
-        new = nxt[tw] if d == 0 else tw if d == 1 else prv[tw] if d == 2 else nxt[nxt[tw]]
-        f = face[new]
-        fl = f.tolist()
-        if taken[f].any() or any(x in seen for x in fl) or len(set(fl)) != len(fl):
+        if d == 0:
+            new = [nxt[h] for h in tw]
+        elif d == 1:
+            new = tw
+        elif d == 2:
+            new = [prv[h] for h in tw]
+        else:
+            new = [nxt[nxt[h]] for h in tw]
+        fl = [face[h] for h in new]
+        if any(taken[f] or f in seen for f in fl) or len(set(fl)) != len(fl):
             break
         seen.update(fl)
         rows.append(new)
@@ -462,7 +477,7 @@ def _walk(g, cls, H, d, taken, limit=None):
     k = len(rows)
     if not k:
         return H, 0
-    R = np.stack(rows)                         # (k, width)
+    R = np.array(rows, dtype=np.int64)         # (k, width)
     if d == 0:
         return np.concatenate([H, R], axis=0), k
     if d == 1:
@@ -486,25 +501,32 @@ def _prefix(H, H0, d, j):
 
 
 def _gallop(g, cls, H, d, taken):
-    """``H`` grown in direction ``d`` by as many rows as stay valid, or None: the free rows are
-    walked once (:func:`_walk`), then the longest valid prefix is found by doubling and bisection
-    (a sub-rectangle of a valid rectangle is valid)."""
-    full, k = _walk(g, cls, H, d, taken)
-    if not k:
-        return None
-    best, j = 0, 1
-    while j <= k and _valid(g, cls, _prefix(full, H, d, j), taken):
-        best, j = j, 2 * j
+    """``H`` grown in direction ``d`` by as many rows as stay valid, or None: rows are walked in
+    chunks of doubling length (:func:`_walk`) while the grown rectangle stays valid, then the
+    longest valid prefix of the last chunk is bisected (a sub-rectangle of a valid rectangle is
+    valid)."""
+    best, cur, chunk = 0, H, 1
+    while True:
+        full, k = _walk(g, cls, cur, d, taken, chunk)
+        if not k:
+            break
+        if not _valid(g, cls, full, taken):
+            lo, hi = best, best + k              # lo valid, hi not
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                if _valid(g, cls, _prefix(full, H, d, mid), taken):
+                    lo = mid
+                else:
+                    hi = mid
+            best = lo
+            break
+        best, cur = best + k, full
+        if k < chunk:
+            break
+        chunk *= 2
     if best == 0:
         return None
-    lo, hi = best, min(j, k + 1)                 # lo valid, hi not (or past the walk)
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if _valid(g, cls, _prefix(full, H, d, mid), taken):
-            lo = mid
-        else:
-            hi = mid
-    return _prefix(full, H, d, lo)
+    return _prefix(full, H, d, best)
 
 
 def refine_grid(H):
@@ -760,7 +782,8 @@ def _graded(n_cells, scale, depth, lo, hi):
 
 def _frozen(*arrays):
     for a in arrays:
-        a.setflags(write=False)
+        if isinstance(a, np.ndarray):
+            a.setflags(write=False)
     return arrays
 
 
@@ -782,10 +805,15 @@ def _reduction_uncached(n_level_cells, scale, depth, lo, hi):
         t_s, C_s = _reduction_uncached(_LONG, 1, 0, False, False)
         if not np.allclose(C_s[3:-3, 3:-3], np.eye(_LONG - 3), rtol=0, atol=1e-14):
             raise AssertionError("clamp of a uniform cubic is not local")
-        C = np.eye(N + 3)
-        C[:3], C[-3:] = 0.0, 0.0
-        C[:3, :_LONG + 3] = C_s[:3]
-        C[-3:, N - _LONG:] = C_s[-3:]
+        # sparse: an identity but for the three end rows (strips of thousands of cells)
+        import scipy.sparse as sp
+        head, tail = sp.coo_matrix(C_s[:3]), sp.coo_matrix(C_s[-3:])
+        mid = np.arange(3, N)
+        rows = np.concatenate([head.row, mid, tail.row + N])
+        cols = np.concatenate([head.col, mid, tail.col + N - _LONG])
+        vals = np.concatenate([head.data, np.ones(len(mid)), tail.data])
+        C = sp.csr_matrix((vals, (rows, cols)), shape=(N + 3, N + 3))
+        C.data.setflags(write=False)
         return np.concatenate([[0.0] * 4, np.arange(1, N, dtype=float), [float(N)] * 4]), C
     t_uniform = np.arange(-3, N + 4, dtype=float)
     t_c, C = clamp_matrix(t_uniform, DEGREE, 0.0, float(N))
@@ -804,7 +832,7 @@ def _reduction_uncached(n_level_cells, scale, depth, lo, hi):
 
 def _apply2(Mu, W, Mv):
     """``Mu W Mv^T`` on a (a, b, 3) pole grid (two matrix products, not one 5-index einsum; long
-    strips' matrices, an identity but for a few end rows, as sparse products)."""
+    strips' matrices are sparse: :func:`_reduction_uncached`)."""
     a, b = W.shape[:2]
     X = _matmul(Mu, W.reshape(a, -1)).reshape(-1, b, 3)     # (i, b, 3)
     i = X.shape[0]
@@ -813,23 +841,7 @@ def _apply2(Mu, W, Mv):
 
 
 def _matmul(M, X):
-    if M.shape[1] > 48:
-        return _sparse(M) @ X
-    return M @ X
-
-
-_SPARSE = {}
-
-
-def _sparse(M):
-    import scipy.sparse as sp
-    key = id(M)
-    hit = _SPARSE.get(key)
-    if hit is None or hit[0] is not M:
-        if len(_SPARSE) > 256:
-            _SPARSE.clear()
-        hit = _SPARSE[key] = (M, sp.csr_matrix(M))
-    return hit[1]
+    return np.asarray(M @ X)
 
 
 def _limit(sub, cage):
