@@ -86,3 +86,48 @@ def test_refined_points_holes_and_limits_are_opensubdivs(k):
     cos = np.einsum("ij,ij->i", lim.normals, REF[f"{k}/osd_normals"][idx])
     assert one_plane.sum() > 0.5 * out.n_vertices
     assert np.arccos(np.clip(cos[one_plane], -1, 1)).max() < 1e-6
+
+
+@pytest.mark.parametrize("k", CASES, ids=[name(k) for k in CASES])
+def test_vertex_order_opensubdiv_is_opensubdivs_index_by_index(k):
+    """Issue 15, item 7: ``vertex_order="opensubdiv"`` numbers the refined vertices as libosd
+    does: the stored points compare by index, not by nearest neighbour (the core's own order
+    does not); limit points too, away from darts and undecayed sharpness (see above)."""
+    scheme, cage = case_cage(k)
+    sub = make_subdivider(scheme)
+    levels = int(REF["levels"])
+    osd = REF[f"{k}/osd_points"]
+    size = cage.bounding_size()
+    mine = sub.refine(cage, levels)
+    assert np.abs(mine.points - osd).max() > 1e-3 * size          # the core's own order differs
+    out = sub.refine(cage, levels, vertex_order="opensubdiv")
+    assert out.n_vertices == len(osd) and out.n_faces == mine.n_faces
+    assert np.abs(out.points - osd).max() < 1e-12 * size
+    assert int(out.face_holes.sum()) == int(REF[f"{k}/osd_hole_count"])
+    # the same surface: every face of the core's output is a face of the reordered one
+    def face_keys(c, ids):
+        t = c.topology
+        return sorted(tuple(sorted(ids[t.face_indices[a:b]].tolist()))
+                      for a, b in zip(t.face_offsets[:-1], t.face_offsets[1:]))
+    idx = cKDTree(out.points).query(mine.points)[1]
+    assert face_keys(mine, idx) == face_keys(out, np.arange(out.n_vertices))
+    # sharpness follows the vertices: the same refined edge sharpness by vertex pairs
+    es_mine = dict(zip(map(tuple, np.sort(idx[mine.edges], 1).tolist()), mine.edge_sharpness))
+    es_out = dict(zip(map(tuple, np.sort(out.edges, 1).tolist()), out.edge_sharpness))
+    assert es_mine == es_out
+    lim = sub.refine(cage, levels, limit=True, vertex_order="opensubdiv")
+    plain = sub.refine(cage, levels, limit=True)
+    assert np.abs(lim.points[idx] - plain.points).max() == 0.0
+    assert np.abs(lim.normals[idx] - plain.normals).max() == 0.0
+
+
+def test_vertex_order_opensubdiv_refuses_other_schemes():
+    from SubdivWorkbench.core import CageError, subdivide
+    from tests.core.shapes import CUBE_FACES, CUBE_POINTS
+    cube = Cage(CUBE_POINTS, CUBE_FACES)
+    with pytest.raises(CageError, match="OpenSubdiv has no 'doo-sabin'"):
+        subdivide(cube, "doo-sabin", 1, vertex_order="opensubdiv")
+    with pytest.raises(CageError, match="vertex_order must be"):
+        subdivide(cube, "catmull-clark", 1, vertex_order="osd")
+    out = subdivide(cube, "catmull-clark", 2, vertex_order="opensubdiv")
+    assert out.n_vertices == 98 and out.n_faces == 96

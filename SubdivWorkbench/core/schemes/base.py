@@ -194,18 +194,32 @@ class Subdivider:
         current, masks = self._levels(cage, levels, limit, progress, steps.append)
         return Plan(steps, current, masks, n_in=cage.n_vertices)
 
-    def refine(self, cage, levels, limit=False, progress=None):
+    def refine(self, cage, levels, limit=False, progress=None, vertex_order="core"):
         """The cage after ``levels`` levels (points on the limit surface with ``limit``).
 
         Each level's :class:`Step` is applied as soon as it is made and then dropped (a
-        :meth:`plan` keeps them all), so the memory in use is about one level's."""
+        :meth:`plan` keeps them all), so the memory in use is about one level's.
+        ``vertex_order="opensubdiv"`` numbers the output's vertices and faces (and the corners of
+        each face) as OpenSubdiv's ``Far::TopologyRefiner`` does (Catmull-Clark and Loop;
+        :mod:`..osd_order`), so per-vertex data can be exchanged with it index by index."""
+        if vertex_order not in ("core", "opensubdiv"):
+            raise CageError(f"vertex_order must be 'core' or 'opensubdiv', got {vertex_order!r}")
+        if vertex_order == "opensubdiv":
+            from ..osd_order import SCHEMES
+            if self.name not in SCHEMES:
+                raise CageError(f"vertex_order='opensubdiv': OpenSubdiv has no {self.name!r} "
+                                f"scheme ({', '.join(SCHEMES)})")
         points = [np.asarray(cage.points, dtype=float)]
 
         def apply(step):
             points[0] = step.apply(points[0])
 
         current, masks = self._levels(cage, levels, limit, progress, apply)
-        return Plan([], current, masks, n_in=len(points[0])).output(points[0])
+        out = Plan([], current, masks, n_in=len(points[0])).output(points[0])
+        if vertex_order == "opensubdiv":
+            from ..osd_order import reorder
+            out = reorder(cage, out, self.name, check_levels(levels))
+        return out
 
     def _levels(self, cage, levels, limit, progress, take):
         """Guarded refinement: each level's :class:`Step` given to ``take``; returns the last
