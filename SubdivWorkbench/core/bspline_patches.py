@@ -217,6 +217,9 @@ class PatchSet:
     deep: object = None                # bicubic: the faces around irregular rectangles, ``depth``
     #                                    levels down (cropped from the base)
     parts: list = None                 # semi-sharp cages: the PatchSet of each local level
+    corner_levels: int = 0             # bicubic: local levels below ``depth`` at the corners
+    local: object = None               # bicubic: (cage, corner half-edge per corner record) at
+    #                                    depth + corner_levels, cropped around the vertices
 
     @property
     def n_patches(self):
@@ -861,13 +864,21 @@ _CORNER_POLES = (((0, 0), (1, 0), (0, 1), (1, 1)),
                  ((0, -1), (0, -2), (1, -1), (1, -2)))
 
 
-def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, progress=None):
+#: default local levels of the corner cells below ``depth`` (see :func:`_grade_corners`)
+CORNER_LEVELS = 6
+
+
+def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, progress=None,
+                    corner_levels=None):
     """B-spline patches of the limit surface of ``cage`` (see the module docstring).
 
     depth : levels below the base level at which irregular corners are cut off (their corner
         cell is ``2^-depth`` of a base face; the G1 defect shrinks with it).
     pack_faces : merge rectangles of faces into one patch each (else one patch per base face).
     progress : ``progress(done, total)`` over the patches (cubic schemes), may raise to stop.
+    corner_levels : bicubic: the corner cells are graded this many levels further, locally
+        (:func:`_grade_corners`; default :data:`CORNER_LEVELS`): the approximated cell is
+        ``2^-(depth + corner_levels)`` of a base face.
     """
     scheme_key = str(scheme).strip().lower().replace("_", "-")
     if scheme_key in ("doo-sabin", "nurss-quadratic"):
@@ -887,6 +898,9 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, prog
     depth = int(depth)
     if depth < 1:
         raise CageError("B-spline patches: depth must be >= 1")
+    cl = CORNER_LEVELS if corner_levels is None else int(corner_levels)
+    if not 0 <= cl <= 24:
+        raise CageError(f"B-spline patches: corner_levels must be 0..24, got {corner_levels!r}")
     sub = make_subdivider(scheme_key)
     if nonuniform:
         k0, base = 0, cage
@@ -895,13 +909,13 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, prog
     else:
         k0, base = base_cage(cage, scheme_key, semi=False)
         if len(undecayed_vertices(base)):
-            return _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces)
+            return _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces, cl)
     return _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform,
-                          progress=progress)
+                          progress=progress, corner_levels=cl)
 
 
 def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, only=None,
-                   progress=None):
+                   progress=None, corner_levels=0):
     """:func:`extract_patches` on a quad ``base`` (level ``k0``) with no finite sharpness at the
     corners of its faces; ``only``: a mask of the faces to convert (the others are left out)."""
     cls = _Classes(base)
@@ -950,7 +964,7 @@ def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, o
         sharp_d = np.isinf(effective_edge_sharpness(deep))
     sharp_b = cls.sharp
     limit_pos, limit_nrm = _limit(sub, base)
-    patches, records = [], []
+    patches, records, corner_he = [], [], []
     scale = 2 ** depth
     for i, (H, irr) in enumerate(zip(rects, irregular_rect)):
         if progress is not None and i % 16 == 0:
@@ -1007,11 +1021,17 @@ def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, o
                 in_e = int(g.edge[sides[k - 1][-1]])
                 records.append((len(patches) - 1, k, corners[k], int(cls.sector_id[ch[k]]),
                                 out_e, in_e))
+                corner_he.append(int(gd.corner_halfedges(Hd)[k]))
+    local = None
+    if records and corner_levels > 0:
+        local = _grade_corners(sub, patches, records, deep, np.array(corner_he), depth,
+                               corner_levels)
     spokes = _fix_corners(patches, records, limit_pos, limit_nrm, sharp_b, cls.corner_rule)
     irregular = np.unique([r[2] for r in records]).astype(np.int64) if records else \
         np.zeros(0, dtype=np.int64)
     return PatchSet(patches=patches, scheme=str(scheme), base_level=k0, depth=depth, base=base,
-                    irregular_vertices=irregular, spokes=spokes, deep=deep)
+                    irregular_vertices=irregular, spokes=spokes, deep=deep,
+                    corner_levels=corner_levels if local is not None else 0, local=local)
 
 
 # ---- semi-sharp creases: local refinement ---------------------------------------------------------
@@ -1057,9 +1077,10 @@ def _live_faces(cage, among=None):
         live |= grow
 
 
-def _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces):
+def _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces, corner_levels=0):
     live = _live_faces(base)
-    parts = [_cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, False, only=~live)]
+    parts = [_cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, False, only=~live,
+                            corner_levels=corner_levels)]
     current, level = base, k0
     while live.any():
         if level - k0 >= MAX_SEMI_LEVELS:
@@ -1085,7 +1106,7 @@ def _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces):
             only = np.zeros(part_cage.n_faces, dtype=bool)
             only[np.searchsorted(part_faces, df)] = True
             parts.append(_cubic_patches(cage, scheme, sub, level, part_cage, depth, pack_faces,
-                                        False, only=only))
+                                        False, only=only, corner_levels=corner_levels))
         current = child
     main = parts[0]
     patches = [p for ps in parts for p in ps.patches]
@@ -1121,6 +1142,234 @@ def _split_irregular(g, cls, H):
             return [p for i, j in zip(cuts[:-1], cuts[1:])
                     for p in _split_irregular(g, cls, H[:, i:j])]
     return [H]
+
+
+# ---- graded corner cells --------------------------------------------------------------------
+#
+# The corner cell of size h = 2^-depth (a base face's) at an irregular vertex is the exact surface
+# but for its own corner cell one level down, recursively (the three cells of the next level that
+# do not touch the vertex are uniform bicubics of that level's net): grading the patch's knots
+# further towards the vertex (2^-s for s = depth+1 .. depth+m, the innermost double) keeps every
+# cell exact but the innermost one, of size 2^-(depth+m). The error of a corner cell shrinks like
+# the subdominant eigenvalue per level (lambda = 0.41 at valence 3, 0.55 at 5, 0.61 at a boundary
+# vertex of six faces), so the depth the rectangles are refined to uniformly (cost 4^depth) is
+# not the way there: below ``depth`` only the rings of the vertices are refined, one level at a
+# time (:func:`_corner_nets`: the 5 x 5 net of the vertex's quadrant at each level, cropped to the
+# two-ring of the vertices every level, constant work per level), and the poles of the graded
+# patch near the corner are solved from that composite surface (:func:`_grade_corners`): the
+# poles whose support reaches beyond the corner cell keep their values from knot insertion (they
+# are fixed by the exact cells outside), those inside it follow by least squares on samples of the
+# composite (four per knot span: exact, as the composite lies in the graded spline space).
+
+def _ring2_crop(cage, vertices):
+    """Crop of the faces within two rings of ``vertices`` (the faces of their one-ring
+    vertices): ``(cage, vertex ids, face ids)``."""
+    from .schemes._true_limit import _ring_faces
+    t = cage.topology
+    f1 = _ring_faces(t, vertices)
+    one = np.unique(t.face_indices[np.isin(t.he_face, f1)])
+    return ring_crop(cage, one, with_faces=True)
+
+
+def _to_crop(t, faces, he):
+    """Half-edges ``he`` of the all-quad topology ``t`` in a crop of its faces ``faces``."""
+    return 4 * np.searchsorted(faces, he // 4) + he % 4
+
+
+def _window_batch(g, sharp, P, H, corner_ok):
+    """:func:`window` of a batch of same-shape grids ``H`` (n, A, B): (n, A+3, B+3, 3)."""
+    n, A, B = H.shape
+    twin, nxt, prv, org, edge = g.twin, g.nxt, g.prv, g.org, g.edge
+    G = np.empty((n, A + 1, B + 1), dtype=np.int64)
+    G[:, :A, :B] = org[H]
+    G[:, A, :B] = org[nxt[H[:, A - 1, :]]]
+    G[:, :A, B] = org[prv[H[:, :, B - 1]]]
+    G[:, A, B] = org[nxt[nxt[H[:, A - 1, B - 1]]]]
+    W = np.zeros((n, A + 3, B + 3, 3))
+    W[:, 1:A + 2, 1:B + 2] = P[G]
+
+    def across(side_he):
+        tw = twin[side_he]
+        sh = sharp[edge[side_he]] | (tw < 0)
+        tw = np.maximum(tw, 0)
+        ids = np.concatenate([org[nxt[nxt[tw]]], org[prv[tw[:, -1]]][:, None]], 1)
+        return ids, np.concatenate([sh, sh[:, -1:]], 1)[..., None]
+
+    bottom, right = H[:, :, 0], nxt[H[:, -1, :]]
+    top, left = nxt[nxt[H[:, ::-1, -1]]], prv[H[:, 0, ::-1]]
+    ids, sh = across(bottom)
+    W[:, 1:A + 2, 0] = np.where(sh, 2 * W[:, 1:A + 2, 1] - W[:, 1:A + 2, 2], P[ids])
+    ids, sh = across(right)
+    W[:, A + 2, 1:B + 2] = np.where(sh, 2 * W[:, A + 1, 1:B + 2] - W[:, A, 1:B + 2], P[ids])
+    ids, sh = across(top)
+    W[:, A + 1:0:-1, B + 2] = np.where(sh, 2 * W[:, A + 1:0:-1, B + 1] - W[:, A + 1:0:-1, B],
+                                       P[ids])
+    ids, sh = across(left)
+    W[:, 0, B + 1:0:-1] = np.where(sh, 2 * W[:, 1, B + 1:0:-1] - W[:, 2, B + 1:0:-1], P[ids])
+    spots = (((0, 0), (0, 1), (0, 2), (1, 0), (2, 0)),
+             ((A + 2, 0), (A + 1, 0), (A, 0), (A + 2, 1), (A + 2, 2)),
+             ((A + 2, B + 2), (A + 2, B + 1), (A + 2, B), (A + 1, B + 2), (A, B + 2)),
+             ((0, B + 2), (1, B + 2), (2, B + 2), (0, B + 1), (0, B)))
+    sides = (bottom, right, top, left)
+    chs = (H[:, 0, 0], nxt[H[:, -1, 0]], nxt[nxt[H[:, -1, -1]]], prv[H[:, 0, -1]])
+    for k, ch in enumerate(chs):
+        (ti, tj), a1, a2, b1, b2 = spots[k]
+        out_side, in_side = sides[k][:, 0], sides[k - 1][:, -1]
+        c_out = (sharp[edge[out_side]] | (twin[out_side] < 0))[:, None]
+        c_in = (sharp[edge[in_side]] | (twin[in_side] < 0))[:, None]
+        if corner_ok[k]:
+            r = np.maximum(twin[prv[np.maximum(twin[prv[ch]], 0)]], 0)
+            other = P[org[nxt[nxt[r]]]]
+        else:
+            other = P[org[ch]]                    # placeholder: only the corner cell sees it
+        W[:, ti, tj] = np.where(c_out, 2 * W[:, a1[0], a1[1]] - W[:, a2[0], a2[1]],
+                                np.where(c_in, 2 * W[:, b1[0], b1[1]] - W[:, b2[0], b2[1]],
+                                         other))
+    return W
+
+
+def _corner_nets(sub, deep, he, m):
+    """The 5 x 5 pole nets (indices -1 .. 3 along the corner half-edge ``he[i]`` and along the
+    other side of its face, the vertex at (0, 0), a placeholder at (-1, -1)) of each corner at
+    levels 1 .. m below ``deep``: ``(nets (m, n, 5, 5, 3), cage at level m, he at level m)``."""
+    cur, h = deep, np.asarray(he, dtype=np.int64)
+    nets = np.empty((m, len(h), 5, 5, 3))
+    ok = [False, True, True, True]
+    for level in range(m):
+        evs = np.unique(cur.topology.face_indices[h])
+        crop_cage, _, faces = _ring2_crop(cur, evs)
+        h = _to_crop(cur.topology, faces, h)
+        cur = sub.refine(crop_cage, 1)
+        g = _Grid(cur.topology)
+        sharp = np.isinf(effective_edge_sharpness(cur))
+        H = refine_grid(h[:, None]).reshape(len(h), 2, 2)
+        nets[level] = _window_batch(g, sharp, cur.points, H, ok)
+        h = 4 * h                                # the child at the corner, same direction
+    return nets, cur, h
+
+
+def _bspline_basis(f):
+    """Uniform cubic B-spline basis (n, 4) at fractions ``f``."""
+    f = np.asarray(f, dtype=float)
+    g = 1.0 - f
+    return np.stack([g ** 3, 3 * f ** 3 - 6 * f ** 2 + 4, -3 * f ** 3 + 3 * f ** 2 + 3 * f + 1,
+                     f ** 3], -1) / 6.0
+
+
+def _composite(nets, s, t):
+    """The corner surfaces at quadrant parameters ``(s, t)`` in ``[0, 1]^2`` (units of the corner
+    cell at ``depth``) from the nets of :func:`_corner_nets` ((m, n, 5, 5, 3)): (n, len(s), 3)."""
+    m = len(nets)
+    top = np.maximum(s, t)
+    lev = np.clip(np.floor(-np.log2(np.maximum(top, 1e-300))).astype(np.int64) + 1, 1, m)
+    scale = 2.0 ** lev
+    x, y = s * scale, t * scale
+    ix = np.minimum(np.floor(x), 1).astype(np.int64)
+    iy = np.minimum(np.floor(y), 1).astype(np.int64)
+    bx, by = _bspline_basis(x - ix), _bspline_basis(y - iy)
+    out = np.zeros((nets.shape[1], len(s), 3))
+    for a in range(4):
+        for b in range(4):
+            out += (bx[:, a] * by[:, b])[None, :, None] * nets[lev - 1, :, ix + a, iy + b].transpose(1, 0, 2)
+    return out
+
+
+def _finer_knots(t, lo, hi, depth, m):
+    """Knot vector ``t`` (graded to ``depth`` at the flagged ends) with the knots ``2^-s``,
+    s = depth+1 .. depth+m (the innermost double) added at those ends."""
+    size = float(t[-1])
+    add = []
+    for end, on in ((0, lo), (1, hi)):
+        if not on:
+            continue
+        xs = [2.0 ** -s for s in range(depth + 1, depth + m + 1)] + [2.0 ** -(depth + m)]
+        add += xs if end == 0 else [size - x for x in xs]
+    return np.sort(np.concatenate([t, add]))
+
+
+@functools.lru_cache(maxsize=256)
+def _insertion_cached(coarse, fine):
+    return _frozen(insertion_matrix(np.array(coarse), np.array(fine), DEGREE))[0]
+
+
+@functools.lru_cache(maxsize=256)
+def _corner_basis(knots, at, h, x):
+    """Basis of ``knots`` at the corner samples ``x`` (units of ``h``, from the end ``at``):
+    ``(block, active, B[:, active], pinv(B[:, block]))``: the functions inside the corner cell,
+    those reaching into it, their values, and the block's least-squares solver."""
+    t = np.array(knots)
+    xs = np.array(x)
+    n = len(t) - DEGREE - 1
+    idx = np.arange(n)
+    if at == 0.0:
+        inside = t[idx + DEGREE + 1] <= h + 1e-12
+        touch = t[idx] < h - 1e-12
+        u = h * xs
+    else:
+        inside = t[idx] >= at - h - 1e-12
+        touch = t[idx + DEGREE + 1] > at - h + 1e-12
+        u = at - h * xs[::-1]
+    B = basis_matrix(t, DEGREE, u)
+    block, active = np.flatnonzero(inside), np.flatnonzero(touch)
+    return _frozen(block, np.isin(active, block), B[:, active], np.linalg.pinv(B[:, block]),
+                   active)
+
+
+def _grade_corners(sub, patches, records, deep, corner_he, depth, m):
+    """Grade the irregular corner cells of ``patches`` ``m`` levels further (see the comment
+    above): knots, poles and corner cells replaced in place; returns ``(cage at depth + m,
+    corner half-edges there)`` for :func:`corner_deviation`."""
+    nets, cage_m, he_m = _corner_nets(sub, deep, corner_he, m)
+    h = 2.0 ** -depth
+    eps = 2.0 ** -(depth + m)
+    # the quadrant samples, four per knot span of the graded corner cell (units of h)
+    span = np.concatenate([[0.0], 2.0 ** -np.arange(m, -1, -1)])
+    gl = (np.polynomial.legendre.leggauss(4)[0] + 1) / 2
+    x = (span[:-1, None] + np.diff(span)[:, None] * gl[None, :]).ravel()
+    S, T = np.meshgrid(x, x, indexing="ij")
+    Xq_all = _composite(nets, S.ravel(), T.ravel()).reshape(len(records), len(x), len(x), 3)
+    xt = tuple(x.tolist())
+    by_patch = {}
+    for i, r in enumerate(records):
+        by_patch.setdefault(r[0], []).append((i, r[1]))
+    for p, corners in by_patch.items():
+        patch = patches[p]
+        irr = patch.irregular
+        lo_u, hi_u = irr[0] or irr[3], irr[1] or irr[2]
+        lo_v, hi_v = irr[0] or irr[1], irr[3] or irr[2]
+        tu = _finer_knots(patch.uknots, lo_u, hi_u, depth, m)
+        tv = _finer_knots(patch.vknots, lo_v, hi_v, depth, m)
+        tut, tvt = tuple(tu.tolist()), tuple(tv.tolist())
+        F = _apply2(_insertion_cached(tuple(patch.uknots.tolist()), tut), patch.poles,
+                    _insertion_cached(tuple(patch.vknots.tolist()), tvt))
+        a, b = patch.size
+        cells = []
+        for i, k in corners:
+            at_u = 0.0 if k in (0, 3) else float(a)
+            at_v = 0.0 if k in (0, 1) else float(b)
+            out_d, in_d = _CORNER_DIRS[k]
+            Xp = Xq_all[i]                                   # axes (s, t)
+            if out_d[0] != 0:                                # s along u
+                rev_u, rev_v = out_d[0] < 0, in_d[1] < 0
+            else:
+                Xp = Xp.transpose(1, 0, 2)
+                rev_u, rev_v = in_d[0] < 0, out_d[1] < 0
+            if rev_u:
+                Xp = Xp[::-1]
+            if rev_v:
+                Xp = Xp[:, ::-1]
+            bu, in_u, Bu, Pu, au = _corner_basis(tut, at_u, h, xt)
+            bv, in_v, Bv, Pv, av = _corner_basis(tvt, at_v, h, xt)
+            known = F[np.ix_(au, av)].copy()
+            known[np.ix_(in_u, in_v)] = 0.0
+            R = Xp - _apply2(Bu, known, Bv)
+            F[np.ix_(bu, bv)] = _apply2(Pu, R, Pv)
+            cells.append(((0.0, eps) if at_u == 0.0 else (a - eps, float(a)),
+                          (0.0, eps) if at_v == 0.0 else (b - eps, float(b))))
+        patch.poles, patch.uknots, patch.vknots = F, tu, tv
+        patch.corner_cells = cells
+        patch.level = patch.level + m
+    return cage_m, he_m
 
 
 def _quad_next(h):
@@ -1332,10 +1581,10 @@ def corner_deviation(ps, levels=3):
     """Deviation of every corner cell from the limit surface, per irregular vertex (bicubic
     sets): ``{vertex: (position deviation / cage size, normal deviation in degrees, kind)}``.
 
-    The reference is the limit surface *inside* the cell: the faces around the corner cells of the
-    deep level are cropped from ``ps.deep`` (see :mod:`.schemes._true_limit`) and refined
-    ``levels`` more levels, and the limit points and normals (limit masks) of the
-    ``(2^levels + 1)^2`` vertices of each cell are compared with the patch at their parameters.
+    The reference is the limit surface *inside* the cell: the faces around the corner cells (in
+    ``ps.local``, the local levels of :func:`_grade_corners`, or ``ps.deep``) are cropped and
+    refined ``levels`` more levels, and the limit points and normals (the core's limit masks) of
+    the ``(2^levels + 1)^2`` vertices of each cell are compared with the patch at their parameters.
     ``kind`` as :func:`spoke_continuity`; at crease and cone vertices the samples on the two spokes
     of the cell (where the core's normal is the mean of both sides) are left out of the angle."""
     if ps.parts:
@@ -1343,55 +1592,57 @@ def corner_deviation(ps, levels=3):
     if ps.deep is None or not ps.patches or ps.patches[0].degree[0] != DEGREE:
         return {}
     sub = make_subdivider("catmull-clark")
-    deep = ps.deep
-    dt = deep.topology
-    g = _Grid(dt)
     cls = _Classes(ps.base)
     n_sharp = np.bincount(ps.base.edges[cls.sharp].ravel(), minlength=ps.base.n_vertices)
     size = max(ps.base.bounding_size(), 1e-300)
-    h = 2.0 ** -ps.depth
-    m = 2 ** levels
-    cells = []                                   # (patch, corner, deep half-edge of the cell)
+    cells = []                                   # (patch, corner)
     for i, patch in enumerate(ps.patches):
-        if not any(patch.irregular):
-            continue
-        Hd = patch.deep_halfedges
         for k in range(4):
             if patch.irregular[k]:
-                cells.append((i, k, int(Hd[(0, -1, -1, 0)[k], (0, 0, -1, -1)[k]])))
+                cells.append((i, k))
     if not cells:
         return {}
-    he = np.array([c[2] for c in cells], dtype=np.int64)
-    verts = np.unique(np.concatenate([g.vertices(np.array([[x]])).ravel() for x in he]))
-    local, _, faces = ring_crop(deep, verts, with_faces=True)
-    pos = np.searchsorted(faces, dt.he_face[he])
-    H = (local.topology.face_offsets[pos] + (he - dt.face_offsets[dt.he_face[he]]))[:, None, None]
+    if ps.local is not None:
+        cage, he = ps.local                      # one half-edge per cell, in the same order
+        depth = ps.depth + ps.corner_levels
+    else:
+        cage, depth = ps.deep, ps.depth
+        gd = _Grid(cage.topology)
+        he = np.array([gd.corner_halfedges(ps.patches[i].deep_halfedges)[k] for i, k in cells])
+    h = 2.0 ** -depth
+    m = 2 ** levels
+    # the corner faces and their neighbours (the crop's boundary stays a face away)
+    dt = cage.topology
+    local, _, faces = _ring2_crop(cage, np.unique(dt.face_indices[he]))
+    H = _to_crop(dt, faces, np.asarray(he, dtype=np.int64))
     plan = sub.plan(local, levels, limit=True)
     X, N = plan.apply(local.points)
     gr = _Grid(plan.result.topology)
     t = np.arange(m + 1) / m
+    S, T = np.meshgrid(t, t, indexing="ij")
     out = {}
-    for (i, k, _), Hc in zip(cells, H):
+    for (i, k), Hc in zip(cells, H):
+        Hc = np.array([[Hc]])
         for _ in range(levels):
             Hc = refine_grid(Hc)
-        ids = gr.vertices(Hc).ravel()
+        ids = gr.vertices(Hc).ravel()            # grid along the corner half-edge, then across
         patch = ps.patches[i]
         a, b = patch.size
-        u0 = 0.0 if k in (0, 3) else a - h
-        v0 = 0.0 if k in (0, 1) else b - h
-        U, V = np.meshgrid(u0 + h * t, v0 + h * t, indexing="ij")
-        P = patch.evaluate(U.ravel(), V.ravel())
-        Np = patch_normals(patch, U.ravel(), V.ravel())
+        c = np.array([(0.0, 0.0), (a, 0.0), (a, b), (0.0, b)][k])
+        out_d, in_d = (np.array(d, dtype=float) for d in _CORNER_DIRS[k])
+        UV = c + h * (S.ravel()[:, None] * out_d + T.ravel()[:, None] * in_d)
+        P = patch.evaluate(UV[:, 0], UV[:, 1])
+        Np = patch_normals(patch, UV[:, 0], UV[:, 1])
         dev = float(np.linalg.norm(P - X[ids], axis=1).max()) / size
-        c = np.linalg.norm(np.cross(Np, N[ids]), axis=1)
-        ang = np.where((Np * N[ids]).sum(1) >= 0, np.degrees(np.arcsin(np.clip(c, 0, 1))), 180.0)
+        cr = np.linalg.norm(np.cross(Np, N[ids]), axis=1)
+        ang = np.where((Np * N[ids]).sum(1) >= 0, np.degrees(np.arcsin(np.clip(cr, 0, 1))), 180.0)
         v = int(patch.corners[k])
         kind = "crease" if n_sharp[v] else ("cone" if cls.corner_rule[v] else "smooth")
         if kind != "smooth":
             # the two spokes of the vertex: the core's normal on a crease is both sides' mean
             ang = ang.reshape(m + 1, m + 1)
-            ang[0 if k in (0, 3) else m, :] = 0.0
-            ang[:, 0 if k in (0, 1) else m] = 0.0
+            ang[0, :] = 0.0
+            ang[:, 0] = 0.0
         d0, a0, _ = out.get(v, (0.0, 0.0, kind))
         out[v] = (max(d0, dev), max(a0, float(ang.max())), kind)
     return out
