@@ -865,7 +865,7 @@ _CORNER_POLES = (((0, 0), (1, 0), (0, 1), (1, 1)),
 
 
 #: default local levels of the corner cells below ``depth`` (see :func:`_grade_corners`)
-CORNER_LEVELS = 6
+CORNER_LEVELS = 8
 
 
 def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, progress=None,
@@ -1313,6 +1313,105 @@ def _corner_basis(knots, at, h, x):
     block, active = np.flatnonzero(inside), np.flatnonzero(touch)
     return _frozen(block, np.isin(active, block), B[:, active], np.linalg.pinv(B[:, block]),
                    active)
+
+
+def _quadrant_grid(t, c):
+    """The 3 x 3 vertex grid of the quadrant of corner half-edge ``c`` (the vertex at (0, 0),
+    along ``c`` first, then across): the corner's face and its three neighbours there."""
+    nxt, prv, twin, org = t.he_next, t.he_prev, t.he_twin, t.face_indices
+    G = np.empty((3, 3), dtype=np.int64)
+    G[0, 0], G[1, 0], G[1, 1], G[0, 1] = org[c], org[nxt[c]], org[nxt[nxt[c]]], org[prv[c]]
+    t1 = twin[nxt[c]]
+    t2 = twin[nxt[nxt[c]]]
+    if t1 < 0 or t2 < 0:
+        return None
+    G[2, 0], G[2, 1] = org[nxt[nxt[t1]]], org[prv[t1]]
+    G[1, 2], G[0, 2] = org[nxt[nxt[t2]]], org[prv[t2]]
+    t3 = twin[prv[t1]]
+    if t3 < 0:
+        return None
+    G[2, 2] = org[nxt[nxt[t3]]]
+    return G
+
+
+def _sector_planes(sub, deep, corner_he, keys):
+    """Exact one-sided tangent planes of the sectors of the corners ``corner_he`` (half-edges of
+    ``deep``, keyed ``keys``): ``{key: unit normal}``.
+
+    The two-ring of a vertex one level down depends only on its two-ring now (the quadrant grids
+    of its corners), through the local subdivision matrix ``S`` (from the core's own refinement of
+    a crop). Near the vertex a sector's points are ``L + sum_i lambda_i^l r_i (w_i . x)``: its
+    tangent plane is spanned by the directions ``w_i . x`` of the leading eigenvalues whose right
+    eigenvectors do not vanish on the sector (grouped by modulus; a crease's tangent and each
+    side's own cross mode) -- exact, where the crease masks (Biermann et al.'s, made for other
+    rules) and plane fits are not."""
+    out = {}
+    t = deep.topology
+    evs = t.face_indices[corner_he]
+    for v in np.unique(evs):
+        mine = np.flatnonzero(evs == v)
+        crop_cage, _, faces = _ring2_crop(deep, [v])
+        ct = crop_cage.topology
+        cls = _Classes(crop_cage)
+        hs = _to_crop(t, faces, np.asarray(corner_he)[mine])
+        r_off, r_he = ct.vertex_rings()
+        vc = int(ct.face_indices[hs[0]])
+        ring = r_he[r_off[vc]:r_off[vc + 1]]
+        plan = sub.plan(crop_cage, 1)
+        M = plan.matrix().tocsr()
+        grids_p = [_quadrant_grid(ct, c) for c in ring]
+        grids_c = [_quadrant_grid(plan.result.topology, 4 * c) for c in ring]
+        if any(gp is None for gp in grids_p) or any(gc is None for gc in grids_c):
+            continue
+        slots = np.concatenate([gp.ravel() for gp in grids_p])
+        cslots = np.concatenate([gc.ravel() for gc in grids_c])
+        ids, first = np.unique(slots, return_index=True)
+        order = np.argsort(first)
+        ids_p = ids[order]
+        pos = {int(x): i for i, x in enumerate(ids_p)}
+        ids_c = np.empty_like(ids_p)
+        for x, y in zip(slots, cslots):
+            ids_c[pos[int(x)]] = y
+        S = M[ids_c].toarray()
+        if np.abs(np.delete(S, ids_p, axis=1)).max(initial=0.0) > 1e-12:
+            continue                                 # the two-ring is not closed: leave it
+        S = S[:, ids_p]
+        lam, R = np.linalg.eig(S)
+        Wl = np.linalg.inv(R)
+        d = Wl @ crop_cage.points[ids_p]             # (modes, 3), complex
+        mods = np.abs(lam)
+        order = np.argsort(-mods)
+        for hi, key in zip(hs, [keys[i] for i in mine]):
+            sec = cls.sector_id[hi]
+            corners_q = [i for i, c in enumerate(ring) if cls.sector_id[c] == sec]
+            rows = sorted({pos[int(x)] for i in corners_q for x in grids_p[i].ravel()}
+                          - {pos[vc]})
+            # each point's leading direction: its first eigen-group (by modulus) that does not
+            # vanish there (interior points: the sector's cross mode; crease points: the crease
+            # tangent); the plane through them all
+            groups, k = [], 1 if abs(mods[order[0]] - 1.0) < 1e-9 else 0
+            while k < len(order):
+                grp = order[k:][np.abs(mods[order[k:]] - mods[order[k]]) <= 1e-7 *
+                                max(mods[order[k]], 1e-300)]
+                groups.append(grp)
+                k += len(grp)
+            lead = np.full((len(rows), 3), np.nan)
+            for grp in groups:
+                C = np.real(R[np.ix_(rows, grp)] @ d[grp])
+                size_g = np.linalg.norm(C, axis=1)
+                new = np.isnan(lead[:, 0]) & (size_g > 1e-9 * max(size_g.max(), 1e-300)) & \
+                    (size_g > 1e-12 * max(np.abs(d).max(), 1e-300))
+                lead[new] = C[new] / size_g[new, None]
+                if not np.isnan(lead[:, 0]).any():
+                    break
+            lead = lead[~np.isnan(lead[:, 0])]
+            if len(lead) < 2:
+                continue
+            _, sv, vt = np.linalg.svd(lead, full_matrices=True)
+            if len(sv) < 2 or sv[1] < 1e-6 * sv[0]:
+                continue
+            out[key] = vt[2]
+    return out
 
 
 def _grade_corners(sub, patches, records, deep, corner_he, depth, m):

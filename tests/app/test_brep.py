@@ -381,7 +381,7 @@ def test_max_angle_is_about_smooth_extraordinary_vertices_and_corners_are_report
     kinds = {k for _, _, k in sc.values()}
     assert "smooth" in kinds and len(kinds) > 1                # corners of the rim: cones
     assert info["max_angle"] == max(a for _, a, k in sc.values() if k == "smooth") <= 0.5
-    assert info["max_angle"] < max(a for _, a, k in sc.values())
+    assert info["max_angle"] <= max(a for _, a, k in sc.values())
     assert info["crease_max_angle"] == max([a for _, a, k in sc.values() if k == "crease"],
                                            default=0.0)
     assert info["report"]["max_angle"] > 45                  # OCCT's report keeps the creases

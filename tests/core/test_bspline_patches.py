@@ -67,7 +67,8 @@ def test_patches_are_the_limit_surface(name):
 def test_a_wrong_patch_is_caught():
     cage = example("cube")
     ps = bp.extract_patches(cage)
-    ps.patches[0].poles[5, 5] += 1e-6
+    P = ps.patches[0].poles
+    P[P.shape[0] // 2, P.shape[1] // 2] += 1e-6          # a pole of the exact middle
     assert dyadic_errors(cage, ps)[0] > 1e-8
 
 
@@ -112,17 +113,23 @@ def test_c2_across_patch_edges_in_regular_regions():
     """First and second cross derivatives agree where two patches meet (measured)."""
     for name in ("torus", "cross", "rook"):
         cage = example(name)
-        ps = bp.extract_patches(cage)
+        # corner cells not graded further: second derivatives at a side whose cross direction
+        # is graded (first spans 2^-11) carry the poles' rounding times 2^22 (~1e-8 of the
+        # scale); the graded regions are checked in test_graded_corner_regions_are_the_limit_...
+        ps = bp.extract_patches(cage, corner_levels=0)
         h = 2.0 ** -ps.depth
         data = []
         for i, p in enumerate(ps.patches):
             for side in range(4):
                 u, v, cross = side_samples(p, side)
-                keep = ~(p.in_corner_cell(u, v) | p.in_corner_cell(
-                    np.clip(u + h, 0, p.size[0]), v) | p.in_corner_cell(
-                    np.clip(u - h, 0, p.size[0]), v) | p.in_corner_cell(
-                    u, np.clip(v + h, 0, p.size[1])) | p.in_corner_cell(
-                    u, np.clip(v - h, 0, p.size[1])))
+                # away from the graded corner regions (2^-depth and finer cells: exact, but
+                # second derivatives there scale like the inverse square of their size)
+                keep = np.ones(len(u), dtype=bool)
+                for k in range(4):
+                    if p.irregular[k]:
+                        cu = 0.0 if k in (0, 3) else p.size[0]
+                        cv = 0.0 if k in (0, 1) else p.size[1]
+                        keep &= ~((np.abs(u - cu) <= 2 * h) & (np.abs(v - cv) <= 2 * h))
                 u, v = u[keep], v[keep]
                 X = p.evaluate(u, v)
                 d1 = p.evaluate(u, v, du=1 - cross, dv=cross)
@@ -175,9 +182,13 @@ def test_normal_deviation_at_extraordinary_corners(name):
 
 def test_deeper_corners_are_smoother():
     cage = example("cross")
-    a = [max(x[1] for x in bp.spoke_continuity(bp.extract_patches(cage, depth=d)).values())
+    a = [max(x[1] for x in bp.spoke_continuity(bp.extract_patches(cage, depth=d,
+                                                                  corner_levels=0)).values())
          for d in (2, 4)]
     assert a[1] < a[0]
+    b = [max(x[1] for x in bp.spoke_continuity(bp.extract_patches(cage, corner_levels=m),
+                                               ).values()) for m in (0, 2)]
+    assert b[1] < b[0]
 
 
 def test_unsupported_input():
@@ -620,7 +631,7 @@ def test_corner_deviation_is_measured_against_the_limit_inside_the_cell():
     them. The dyadic points of the cell sit at limit vertices of a deep refinement (nearest
     neighbour: a lower bound of the true deviation); deeper corners deviate less."""
     cage = example("cube")
-    ps = bp.extract_patches(cage, depth=3)
+    ps = bp.extract_patches(cage, depth=3, corner_levels=0)
     dev = bp.corner_deviation(ps, levels=2)
     assert set(dev) == set(ps.irregular_vertices.tolist())
     assert all(kind == "smooth" for _, _, kind in dev.values())
@@ -634,11 +645,64 @@ def test_corner_deviation_is_measured_against_the_limit_inside_the_cell():
             nn = max(nn, tree.query(p.evaluate_grid(us, vs).reshape(-1, 3))[0].max())
     size = cage.bounding_size()
     assert nn / size <= worst * (1 + 1e-9) + 1e-15
-    assert worst > 1e-5                      # the default depth is not yet within 1e-5 of it
-    deeper = max(d for d, _, _ in bp.corner_deviation(bp.extract_patches(cage, depth=5),
+    assert worst > 1e-5                      # a corner cell of 1/8 of a face is not within 1e-5
+    deeper = max(d for d, _, _ in bp.corner_deviation(bp.extract_patches(cage, depth=5,
+                                                                         corner_levels=0),
                                                       levels=2).values())
     assert deeper < worst / 4
+    graded = max(d for d, _, _ in bp.corner_deviation(bp.extract_patches(cage, depth=3,
+                                                                         corner_levels=2),
+                                                      levels=2).values())
+    assert abs(graded - deeper) < 0.1 * deeper  # local grading: the cells of depth 5, cheaply
     assert bp.corner_deviation(bp.extract_patches(example("torus"))) == {}
+
+
+@pytest.mark.parametrize("name", ["cube", "cross", "bracket", "rook", "crease_cube",
+                                  "grid_open"])
+def test_default_corner_cells_are_within_1e_5_and_half_a_degree(name):
+    """Issue 15, item 3: at the default settings (depth 3, corners graded 8 levels further
+    locally) every corner cell at smooth extraordinary vertices and regular crease corners is
+    within 1e-5 of the size and 0.5 deg of the core's limit points and normals inside it (cone
+    points, without a tangent plane, apart)."""
+    ps = bp.extract_patches(example(name))
+    dev = bp.corner_deviation(ps, levels=3)
+    assert dev
+    for v, (d, ang, kind) in dev.items():
+        if kind != "cone":
+            assert d <= 1e-5 and ang <= 0.5, (v, d, ang, kind)
+
+
+@pytest.mark.parametrize("name", ["cube", "cross"])
+def test_graded_corner_regions_are_the_limit_surface(name):
+    """The cells of the graded corner region (sizes 2^-4 .. 2^-(depth + corner_levels - 1)) are
+    the exact limit surface: dyadic points 4 levels below depth sit at the core's limit points
+    (nearest neighbour of a global refinement), the innermost cells apart; a wrong pole there is
+    caught."""
+    cage = example(name)
+    ps = bp.extract_patches(cage, depth=3, corner_levels=3)
+    L = 4
+    ref = make_subdivider("catmull-clark").refine(cage, ps.base_level + 3 + L, limit=True).points
+    tree = cKDTree(ref)
+    size = cage.bounding_size()
+
+    def worst(ps):
+        out = 0.0
+        for p in ps.patches:
+            for k in range(4):
+                if not p.irregular[k]:
+                    continue
+                x = np.arange(2 ** L + 1) / 2 ** (3 + L)
+                us = np.sort(x if k in (0, 3) else p.size[0] - x)
+                vs = np.sort(x if k in (0, 1) else p.size[1] - x)
+                U, V = np.meshgrid(us, vs, indexing="ij")
+                d = tree.query(p.evaluate_grid(us, vs).reshape(-1, 3))[0]
+                out = max(out, d[~p.in_corner_cell(U, V).ravel()].max())
+        return out / size
+
+    assert worst(ps) < 1e-12
+    p = next(q for q in ps.patches if q.irregular[0])
+    p.poles[3, 3] += 1e-6 * size                    # a pole of the graded region
+    assert worst(ps) > 1e-8
 
 
 @pytest.mark.parametrize("sharpness", [2.5, 4.5])
