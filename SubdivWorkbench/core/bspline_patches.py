@@ -1321,16 +1321,19 @@ def _quadrant_grid(t, c):
     nxt, prv, twin, org = t.he_next, t.he_prev, t.he_twin, t.face_indices
     G = np.empty((3, 3), dtype=np.int64)
     G[0, 0], G[1, 0], G[1, 1], G[0, 1] = org[c], org[nxt[c]], org[nxt[nxt[c]]], org[prv[c]]
+    G[2, :], G[:, 2] = -1, -1                       # -1: no face there (a boundary)
     t1 = twin[nxt[c]]
     t2 = twin[nxt[nxt[c]]]
-    if t1 < 0 or t2 < 0:
-        return None
-    G[2, 0], G[2, 1] = org[nxt[nxt[t1]]], org[prv[t1]]
-    G[1, 2], G[0, 2] = org[nxt[nxt[t2]]], org[prv[t2]]
-    t3 = twin[prv[t1]]
-    if t3 < 0:
-        return None
-    G[2, 2] = org[nxt[nxt[t3]]]
+    if t1 >= 0:
+        G[2, 0], G[2, 1] = org[nxt[nxt[t1]]], org[prv[t1]]
+        t3 = twin[prv[t1]]
+        if t3 >= 0:
+            G[2, 2], G[1, 2] = org[nxt[nxt[t3]]], org[prv[t3]]
+    if t2 >= 0:
+        G[1, 2], G[0, 2] = org[nxt[nxt[t2]]], org[prv[t2]]
+        t4 = twin[nxt[t2]]
+        if t4 >= 0:
+            G[2, 2] = org[nxt[nxt[t4]]]
     return G
 
 
@@ -1361,10 +1364,10 @@ def _sector_planes(sub, deep, corner_he, keys):
         M = plan.matrix().tocsr()
         grids_p = [_quadrant_grid(ct, c) for c in ring]
         grids_c = [_quadrant_grid(plan.result.topology, 4 * c) for c in ring]
-        if any(gp is None for gp in grids_p) or any(gc is None for gc in grids_c):
-            continue
         slots = np.concatenate([gp.ravel() for gp in grids_p])
         cslots = np.concatenate([gc.ravel() for gc in grids_c])
+        there = slots >= 0
+        slots, cslots = slots[there], cslots[there]
         ids, first = np.unique(slots, return_index=True)
         order = np.argsort(first)
         ids_p = ids[order]
@@ -1384,8 +1387,8 @@ def _sector_planes(sub, deep, corner_he, keys):
         for hi, key in zip(hs, [keys[i] for i in mine]):
             sec = cls.sector_id[hi]
             corners_q = [i for i, c in enumerate(ring) if cls.sector_id[c] == sec]
-            rows = sorted({pos[int(x)] for i in corners_q for x in grids_p[i].ravel()}
-                          - {pos[vc]})
+            rows = sorted({pos[int(x)] for i in corners_q for x in grids_p[i].ravel()
+                           if x >= 0} - {pos[vc]})
             # each point's leading direction: its first eigen-group (by modulus) that does not
             # vanish there (interior points: the sector's cross mode; crease points: the crease
             # tangent); the plane through them all
@@ -1411,6 +1414,36 @@ def _sector_planes(sub, deep, corner_he, keys):
             if len(sv) < 2 or sv[1] < 1e-6 * sv[0]:
                 continue
             out[key] = vt[2]
+    return out
+
+
+def one_sided_normals(cage):
+    """Catmull-Clark limit normals per face corner (``(n_halfedges, 3)``, corner ``h`` of
+    ``topology.face_indices``): at vertices with infinitely sharp edges or on the boundary each
+    corner gets the exact tangent plane of *its* sector (the side of the crease it lies on:
+    :func:`_sector_planes`, from the local subdivision matrix), elsewhere the limit normal of
+    the vertex. The core's own ``normals`` at a crease are the mean of both sides; this is the
+    split-normal variant (e.g. for a mesh export with hard edges). An all-quad cage with no
+    finite sharpness left at those vertices (a refined level)."""
+    t = cage.topology
+    if not t.is_quad:
+        raise CageError("one_sided_normals: an all-quad cage (refine once first)")
+    if len(undecayed_vertices(cage)):
+        raise CageError("one_sided_normals: semi-sharp creases not decayed (refine further)")
+    sub = make_subdivider("catmull-clark")
+    _, N = _limit(sub, cage)
+    out = N[t.face_indices].copy()
+    cls = _Classes(cage)
+    n_sharp = np.bincount(t.edge_vertices[cls.sharp].ravel(), minlength=t.n_vertices)
+    feature = (n_sharp >= 2) | t.boundary_vertex_mask
+    corners = np.flatnonzero(feature[t.face_indices])
+    if len(corners):
+        planes = _sector_planes(sub, cage, corners, corners.tolist())
+        org, nxt, prv = t.face_indices, t.he_next, t.he_prev
+        P = cage.points
+        for c, n in planes.items():
+            face_n = np.cross(P[org[nxt[c]]] - P[org[c]], P[org[prv[c]]] - P[org[c]])
+            out[c] = n if n @ face_n >= 0 else -n
     return out
 
 

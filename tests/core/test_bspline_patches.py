@@ -742,3 +742,61 @@ def test_semi_sharp_features_with_ends_corners_and_extraordinary_vertices_are_ex
     assert len(ps.parts) >= 3
     exact, corner = dyadic_errors(cage, ps, s=2)
     assert exact < 1e-9 and corner < 1e-9
+
+
+def test_one_sided_normals_are_each_sides_tangent_plane():
+    """Issue 15, item 5: per-side (split) limit normals at creases. At regular crease vertices
+    each corner's normal is the exact bicubic patch's normal on its side (scipy B-spline
+    evaluation), and the two sides differ; at a boundary vertex of six faces (where the crease
+    masks are approximations for the standard rules) it is the plane the rings of a deep local
+    refinement converge to, closer than the core's mean normal."""
+    from SubdivWorkbench.core.schemes._true_limit import ring_crop
+    from tests.core.shapes import open_grid
+    pts, faces = open_grid(7, 6, seed=4)
+    line = {(3 * 6 + j, 3 * 6 + j + 1): float("inf") for j in range(5)}
+    cage = make_subdivider("catmull-clark").refine(Cage(pts, faces, sharpness=line), 1)
+    n = bp.one_sided_normals(cage)
+    t = cage.topology
+    ps = bp.extract_patches(cage, corner_levels=0)
+    cls = bp._Classes(cage)
+    n_sharp = np.bincount(cage.edges[cls.sharp].ravel(), minlength=cage.n_vertices)
+    crease = (n_sharp == 2) & ~t.boundary_vertex_mask & (t.valence == 4)
+    g = bp._Grid(t)
+    checked, differ = 0, 0
+    for p in ps.patches:
+        G = g.vertices(p.halfedges)
+        for i, j in zip(*np.nonzero(crease[G])):
+            v = G[i, j]
+            ref = bp.patch_normals(p, np.array([float(i)]), np.array([float(j)]))[0]
+            fs = np.unique(g.face[p.halfedges])
+            mine = n[(t.face_indices == v) & np.isin(t.he_face, fs)]
+            assert np.abs(mine - ref).max() < 1e-9
+            checked += len(mine)
+            other = n[(t.face_indices == v) & ~np.isin(t.he_face, fs)]
+            differ += int(np.degrees(np.arccos(np.clip(other @ ref, -1, 1))).min() > 1.0)
+    assert checked > 20 and differ > 5
+    # a boundary vertex with six faces: the deep rings' plane
+    sys_pts = [[0.0, 0.0, 0.0]]
+    ang = np.linspace(0, 1.2 * np.pi, 13)
+    for k, a in enumerate(ang):
+        r = 1.0 if k % 2 == 0 else 1.3
+        sys_pts.append([r * np.cos(a), r * np.sin(a), 0.3 * np.sin(2 * a)])
+    fan = Cage(np.array(sys_pts), [(0, 1 + 2 * k, 2 + 2 * k, 3 + 2 * k) for k in range(6)])
+    sub = make_subdivider("catmull-clark")
+    lev = sub.refine(fan, 2)
+    mine = bp.one_sided_normals(lev)[lev.topology.face_indices == 0]
+    assert np.abs(mine - mine[0]).max() < 1e-12          # one sector
+    cur, pos = lev, 0
+    for _ in range(40):                       # rings flatten like 0.913^levels (0.6^40 ~ 1e-9)
+        loc, keep = ring_crop(cur, [pos])
+        pos = int(np.searchsorted(keep, pos))
+        cur = sub.refine(loc, 1)
+    L = sub.refine(cur, 0, limit=True).points[pos]
+    lt = cur.topology
+    ring = lt.face_indices[lt.he_next[lt.face_indices == pos]]
+    d = cur.points[ring] - L
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    deep = np.linalg.eigh(d.T @ d)[1][:, 0]
+    angle = lambda a, b: np.degrees(np.arccos(min(1.0, abs(a @ b) / np.linalg.norm(a))))  # noqa
+    core = sub.refine(fan, 0, limit=True).normals[0]   # the crease masks on the cage itself
+    assert angle(mine[0], deep) < 0.25 and angle(core, deep) > 1.0
