@@ -120,7 +120,9 @@ def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_A
     t0 = time.perf_counter()
     depth, ps, dev, check = 1, None, 0.0, 0
     while True:
-        ps = bp.extract_patches(cage, scheme=scheme, depth=depth)
+        # corner cells of 2^-depth (no local grading below it: corner_deviation below samples
+        # the cells at dyadic parameters two levels down)
+        ps = bp.extract_patches(cage, scheme=scheme, depth=depth, corner_levels=0)
         if not len(ps.irregular_vertices):
             dev, check = 0.0, 0
             break
