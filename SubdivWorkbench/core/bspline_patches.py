@@ -1258,8 +1258,10 @@ def _bspline_basis(f):
 
 def _composite(nets, s, t):
     """The corner surfaces at quadrant parameters ``(s, t)`` in ``[0, 1]^2`` (units of the corner
-    cell at ``depth``) from the nets of :func:`_corner_nets` ((m, n, 5, 5, 3)): (n, len(s), 3)."""
-    m = len(nets)
+    cell at ``depth``) from the nets of :func:`_corner_nets` ((m, n, 5, 5, 3)): (n, len(s), 3).
+    One sparse product: each sample is a uniform bicubic of the net of its level (16 poles)."""
+    import scipy.sparse as sp
+    m, n = nets.shape[:2]
     top = np.maximum(s, t)
     lev = np.clip(np.floor(-np.log2(np.maximum(top, 1e-300))).astype(np.int64) + 1, 1, m)
     scale = 2.0 ** lev
@@ -1267,11 +1269,14 @@ def _composite(nets, s, t):
     ix = np.minimum(np.floor(x), 1).astype(np.int64)
     iy = np.minimum(np.floor(y), 1).astype(np.int64)
     bx, by = _bspline_basis(x - ix), _bspline_basis(y - iy)
-    out = np.zeros((nets.shape[1], len(s), 3))
-    for a in range(4):
-        for b in range(4):
-            out += (bx[:, a] * by[:, b])[None, :, None] * nets[lev - 1, :, ix + a, iy + b].transpose(1, 0, 2)
-    return out
+    a = np.arange(4)
+    cols = ((lev - 1)[:, None, None] * 25 + (ix[:, None, None] + a[None, :, None]) * 5
+            + (iy[:, None, None] + a[None, None, :]))
+    vals = bx[:, :, None] * by[:, None, :]
+    rows = np.repeat(np.arange(len(s)), 16)
+    Wt = sp.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(len(s), m * 25))
+    X = Wt @ nets.transpose(0, 2, 3, 1, 4).reshape(m * 25, n * 3)
+    return np.ascontiguousarray(X.reshape(len(s), n, 3).transpose(1, 0, 2))
 
 
 def _finer_knots(t, lo, hi, depth, m):
@@ -1643,7 +1648,7 @@ def spoke_continuity(ps, samples=9, reach=2.0):
         return _spoke_continuity_quadratic(ps, samples * 4, reach)
     if ps.parts:
         return _by_part(ps, lambda part: spoke_continuity(part, samples, reach))
-    h = 2.0 ** -ps.depth
+    h = 2.0 ** -(ps.depth + ps.corner_levels)      # the approximated corner cell
     t = np.linspace(h / samples, reach * h, samples)
     by_spoke = {}
     cls = _Classes(ps.base)
