@@ -833,6 +833,108 @@ def _reduction_uncached(n_level_cells, scale, depth, lo, hi):
     return t_g, R @ ins @ C
 
 
+# ---- knot removal where it is exact ------------------------------------------------------------
+#
+# Long strips (along semi-sharp creases, refined 8 levels locally) carry one knot span per face
+# of their level, though along the crease the surface is often the refinement of a coarser
+# spline. Every other interior knot is removed where that is exact (the removed spline inserted
+# back gives the poles to rounding), repeatedly: OCCT sews and checks far fewer spans.
+
+#: only patches with at least this many spans along a direction are tried
+REMOVE_SPANS = 32
+
+
+def _basis_in_finer(tau, fine):
+    key = (tau, fine)
+    hit = _IN_FINER.get(key)
+    if hit is None:
+        if len(_IN_FINER) > 4096:
+            _IN_FINER.clear()
+        from scipy.interpolate import BSpline
+        f = np.array(fine)
+        spans = np.unique(f)
+        x = (spans[:-1, None] + np.diff(spans)[:, None] *
+             (np.arange(1, 9) / 9.0)[None, :]).ravel()
+        target = np.nan_to_num(BSpline.basis_element(np.array(tau), extrapolate=False)(x))
+        B = np.stack([np.nan_to_num(BSpline.basis_element(f[i:i + 5], extrapolate=False)(x))
+                      for i in range(len(f) - 4)], 1)
+        hit = _IN_FINER[key] = np.linalg.lstsq(B, target, rcond=None)[0]
+    return hit
+
+
+_IN_FINER = {}
+
+
+def _removal_matrix(kf, kc):
+    """Sparse ``T`` with (fine poles) = ``T`` (coarse poles), ``kc`` a sub-multiset of ``kf``
+    (clamped cubic knot vectors): each coarse basis function inserted locally (one local solve
+    per distinct pattern of knots: the uniform interior columns share one)."""
+    import scipy.sparse as sp
+    lo, hi = kf[0], kf[-1]
+    nf, nc = len(kf) - 4, len(kc) - 4
+    j = np.arange(nc)
+    tau = kc[j[:, None] + np.arange(5)]                     # (nc, 5)
+    i0 = np.where(tau[:, 0] == lo, j, np.where(tau[:, 0] == hi, len(kf) - (len(kc) - j),
+                                               np.searchsorted(kf, tau[:, 0])))
+    i1 = np.searchsorted(kf, tau[:, 4], side="left") + (tau == tau[:, 4:5]).sum(1)
+    L = i1 - i0
+    k = np.arange(L.max())
+    idx = np.minimum(i0[:, None] + k, len(kf) - 1)
+    local = np.where(k < L[:, None], kf[idx] - tau[:, :1], -1.0)
+    keys = np.concatenate([tau - tau[:, :1], local, L[:, None]], 1)
+    uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    coef = []
+    for u in uniq:
+        n_loc = int(u[-1])
+        coef.append(_basis_in_finer(tuple(u[:5].tolist()), tuple(u[5:5 + n_loc].tolist())))
+    counts = L - 4
+    rows = np.repeat(i0, counts) + (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts,
+                                                                        counts))
+    cols = np.repeat(j, counts)
+    vals = np.concatenate([coef[i] for i in inv])
+    return sp.csr_matrix((vals, (rows, cols)), shape=(nf, nc))
+
+
+def _remove_knots_axis(knots, poles, axis, tol):
+    """``(knots, poles)`` with every other interior knot removed along ``axis`` while exact."""
+    import scipy.sparse.linalg as spl
+    P = np.moveaxis(poles, axis, 0)
+    shape = P.shape
+    F = P.reshape(shape[0], -1)
+    t = np.asarray(knots, dtype=float)
+    while True:
+        inner = t[4:-4]
+        if len(inner) < REMOVE_SPANS // 2:
+            break
+        done = False
+        for r in (1, 0):
+            kc = np.sort(np.concatenate([t[:4], inner[(1 - r)::2], t[-4:]]))
+            T = _removal_matrix(t, kc)
+            A = (T.T @ T).tocsc()
+            C = spl.spsolve(A, T.T @ F)
+            C = C.reshape(-1, F.shape[1]) if C.ndim == 1 else C
+            if np.abs(T @ C - F).max() <= tol:
+                t, F, done = kc, np.asarray(C), True
+                break
+        if not done:
+            break
+    out = F.reshape((len(t) - 4,) + shape[1:])
+    return t, np.ascontiguousarray(np.moveaxis(out, 0, axis))
+
+
+def remove_knots(patch, tol_rel=1e-12):
+    """Knots of a regular (not graded) ``patch`` removed where exact (see the comment above)."""
+    if any(patch.irregular) or patch.corner_cells:
+        return patch
+    tol = tol_rel * max(float(np.abs(patch.poles).max()), 1e-300)
+    if len(patch.uknots) - 7 >= REMOVE_SPANS:
+        patch.uknots, patch.poles = _remove_knots_axis(patch.uknots, patch.poles, 0, tol)
+    if len(patch.vknots) - 7 >= REMOVE_SPANS:
+        patch.vknots, patch.poles = _remove_knots_axis(patch.vknots, patch.poles, 1, tol)
+    return patch
+
+
 def _apply2(Mu, W, Mv):
     """``Mu W Mv^T`` on a (a, b, 3) pole grid (two matrix products, not one 5-index einsum; long
     strips' matrices are sparse: :func:`_reduction_uncached`)."""
@@ -1027,6 +1129,9 @@ def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, o
         local = _grade_corners(sub, patches, records, deep, np.array(corner_he), depth,
                                corner_levels)
     spokes = _fix_corners(patches, records, limit_pos, limit_nrm, sharp_b, cls.corner_rule)
+    if tensor is None:
+        for patch in patches:
+            remove_knots(patch)
     irregular = np.unique([r[2] for r in records]).astype(np.int64) if records else \
         np.zeros(0, dtype=np.int64)
     return PatchSet(patches=patches, scheme=str(scheme), base_level=k0, depth=depth, base=base,
