@@ -451,7 +451,22 @@ def _walk(g, cls, H, d, taken, limit):
     last = (H[-1, :] if d == 0 else H[:, -1] if d == 1 else H[0, :] if d == 2 else
             H[:, 0]).tolist()
     rows = []
-    while len(rows) < limit:
+    if len(last) == 1:                          # a strip one face wide: scalars
+        h = last[0]
+        tk = taken
+        while len(rows) < limit:
+            e = nxt[h] if d == 0 else nxt[nxt[h]] if d == 1 else prv[h] if d == 2 else h
+            tw = twin[e]
+            if tw < 0 or sharp[e]:
+                break
+            h = nxt[tw] if d == 0 else tw if d == 1 else prv[tw] if d == 2 else nxt[nxt[tw]]
+            f = face[h]
+            if tk[f] or f in seen:
+                break
+            seen.add(f)
+            rows.append([h])
+        last = None
+    while last is not None and len(rows) < limit:
         if d == 0:
             e = [nxt[h] for h in last]
         elif d == 1:
