@@ -11,7 +11,8 @@ from 1 (FreeCAD 1.0 drops an index 0 from element names): ``Vertex<k>`` is store
 
 Moving: a Coin dragger sits at the centroid of the selected elements' vertices (free, along an
 axis, or in a plane). While it is dragged the limit surface follows from the cached plan
-(:class:`~SubdivWorkbench.app.live.LivePreview`, capped at the ``PreviewLevel`` preference);
+(:class:`~SubdivWorkbench.app.live.LivePreview`, capped at the ``PreviewLevel`` preference;
+:class:`~SubdivWorkbench.app.live.DragMesh` writes only the surface points the drag moves);
 on release one call of the macro API moves the points (one undo step) and recomputes at the
 full level.
 """
@@ -279,9 +280,15 @@ class MoveDragger:
                       "2d": coin.SoTranslate2Dragger()}
         for d in self.kinds.values():
             self.choice.addChild(d)
+        # the free dragger is a composite: its line and plane draggers take the press, its own
+        # isActive stays False while one of them is held
+        self.parts = {"free": [self.kinds["free"].getPart(f"{axes}Translator", False)
+                               for axes in ("x", "y", "z", "xy", "xz", "yz")],
+                      "1d": [], "2d": []}
+        self.parts["free"] = [p for p in self.parts["free"] if p is not None]
         self.sep.addChild(self.choice)
         self.dragger = None
-        self.mode = None
+        self.mode = self.kind = None
         self.size = 1.0
         self.dragging = False
         self.root.whichChild = -1
@@ -292,7 +299,7 @@ class MoveDragger:
         if mode not in MODES:
             raise ValueError(f"unknown dragger mode {mode!r}; use one of {MODES}")
         kind = "free" if mode == "free" else ("1d" if len(mode) == 1 else "2d")
-        self.dragger, self.mode = self.kinds[kind], mode
+        self.dragger, self.mode, self.kind = self.kinds[kind], mode, kind
         self.choice.whichChild = list(self.kinds).index(kind)
         # the dragger moves along its local x (1D) or in its local xy plane (2D)
         rot = {"free": coin.SbRotation(), "x": coin.SbRotation(),
@@ -316,8 +323,10 @@ class MoveDragger:
 
     def active(self):
         """Whether the user holds the dragger (Coin's ``isActive``)."""
-        return self.dragger is not None and self.visible() and \
-            bool(self.dragger.isActive.getValue())
+        if self.dragger is None or not self.visible():
+            return False
+        return bool(self.dragger.isActive.getValue()) or any(
+            bool(p.isActive.getValue()) for p in self.parts[self.kind])
 
     def delta(self):
         """The displacement the dragger shows, in the surface's local coordinates."""
@@ -364,6 +373,9 @@ class CageEditor:
         self.preview = None
         self.drags = 0
         self.live_updates = 0
+        self._redirect = None                     # the viewer's redirect before a dragger press
+        self._release_pending = False
+        self._press_moved = False
         self.rebuild()
         import FreeCADGui
         FreeCADGui.Selection.addObserver(self)
@@ -387,6 +399,7 @@ class CageEditor:
         self.closed = True
         self.end_box()
         self._timer.stop()
+        self._restore_redirect()
         try:
             self._gl.removeEventFilter(self._watch)
         except RuntimeError:              # the view was closed first
@@ -626,18 +639,95 @@ class CageEditor:
         return ids
 
     # ---- live drag ---------------------------------------------------------------------------
-    def _pressed(self):
-        """Left button down in the view: it may grab the dragger. Coin then sends the dragger
-        every event until the release, so the drag is followed by reading the dragger from a
-        timer between the press and the release (seen here, at the Qt level)."""
+    def _pressed(self, pos):
+        """Left button down in the view (``pos``: Qt widget position), seen before FreeCAD's
+        viewer translates it. A press on the dragger goes straight to the scene graph until the
+        release (the viewer's redirect): FreeCAD's navigation styles hold back a left press that
+        comes within the double-click interval (400 ms) of the previous one and hand it on only
+        at the release, so a vertex clicked and its dragger grabbed at once (a fast user) gave a
+        dragger that never moved and then kept every later event (it had its press, at the
+        release, and no release); a click on the dragger also cleared the selection, as the
+        navigation style does for a click that nothing took. Coin then sends the dragger every
+        event until the release, so the drag is followed by reading the dragger from a timer
+        between the press and the release."""
+        self._restore_redirect()
+        if self.dragger.visible() and not self.closed and self._on_dragger(pos):
+            viewer = self.view.getViewer()
+            self._redirect = bool(viewer.isRedirectedToSceneGraph())
+            viewer.setRedirectToSceneGraph(True)
+            self._press_moved = False
         self._last = None
         self._timer.start()
 
+    def _on_dragger(self, pos):
+        """Whether a press at the Qt widget position ``pos`` picks the dragger: the nearest hit
+        of a ray pick at the viewer's pick radius, as Coin's event handling picks."""
+        from pivy import coin
+        try:
+            viewer = self.view.getViewer()
+            render = viewer.getSoRenderManager()
+            region = render.getViewportRegion()
+            size = region.getWindowSize()
+            w = self._gl
+            sx, sy = size[0] / float(max(w.width(), 1)), size[1] / float(max(w.height(), 1))
+            at = coin.SbVec2s(int(pos.x() * sx), int((w.height() - pos.y() - 1) * sy))
+            pick = coin.SoRayPickAction(region)
+            pick.setPoint(at)
+            pick.setRadius(float(viewer.getPickRadius()))
+            pick.apply(render.getSceneGraph())
+            pp = pick.getPickedPoint()
+            return pp is not None and pp.getPath().containsNode(self.dragger.root)
+        except Exception as exc:          # no pick: leave the press to the navigation style
+            import FreeCAD
+            FreeCAD.Console.PrintWarning(f"SubdivWorkbench: dragger pick failed: {exc}\n")
+            return False
+
+    def _restore_redirect(self):
+        self._release_pending = False
+        if self._redirect is None:
+            return
+        was, self._redirect = self._redirect, None
+        try:
+            self.view.getViewer().setRedirectToSceneGraph(was)
+        except Exception:                 # the view was closed
+            pass
+
+    def _dragger_clicked(self):
+        """The left button released on the dragger with no move since the press. A Coin
+        dragger grabs the events only from its first move on and does not take a release
+        without one, so this release would go through the whole scene: FreeCAD's selection
+        node would take it as a click on what lies behind the dragger, and the dragger would
+        stay active, following the mouse with no button held. It goes to the dragger alone
+        instead; the selection stays (what a Blender or Rhino user expects of a click on the
+        gizmo)."""
+        from pivy import coin
+        d = self.dragger.dragger
+        try:
+            ev = coin.SoMouseButtonEvent()
+            ev.setButton(coin.SoMouseButtonEvent.BUTTON1)
+            ev.setState(coin.SoButtonEvent.UP)
+            ev.setTime(coin.SbTime.getTimeOfDay())
+            action = coin.SoHandleEventAction(
+                self.view.getViewer().getSoRenderManager().getViewportRegion())
+            action.setEvent(ev)
+            action.apply(d)
+        finally:
+            for node in [d] + self.dragger.parts[self.dragger.kind]:
+                if node.isActive.getValue():
+                    node.isActive = False
+        self._released()
+
     def _released(self):
+        """Left button up, before the viewer has it: the dragger still holds every move it got,
+        so it is read now too (a drag quicker than POLL_MS is then not lost), and once more
+        after Coin took the release."""
         from PySide import QtCore
+        self._poll_drag()
+        self._release_pending = True
         QtCore.QTimer.singleShot(0, self._after_release)   # after Coin handled the release
 
     def _after_release(self):
+        self._restore_redirect()
         self._timer.stop()
         self._poll_drag()
 
@@ -655,12 +745,13 @@ class CageEditor:
             self._drag_finish()
 
     def _drag_start(self):
-        from ..app.live import LivePreview
+        from ..app.live import DragMesh, LivePreview
         self.drag_ids = self.vertices()
         self.drag_base = cage_points(self.obj)
         self.drag_mesh = self.obj.Mesh.copy()
         try:
-            self.preview = LivePreview(self.obj)
+            self.preview = DragMesh(LivePreview(self.obj), self.drag_base, self.drag_ids,
+                                    self.obj.Placement)
         except Exception as exc:           # a broken cage: drag the overlay only
             import FreeCAD
             FreeCAD.Console.PrintWarning(f"SubdivWorkbench: no live preview: {exc}\n")
@@ -675,9 +766,8 @@ class CageEditor:
         pts = self._moved(delta)
         self.overlay.set_points(pts)
         if self.preview is not None:
-            mesh = self.preview.mesh(pts)
-            mesh.Placement = self.obj.Placement
-            self.obj.Mesh = mesh          # no transaction is open: not an undo step
+            # no transaction is open: not an undo step
+            self.obj.Mesh = self.preview.mesh(delta)
             self.live_updates += 1
 
     def _drag_finish(self):
@@ -700,18 +790,30 @@ class CageEditor:
 
 
 def _mouse_watch(editor):
-    """A Qt event filter telling ``editor`` of left-button presses and releases in the view."""
+    """A Qt event filter telling ``editor`` of left-button presses and releases in the view
+    (before the viewer sees them); an event after a release that the editor has not yet seen
+    through hands the view back to the navigation style first."""
     from PySide import QtCore
+    press = (QtCore.QEvent.MouseButtonPress, QtCore.QEvent.MouseButtonDblClick)
 
     class MouseWatch(QtCore.QObject):
         def eventFilter(self, obj, event):      # noqa: N802 - Qt's name
             t = event.type()
-            if t in (QtCore.QEvent.MouseButtonPress, QtCore.QEvent.MouseButtonRelease) \
+            if t in press + (QtCore.QEvent.MouseButtonRelease,) \
                     and event.button() == QtCore.Qt.LeftButton:
-                if t == QtCore.QEvent.MouseButtonPress:
-                    editor._pressed()
+                if t in press:
+                    editor._pressed(event.pos())
+                elif editor._redirect is not None and not editor._press_moved \
+                        and editor.dragger.active():
+                    editor._dragger_clicked()
+                    return True                  # nobody else sees this release
                 else:
                     editor._released()
+            elif t == QtCore.QEvent.MouseMove:
+                if editor._release_pending:
+                    editor._restore_redirect()
+                elif editor._redirect is not None:
+                    editor._press_moved = True   # the dragger has it: it grabs the events
             return False
 
     return MouseWatch()
