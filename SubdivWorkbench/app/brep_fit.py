@@ -61,7 +61,8 @@ def build_loop_shape(cage, tolerance=None, angular_tolerance=DEFAULT_ANGLE, soli
                 fitted=len(fs.patches), exact=0, max_dev=r.max_dev, max_dev_rel=r.max_dev / size,
                 fit_angle=r.max_angle, fit_g1=r.max_g1, tolerance_abs=tol,
                 angular_tolerance=float(angular_tolerance), within=bool(r.within),
-                level_counts=r.extra.get("level_counts"), check_level=r.check_level)
+                level_counts=r.extra.get("level_counts"), check_level=r.check_level,
+                grade_counts=r.extra.get("grade_counts"))
     if not info["valid"]:
         raise CageError(f"B-rep: the sewn shape is not valid ({info})")
     return shape, info

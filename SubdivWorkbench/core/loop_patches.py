@@ -47,6 +47,7 @@ class FittedPatch:
     degree: tuple = (DEGREE, DEGREE)
     triangle: int = -1
     corner: int = -1
+    grade: int = 0
 
     def mults(self):
         from .bspline_patches import unique_knots
@@ -338,22 +339,31 @@ def _half_edges(cage):
     return nb.reshape(nf, 3)
 
 
-def _groups(levels, A3):
-    """Triangles grouped by (level, corner exponents): ``[(r, alphas, triangle ids)]``."""
-    keys = np.column_stack([levels.astype(float), A3])
+def _groups(levels, A3, subset=None):
+    """Triangles (those of ``subset``, default all) grouped by (level, corner exponents):
+    ``[(r, alphas, triangle ids)]``."""
+    ids = np.arange(len(levels)) if subset is None else np.flatnonzero(subset)
+    if not len(ids):
+        return []
+    keys = np.column_stack([levels[ids].astype(float), A3[ids]])
     uniq, inv = np.unique(keys, axis=0, return_inverse=True)
     inv = np.asarray(inv).ravel()
-    return [(int(u[0]), tuple(float(x) for x in u[1:]), np.flatnonzero(inv == g))
+    return [(int(u[0]), tuple(float(x) for x in u[1:]), ids[inv == g])
             for g, u in enumerate(uniq)]
 
 
-def fit_triangles(P, G, levels, N, nb, A3, NRM=None, smooth_v=None, fi=None):
-    """``[(r, alphas, tris, poles (T, 3, p, p, 3))]``: every triangle's three quads fitted to limit
-    points ``P`` on the sample grid ``G`` (level N); ``A3`` (n_f, 3) corner exponents."""
+def fit_triangles(P, G, levels, N, nb, A3, NRM=None, smooth_v=None, fi=None, subset=None,
+                  overrides=None):
+    """``[(r, alphas, tris, poles (T, 3, p, p, 3))]``: every triangle's (of ``subset``) three quads
+    fitted to limit points ``P`` on the sample grid ``G`` (level N); ``A3`` (n_f, 3) corner
+    exponents. ``overrides`` ``{(triangle, k, which): (n, poles (n + 3, 3))}``: half-edge curves
+    taken as given (refined to the triangle's spans) instead of fitted: the halves of a coarser
+    neighbour's edge curve (graded corner regions, :func:`fit_loop`)."""
     out = []
     half = N // 2
     l = np.arange(half + 1)
-    for r, alphas, tris in _groups(levels, A3):
+    overrides = overrides or {}
+    for r, alphas, tris in _groups(levels, A3, subset):
         n = 1 << int(r)
         p = n + 3
         op = operators(n, N, alphas)
@@ -387,6 +397,13 @@ def fit_triangles(P, G, levels, N, nb, A3, NRM=None, smooth_v=None, fi=None):
                     if ne != n:
                         curve = np.einsum("ij,tjc->tic", refine_1d(ne, n), curve)
                     fixed[sel, k, which] = curve
+                if overrides:
+                    for t_i, tri in enumerate(tris.tolist()):
+                        got = overrides.get((tri, k, which))
+                        if got is not None:
+                            n_from, c = got
+                            fixed[t_i, k, which] = c if n_from == n else \
+                                refine_1d(n_from, n) @ c
         X = np.empty((len(tris), 3 * op.m, 3))
         for k in range(3):
             gi, gj = _global_index(k, op.l1, op.l2, N)
@@ -507,15 +524,194 @@ def measure(cage, groups, P_c, N_c, G_c, Ncheck_nrm, nb, skip):
     return tri_dev, tri_ang, tri_g1
 
 
+class _Level:
+    """One level of the fit: a triangle cage (the input, or a cropped refinement of the region
+    around extraordinary vertices), its exact limit points and normals on the check grid ``Nc``
+    (the fit grid ``N`` is every other one) and the per-triangle data of the fit. ``root``: the
+    input triangle each face lies in."""
+
+    def __init__(self, cage, fit_level, options, root):
+        from . import subdivide
+        self.cage, self.root = cage, root
+        check_level = fit_level + 1
+        fine = subdivide(cage, "loop", check_level, limit=True, **options)
+        nf = cage.n_faces
+        self.Gc = bary_table(nf, check_level, fine.face_indices)
+        self.G = self.Gc[:, ::2, ::2]
+        self.N, self.Nc = 1 << fit_level, 1 << check_level
+        self.fit_level, self.check_level = fit_level, check_level
+        self.P = np.asarray(fine.points, dtype=float)
+        self.nrm = np.asarray(fine.normals, dtype=float)
+        self.nb = _half_edges(cage)
+        self.keep = ~np.asarray(cage.face_holes, dtype=bool)
+        self.skip = _sharp_samples(cage, self.Gc, self.Nc)
+        self.fi = cage.face_indices.reshape(-1, 3)
+        self.alpha = corner_exponents(cage)
+        self.A3 = self.alpha[self.fi]
+        self.smooth_v = _smooth_vertices(cage).astype(float)
+        self.graded = (np.asarray(cage.valence) != 6) & (self.smooth_v > 0)
+
+
+def _rounds(d, cand, levels, overrides, tol, angular_tolerance, max_level):
+    """Fit the triangles ``cand`` of level ``d``, raising the spans of those out of tolerance
+    (neighbours within one level) up to ``max_level``: ``(groups, dev, ang, g1, levels, rounds)``."""
+    levels = levels.copy()
+    rounds = 0
+    while True:
+        rounds += 1
+        groups = fit_triangles(d.P, d.G, levels, d.N, d.nb, d.A3, d.nrm, d.smooth_v, d.fi,
+                               subset=cand, overrides=overrides)
+        dev, ang, g1 = measure(d.cage, groups, d.P, d.Nc, d.Gc, d.nrm, d.nb, d.skip)
+        dev[~cand], ang[~cand], g1[~cand] = 0, 0, 0
+        bad = (dev > tol) | (np.maximum(ang, g1) > angular_tolerance)
+        bad &= cand & (levels < max_level)
+        if not bad.any():
+            return groups, dev, ang, g1, levels, rounds
+        levels[bad] += 1
+        while True:
+            nl = np.where((d.nb >= 0) & cand[np.maximum(d.nb, 0)],
+                          levels[np.maximum(d.nb, 0)], 0).max(axis=1)
+            low = cand & (levels < nl - 1)
+            if not low.any():
+                break
+            levels[low] = nl[low] - 1
+
+
+def _touching(fi, vmask):
+    return vmask[fi].any(axis=1)
+
+
+def _crop(cage, faces, rings):
+    """The faces of ``cage`` within ``rings`` vertex rings of ``faces`` (mask), as a cage of their
+    own (sharpness and holes carried): ``(sub, face_map)`` (-1 for faces left out)."""
+    from .cage_ops import delete_faces
+    fi = cage.face_indices.reshape(-1, 3)
+    v = np.zeros(cage.n_vertices, dtype=bool)
+    v[fi[faces].ravel()] = True
+    for _ in range(rings):
+        near = v[fi].any(axis=1)
+        v[fi[near].ravel()] = True
+    inside = v[fi].all(axis=1) | faces
+    if inside.all():
+        return cage, np.arange(cage.n_faces)
+    ed = delete_faces(cage, np.flatnonzero(~inside))
+    return ed.cage, ed.face_map
+
+
+def _split_half(n, c):
+    """A half-edge curve (``n`` uniform spans, poles ``c`` (n + 3, 3)) cut at its middle: the
+    ``(m, poles)`` of both halves, each on [0, 1] with ``m = max(1, n / 2)`` uniform spans, the
+    second one reversed (from the far end back to the middle)."""
+    from .bspline_patches import insertion_matrix
+    kn = uniform_knots(n)
+    add = [0.5] * (3 if n == 1 else 2)
+    fine = np.sort(np.concatenate([kn, add]))
+    T = insertion_matrix(kn, fine, DEGREE)
+    q = T @ c
+    m = max(1, n // 2)
+    k = m + 3
+    return (m, q[:k]), (m, q[k - 1:][::-1].copy())
+
+
+def _cross_curves(d, groups, fitted, active):
+    """The half-edge curves of fitted triangles of level ``d`` along edges they share with
+    ``active`` ones, cut in two for the next level: rows ``(start, end, n, poles)`` with
+    ``start``/``end`` the exact limit points at the ends of the child half-edge."""
+    out = []
+    N = d.N
+    half = N // 2
+    for r, _alphas, tris, poles in groups:
+        n = 1 << r
+        for t_i, tri in enumerate(tris.tolist()):
+            if not fitted[tri]:
+                continue
+            for k in range(3):
+                for which in (0, 1):
+                    nbr = d.nb[tri, k if which == 0 else (k - 1) % 3]
+                    if nbr < 0 or not active[nbr]:
+                        continue
+                    l = np.array([0, half // 2, half])
+                    l1, l2 = (l, 0 * l) if which == 0 else (0 * l, l)
+                    gi, gj = _global_index(k, l1, l2, N)
+                    v0, vq, vm = d.G[tri, gi, gj]
+                    c = poles[t_i, k, :, 0] if which == 0 else poles[t_i, k, 0, :]
+                    (m, a), (_, b) = _split_half(n, c)
+                    out.append((d.P[v0], d.P[vq], m, a))
+                    out.append((d.P[vm], d.P[vq], m, b))
+    return out
+
+
+def _match_overrides(d, cand, rows, eps):
+    """``{(triangle, k, which): (n, poles)}`` for the half-edges of ``cand`` triangles of level
+    ``d`` whose exact end points are those of a row of :func:`_cross_curves`."""
+    from scipy.spatial import cKDTree
+    if not rows:
+        return {}
+    key = np.array([np.concatenate([a, b]) for a, b, _, _ in rows])
+    tree = cKDTree(key)
+    tris = np.flatnonzero(cand)
+    half = d.N // 2
+    out = {}
+    for k in range(3):
+        for which in (0, 1):
+            l = np.array([0, half])
+            l1, l2 = (l, 0 * l) if which == 0 else (0 * l, l)
+            gi, gj = _global_index(k, l1, l2, d.N)
+            q = np.concatenate([d.P[d.G[tris, gi[0], gj[0]]], d.P[d.G[tris, gi[1], gj[1]]]],
+                               axis=1)
+            dist, idx = tree.query(q, distance_upper_bound=eps)
+            for t, ok, i in zip(tris.tolist(), np.isfinite(dist), idx.tolist()):
+                if ok:
+                    out[(t, k, which)] = rows[i][2:]
+    return out
+
+
+def _edge_samples(d, groups, fitted):
+    """Exact limit points and fitted normals at the check samples on the sides of ``fitted``
+    triangles (the sharp ones left out), for the G1 measure across levels."""
+    res, (l1, l2) = _evaluate_groups(groups, d.Nc)
+    side = (l1 == 0) | (l2 == 0) | (d.Nc - l1 - l2 == 0)
+    pts, nrms = [], []
+    for tris, _X, nrm in res:
+        sel = fitted[tris]
+        for k in range(3):
+            gi, gj = _global_index(k, l1[side], l2[side], d.Nc)
+            vid = d.Gc[tris[sel]][:, gi, gj]
+            ok = ~d.skip[tris[sel]][:, gi, gj]
+            pts.append(d.P[vid][ok])
+            nrms.append(nrm[sel][:, k][:, side][ok])
+    return pts, nrms
+
+
+#: most levels of local refinement at an extraordinary vertex (the normal error halves per level
+#: at valence 3, falls faster at the others)
+MAX_GRADE = 7
+#: vertex rings kept around the refined region (its limit points must not see the crop's rim)
+CROP_RINGS = 3
+_DEBUG = False
+
+
 def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level=0,
-             options=None):
+             options=None, max_grade=MAX_GRADE, grade_level=1):
     """:class:`FittedSet` of bicubic faces fitted to the Loop limit of triangle ``cage``.
 
     ``tolerance``: largest distance to the limit surface (absolute; default 1e-4 of the cage
     size); ``angular_tolerance`` in degrees, for the normals against the limit normals and between
     faces across smooth edges. Each triangle starts at one span per quad direction and is refined
     (spans doubled, its neighbours kept within one level) until both hold, up to ``2^max_level``
-    spans; the report says what was achieved (``report.within``)."""
+    spans.
+
+    Graded corner regions: the limit's normal at a smooth extraordinary vertex varies like a
+    power of the distance (``r^0.5`` at valence 3), which no polynomial face follows, so where
+    the triangles around such a vertex stay out of tolerance they are refined by the Loop rules
+    (a cropped copy of the region, up to ``max_grade`` times, spans up to ``2^grade_level``): the
+    three children away from the vertex are fitted at the next level and the one at the vertex
+    goes on, until it is within. A coarse face's edge curve along a refined neighbour is cut in
+    two by knot insertion and given to the two children there, so the faces stay C0 (T-junctions
+    that sewing cuts). The report says what was achieved (``report.within``), G1 measured across
+    the levels too."""
+    from scipy.spatial import cKDTree
+
     from . import subdivide
     if (np.asarray(cage.face_sizes) != 3).any():
         raise CageError("Loop B-rep: the cage must be all triangles")
@@ -523,54 +719,116 @@ def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level
     tol = 1e-4 * size if tolerance is None else float(tolerance)
     options = dict(options or {})
     fit_level = max(4, max_level + 3)          # N = 8 n samples per cage edge, 16 at least
-    check_level = fit_level + 1
-    fine = subdivide(cage, "loop", check_level, limit=True, **options)
+    d = _Level(cage, fit_level, options, np.arange(cage.n_faces))
     nf = cage.n_faces
-    Gc = bary_table(nf, check_level, fine.face_indices)
-    G = Gc[:, ::2, ::2]                        # the fit grid: every other check point
-    N, Nc = 1 << fit_level, 1 << check_level
-    P = np.asarray(fine.points, dtype=float)
-    nrm = np.asarray(fine.normals, dtype=float)
-    nb = _half_edges(cage)
-    # triangles of hole faces are left out
-    keep = np.ones(nf, dtype=bool)
-    holes = np.asarray(getattr(cage, "face_holes", np.zeros(nf, dtype=bool)))
-    keep &= ~holes
-    skip = _sharp_samples(cage, Gc, Nc)
-    fi = cage.face_indices.reshape(-1, 3)
-    A3 = corner_exponents(cage)[fi]
-    smooth_v = _smooth_vertices(cage).astype(float)
-    levels = np.full(nf, min_level, dtype=np.int64)
-    rounds = 0
-    while True:
-        rounds += 1
-        groups = fit_triangles(P, G, levels, N, nb, A3, nrm, smooth_v, fi)
-        dev, ang, g1 = measure(cage, groups, P, Nc, Gc, nrm, nb, skip)
-        dev[~keep], ang[~keep], g1[~keep] = 0, 0, 0
-        bad = (dev > tol) | (np.maximum(ang, g1) > angular_tolerance)
-        bad &= levels < max_level
-        if not bad.any():
-            break
-        levels[bad] += 1
-        # keep neighbours within one level (edge curves are fitted at the smaller level)
+    cand = d.keep.copy()
+    levels0 = np.full(nf, min_level, dtype=np.int64)
+    groups, dev, ang, g1, levels0, rounds = _rounds(d, cand, levels0, {}, tol,
+                                                    angular_tolerance, max_level)
+    # extraordinary vertices to grade: those with a triangle out of tolerance, and every other
+    # one sharing a triangle with one of them (no coarse edge ends at an extraordinary vertex)
+    bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
+    grade = np.zeros(cage.n_vertices, dtype=bool)
+    grade[d.fi[bad].ravel()] = True
+    grade &= d.graded
+    if max_grade > 0:
         while True:
-            nl = np.where(nb >= 0, levels[np.maximum(nb, 0)], 0).max(axis=1)
-            low = levels < nl - 1
-            if not low.any():
+            more = np.zeros_like(grade)
+            more[d.fi[_touching(d.fi, grade)].ravel()] = True
+            more &= d.graded & ~grade
+            if not more.any():
                 break
-            levels[low] = nl[low] - 1
+            grade |= more
+    else:
+        grade[:] = False
+    active = cand & _touching(d.fi, grade)
+    done = [(d, groups, cand & ~active, dev, ang, g1)]
+    tri_dev, tri_ang = np.zeros(nf), np.zeros(nf)
+    np.maximum.at(tri_dev, d.root, np.where(cand & ~active, dev, 0))
+    np.maximum.at(tri_ang, d.root, np.where(cand & ~active, np.maximum(ang, g1), 0))
+    gfit = max(4, grade_level + 3)
+    j = 0
+    while active.any():
+        j += 1
+        rows = _cross_curves(d, groups, cand & ~active, active)
+        sub, fmap = _crop(d.cage, active, CROP_RINGS)
+        sroot = np.empty(sub.n_faces, dtype=np.int64)
+        kept = fmap >= 0
+        sroot[fmap[kept]] = d.root[kept]
+        sact = np.zeros(sub.n_faces, dtype=bool)
+        sact[fmap[active]] = True
+        ref = subdivide(sub, "loop", 1, **options)
+        snf = sub.n_faces
+        croot = np.concatenate([np.repeat(sroot, 3), sroot])
+        ccand = np.concatenate([np.repeat(sact, 3), sact])
+        nxt, fmap2 = _crop(ref, ccand, CROP_RINGS)
+        kept2 = fmap2 >= 0
+        root2 = np.empty(nxt.n_faces, dtype=np.int64)
+        root2[fmap2[kept2]] = croot[kept2]
+        cand = np.zeros(nxt.n_faces, dtype=bool)
+        cand[fmap2[ccand]] = True
+        del snf
+        d = _Level(nxt, gfit, options, root2)
+        cand &= d.keep
+        ov = _match_overrides(d, cand, rows, 1e-9 * size)
+        lv = np.zeros(nxt.n_faces, dtype=np.int64)
+        for (t, _k, _w), (m, _c) in ov.items():
+            lv[t] = max(lv[t], int(np.log2(m)))
+        groups, dev, ang, g1, lv, rr = _rounds(d, cand, lv, ov, tol, angular_tolerance,
+                                               max(grade_level, int(lv.max(initial=0))))
+        rounds += rr
+        bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
+        go = np.zeros(nxt.n_vertices, dtype=bool)
+        if j < max_grade:
+            go[d.fi[bad].ravel()] = True
+            go &= d.graded
+        active = cand & _touching(d.fi, go)
+        fitted = cand & ~active
+        if _DEBUG:
+            val = np.asarray(d.cage.valence)
+            for vv in np.unique(val[d.graded]):
+                m = cand & _touching(d.fi, d.graded & (val == vv))
+                print(j, "valence", vv, "tris", int(m.sum()), "dev %.2e ang %.2f g1 %.2f"
+                      % (dev[m].max() / size, ang[m].max(), g1[m].max()), "levels",
+                      np.bincount(lv[m]).tolist(), "active", int((m & active).sum()))
+        done.append((d, groups, fitted, dev, ang, g1))
+        np.maximum.at(tri_dev, d.root, np.where(fitted, dev, 0))
+        np.maximum.at(tri_ang, d.root, np.where(fitted, np.maximum(ang, g1), 0))
     patches = []
-    for r, _alphas, tris, poles in groups:
-        kn = uniform_knots(1 << r)
-        for t_i, f in enumerate(tris.tolist()):
-            if not keep[f]:
-                continue
-            for k in range(3):
-                patches.append(FittedPatch(poles[t_i, k], kn, kn, triangle=f, corner=k))
-    patches.sort(key=lambda q: (q.triangle, q.corner))
-    rep = FitReport(max_dev=float(dev.max(initial=0)), max_angle=float(ang.max(initial=0)),
-                    max_g1=float(g1.max(initial=0)), tri_dev=dev, tri_angle=np.maximum(ang, g1),
-                    levels=levels, fit_level=fit_level, check_level=check_level, tolerance=tol,
+    max_dev = max_ang = max_g1 = 0.0
+    grade_counts = []
+    pts, nrms = [], []
+    for g, (dl, grp, fitted, dv, an, gg) in enumerate(done):
+        max_dev = max(max_dev, float(dv[fitted].max(initial=0)))
+        max_ang = max(max_ang, float(an[fitted].max(initial=0)))
+        max_g1 = max(max_g1, float(gg[fitted].max(initial=0)))
+        grade_counts.append(int(fitted.sum()))
+        for r, _alphas, tris, poles in grp:
+            kn = uniform_knots(1 << r)
+            for t_i, f in enumerate(tris.tolist()):
+                if fitted[f]:
+                    for k in range(3):
+                        patches.append(FittedPatch(poles[t_i, k], kn, kn, triangle=int(dl.root[f]),
+                                                   corner=k, grade=g))
+        if len(done) > 1:
+            a, b = _edge_samples(dl, grp, fitted)
+            pts += a
+            nrms += b
+    cross = 0.0
+    if len(done) > 1:
+        X, Nn = np.concatenate(pts), np.concatenate(nrms)
+        dist, idx = cKDTree(X).query(X, k=8, distance_upper_bound=1e-9 * size)
+        for c in range(1, 8):
+            ok = np.isfinite(dist[:, c])
+            if ok.any():
+                cross = max(cross, float(_angle(Nn[ok], Nn[idx[ok, c]]).max()))
+        max_g1 = max(max_g1, cross)
+    patches.sort(key=lambda q: (q.grade, q.triangle, q.corner))
+    rep = FitReport(max_dev=max_dev, max_angle=max_ang, max_g1=max_g1, tri_dev=tri_dev,
+                    tri_angle=tri_ang, levels=levels0, fit_level=fit_level,
+                    check_level=fit_level + 1, tolerance=tol,
                     angular_tolerance=float(angular_tolerance), rounds=rounds,
-                    extra={"level_counts": np.bincount(levels[keep]).tolist()})
+                    extra={"level_counts": np.bincount(levels0[done[0][0].keep]).tolist(),
+                           "grade_counts": grade_counts, "cross_level_g1": cross,
+                           "graded_vertices": int(grade.sum())})
     return FittedSet(patches, "loop", cage, rep)

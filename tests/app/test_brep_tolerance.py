@@ -47,7 +47,9 @@ def loop_blob():
 def test_loop_brep_is_a_valid_solid_near_the_limit():
     cage, shape, info = loop_blob()
     assert shape.ShapeType == "Solid" and shape.isValid() and shape.isClosed()
-    assert len(shape.Faces) == 3 * cage.n_faces
+    # three faces per triangle, and three per child triangle of every graded level
+    assert len(shape.Faces) == 3 * sum(info["grade_counts"]) > 3 * cage.n_faces
+    assert info["within"]
     # the core's limit points two levels below the fit's own check, against OCCT's faces
     deep = subdivide(cage, "loop", info["check_level"] + 1, limit=True).points
     d = occt_distance(shape, deep)
@@ -99,8 +101,9 @@ def test_subdiv_shape_loop_feature_reports_per_region():
         obj = sw.make_subdiv_shape(points=cage.points.tolist(), faces=faces_of(cage),
                                    scheme="loop", doc=doc)
         assert obj.isValid(), obj.Status
-        assert obj.Shape.ShapeType == "Solid" and len(obj.Shape.Faces) == 3 * cage.n_faces
+        assert obj.Shape.ShapeType == "Solid" and len(obj.Shape.Faces) > 3 * cage.n_faces
         assert "fitted:" in obj.Status and "max dev" in obj.Status
+        assert "; within" in obj.Status, obj.Status
         assert abs(obj.AngularTolerance - 0.5) < 1e-12 and obj.Tolerance == 0.0
     finally:
         FreeCAD.closeDocument(doc.Name)

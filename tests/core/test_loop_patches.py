@@ -91,13 +91,58 @@ def test_fit_on_a_regular_grid_is_within_tolerance():
     assert dev <= 2 * rep.max_dev + 1e-12
 
 
-def test_reported_figures_are_those_measured_independently():
+def _surface_errors(cage, fs, level=8, away=0.02):
+    """Independent of the fit's parameterisation: every face sampled on a 9 x 9 parameter grid
+    (scipy's B-spline basis), each point against the core's limit ``level`` levels down: the
+    distance to the tangent plane of the nearest limit point (the limit's spacing there is ~1e-3
+    of the size; the plane is good to ~1e-6), and the angle to its normal for points farther than
+    ``away`` (of the size) from the extraordinary vertices (nearer, the limit normal of Loop
+    varies like a root of the distance and the nearest point's is no reference)."""
+    from scipy.interpolate import BSpline
+    from scipy.spatial import cKDTree
+    deep = subdivide(cage, "loop", level, limit=True)
+    w = np.linspace(0, 1, 9)
+    X, N = [], []
+    for p in fs.patches:
+        b = BSpline(p.uknots, np.eye(len(p.uknots) - 4), 3)
+        B, dB = b(w), b.derivative()(w)
+        X.append(np.einsum("ia,abc,jb->ijc", B, p.poles, B).reshape(-1, 3))
+        N.append(np.cross(np.einsum("ia,abc,jb->ijc", dB, p.poles, B),
+                          np.einsum("ia,abc,jb->ijc", B, p.poles, dB)).reshape(-1, 3))
+    X, N = np.concatenate(X), np.concatenate(N)
+    _, i = cKDTree(deep.points).query(X)
+    n = deep.normals[i] / np.linalg.norm(deep.normals[i], axis=1)[:, None]
+    dev = np.abs(np.einsum("ij,ij->i", X - deep.points[i], n)).max()
+    ev = deep.points[:cage.n_vertices][np.asarray(cage.valence) != 6]
+    far = cKDTree(ev).query(X)[0] > away * cage.bounding_size() if len(ev) else \
+        np.ones(len(X), dtype=bool)
+    return dev, lp._angle(N[far], n[far]).max()
+
+
+def test_graded_corners_bring_a_blob_within_the_default_tolerances():
+    """tri_blob has valence-3 and valence-5 vertices (the Loop limit's normal varies like the
+    square root of the distance at valence 3): with the graded corner regions the fit is within
+    1e-4 of the size and 0.5 deg, measured independently on the faces."""
     cage = io.read(os.path.join(EXAMPLES, "tri_blob.obj"))
-    fs = lp.fit_loop(cage, max_level=1)
+    fs = lp.fit_loop(cage, max_level=2)
     rep = fs.report
-    dev, ang = _independent_errors(cage, fs, rep.check_level + 1)
-    assert dev <= 1.5 * rep.max_dev and rep.max_dev <= 1.5 * dev
-    assert ang <= 1.5 * rep.max_angle + 0.01
+    assert rep.within, (rep.max_dev, rep.max_angle, rep.max_g1, rep.extra)
+    assert len(rep.extra["grade_counts"]) > 2          # refined at the vertices
+    tol = 1e-4 * cage.bounding_size()
+    dev, ang = _surface_errors(cage, fs)
+    assert dev <= tol and dev <= 1.5 * rep.max_dev
+    assert ang <= 0.5 + 0.1
+
+
+def test_without_grading_the_blob_is_not_within():
+    """The same fit with the grading switched off is several degrees off (the reference the
+    grading is needed for), measured the same way."""
+    cage = io.read(os.path.join(EXAMPLES, "tri_blob.obj"))
+    fs = lp.fit_loop(cage, max_level=2, max_grade=0)
+    assert not fs.report.within
+    assert all(p.grade == 0 for p in fs.patches) and len(fs.patches) == 3 * cage.n_faces
+    _, ang = _surface_errors(cage, fs, away=0.05)
+    assert ang > 2.0
 
 
 def test_a_wrong_face_is_caught():
@@ -110,19 +155,30 @@ def test_a_wrong_face_is_caught():
 
 
 def test_shared_edges_are_the_same_curve():
-    """Neighbouring faces evaluate to the same points along their shared edges (C0)."""
-    cage = io.read(os.path.join(EXAMPLES, "tri_blob.obj"))
-    fs = lp.fit_loop(cage, max_level=1)
-    w = np.linspace(0, 1, 11)
-    ends = []
-    for p in fs.patches:
-        for u, v in ((w, 0 * w), (1 + 0 * w, w), (w, 1 + 0 * w), (0 * w, w)):
-            ends.append(p.evaluate(u, v))
-    pts = np.concatenate(ends)
+    """Neighbouring faces evaluate to the same points along their shared edges (C0), also where a
+    coarse face meets two faces of the next grade (a T-junction: the fine faces' sides are the
+    halves of the coarse one's, so each side sampled at k/64 lies on the sides sampled at
+    k/128 of the others)."""
     from scipy.spatial import cKDTree
-    d, _ = cKDTree(pts).query(pts, k=2)
-    # every boundary point of a face has a partner on another face (closed surface)
-    assert d[:, 1].max() < 1e-9 * cage.bounding_size()
+    cage = io.read(os.path.join(EXAMPLES, "tri_blob.obj"))
+    fs = lp.fit_loop(cage, max_level=1, max_grade=2)
+    assert max(p.grade for p in fs.patches) == 2
+
+    def sides(w):
+        out, owner = [], []
+        for i, p in enumerate(fs.patches):
+            for u, v in ((w, 0 * w), (1 + 0 * w, w), (w, 1 + 0 * w), (0 * w, w)):
+                out.append(p.evaluate(u, v))
+                owner.append(np.full(len(w), i))
+        return np.concatenate(out), np.concatenate(owner)
+
+    ref, ref_owner = sides(np.linspace(0, 1, 129))
+    q, q_owner = sides(np.linspace(0, 1, 65))
+    d, idx = cKDTree(ref).query(q, k=6)
+    other = ref_owner[idx] != q_owner[:, None]
+    nearest = np.where(other, d, np.inf).min(axis=1)
+    # every side point of a face lies on a side of another face (closed surface)
+    assert nearest.max() < 1e-9 * cage.bounding_size()
 
 
 def test_non_triangle_cage_is_refused():
