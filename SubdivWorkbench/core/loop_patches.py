@@ -685,7 +685,7 @@ def _edge_samples(d, groups, fitted):
 
 #: most levels of local refinement at an extraordinary vertex (the normal error halves per level
 #: at valence 3, falls faster at the others)
-MAX_GRADE = 7
+MAX_GRADE = 9
 #: vertex rings kept around the refined region (its limit points must not see the crop's rim)
 CROP_RINGS = 3
 _DEBUG = False

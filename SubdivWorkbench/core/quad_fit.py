@@ -154,14 +154,21 @@ def _neighbours(base):
     return nb.reshape(-1, 4)
 
 
-def fit_faces(P, NRM, G, N, levels, A, nb, smooth_v, fi):
-    """``[(r, a0, a2, faces, poles (F, p, p, 3))]`` fitted on grid ``G``."""
+def fit_faces(P, NRM, G, N, levels, A, nb, smooth_v, fi, subset=None, overrides=None):
+    """``[(r, a0, a2, faces, poles (F, p, p, 3))]`` fitted on grid ``G`` (the faces of ``subset``,
+    default all). ``overrides`` ``{(face, side): (n, poles (n + 3, 3))}``: side curves (from corner
+    k to k+1) taken as given, refined to the face's spans: halves of a coarser neighbour's side
+    (graded regions, :func:`fit_quads`)."""
     out = []
-    keys = np.column_stack([levels, A[:, 0], A[:, 2]])
+    ids = np.arange(len(levels)) if subset is None else np.flatnonzero(subset)
+    if not len(ids):
+        return out
+    overrides = overrides or {}
+    keys = np.column_stack([levels[ids], A[ids, 0], A[ids, 2]])
     uniq, inv = np.unique(keys, axis=0, return_inverse=True)
     inv = np.asarray(inv).ravel()
     for g, (r, a0, a2) in enumerate(uniq):
-        faces = np.flatnonzero(inv == g)
+        faces = ids[inv == g]
         r = int(r)
         n = 1 << r
         p = n + 3
@@ -202,6 +209,12 @@ def fit_faces(P, NRM, G, N, levels, A, nb, smooth_v, fi):
                     c = np.einsum("ij,tjc->tic", refine_1d(1 << re, n), c)
                 curve[sel] = c
             curve = np.where(flip[:, None, None], curve[:, ::-1], curve)
+            if overrides:
+                for q, f in enumerate(faces.tolist()):
+                    got = overrides.get((f, k))
+                    if got is not None:
+                        m, c = got
+                        curve[q] = c if m == n else refine_1d(m, n) @ c
             a, b = slots[k]
             poles[:, a, b] = curve
         X = P[GF[:, op.ij[0], op.ij[1]]]
@@ -246,72 +259,286 @@ def _measure(groups, Pc, NRMc, Gc, Nc, skip):
     return dev, ang, tg
 
 
-def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5, max_level=1):
+class _QLevel:
+    """One level of the quad fit: a quad cage (one level below the input, or a cropped
+    refinement of the regions around extraordinary vertices), its exact limit points and normals
+    on the check grid, and the per-face data (see :func:`fit_quads`)."""
+
+    def __init__(self, base, scheme, fit_level, root):
+        from . import subdivide
+        from .schemes._sharp import effective_edge_sharpness, effective_vertex_sharpness
+        self.cage, self.root = base, root
+        check = fit_level + 1
+        fine = subdivide(base, scheme, check, limit=True)
+        self.Gc = quad_table(base.n_faces, check, fine.face_indices)
+        self.G = self.Gc[:, ::2, ::2]
+        self.N, self.Nc = 1 << fit_level, 1 << check
+        self.P = np.asarray(fine.points, float)
+        self.NRM = np.asarray(fine.normals, float)
+        self.fi = base.face_indices.reshape(-1, 4)
+        special = np.zeros(base.n_vertices, dtype=bool)
+        sharp = np.asarray(effective_edge_sharpness(base)) > 0
+        special[base.edges[sharp].ravel()] = True
+        special |= np.asarray(effective_vertex_sharpness(base)) > 0
+        special |= np.asarray(base.topology.boundary_vertex_mask)
+        alpha = np.where(special, 1.0, np.round(cc_exponent(base.valence), 6))
+        self.A = alpha[self.fi]
+        self.A[:, [1, 3]] = 1.0              # edge points of the first level: valence 4
+        self.smooth_v = (~special).astype(float)
+        self.graded = ~special & (np.asarray(base.valence) != 4)
+        # normals are one-sided on creases: not checked at limit points on sharp vertices/edges
+        skip = np.zeros(len(self.P), dtype=bool)
+        hard = np.asarray(effective_edge_sharpness(fine)) >= 10
+        hard &= ~fine.topology.boundary_edge_mask
+        skip[fine.edges[hard].ravel()] = True
+        skip[np.asarray(effective_vertex_sharpness(fine)) >= 10] = True
+        if scheme == "nurss-cubic":        # zero intervals: C1 ridges / C0 creases along edges
+            skip[fine.edges[fine.edge_knot() <= 0].ravel()] = True
+        t = base.topology
+        skip[np.flatnonzero(t.boundary_vertex_mask & (t.vertex_face_count == 1))] = True
+        self.skip = skip
+        self.nb = _neighbours(base)
+        self.keep = ~np.asarray(base.face_holes, dtype=bool)
+
+
+def _qrounds(d, cand, levels, overrides, tol, angular_tolerance, max_level):
+    """Fit the faces ``cand`` of level ``d``, raising the spans of those out of tolerance
+    (neighbours within one level) up to ``max_level``. The corners of overridden sides take the
+    coarse curve's ends (the middle of a coarse side is the curve's point there, not the exact
+    limit point), so that the sides the children fit from them start at the same point."""
+    levels = levels.copy()
+    P_fit = d.P
+    if overrides:
+        P_fit = d.P.copy()
+        for (f, k), (_m, c) in overrides.items():
+            gi, gj = _side_points(None, k, d.N)
+            P_fit[d.G[f, gi[0], gj[0]]] = c[0]
+            P_fit[d.G[f, gi[-1], gj[-1]]] = c[-1]
+    rounds = 0
+    while True:
+        rounds += 1
+        groups = fit_faces(P_fit, d.NRM, d.G, d.N, levels, d.A, d.nb, d.smooth_v, d.fi,
+                           subset=cand, overrides=overrides)
+        dev, ang, g1 = _measure(groups, d.P, d.NRM, d.Gc, d.Nc, d.skip)
+        dev[~cand], ang[~cand], g1[~cand] = 0, 0, 0
+        bad = ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance)) & cand & \
+            (levels < max_level)
+        if not bad.any():
+            return groups, dev, ang, g1, levels, rounds
+        levels[bad] += 1
+        while True:
+            nl = np.where((d.nb >= 0) & cand[np.maximum(d.nb, 0)],
+                          levels[np.maximum(d.nb, 0)], 0).max(axis=1)
+            low = cand & (levels < nl - 1)
+            if not low.any():
+                break
+            levels[low] = nl[low] - 1
+
+
+def _qcrop(cage, faces, rings):
+    from .cage_ops import delete_faces
+    fi = cage.face_indices.reshape(-1, 4)
+    v = np.zeros(cage.n_vertices, dtype=bool)
+    v[fi[faces].ravel()] = True
+    for _ in range(rings):
+        v[fi[v[fi].any(axis=1)].ravel()] = True
+    inside = v[fi].all(axis=1) | faces
+    if inside.all():
+        return cage, np.arange(cage.n_faces)
+    ed = delete_faces(cage, np.flatnonzero(~inside))
+    return ed.cage, ed.face_map
+
+
+def _qcross(d, groups, fitted, active):
+    """Side curves of fitted faces along active neighbours, cut in two: rows ``(start, end, n,
+    poles)`` in both directions, keyed by the exact limit points at the child side's ends."""
+    from .loop_patches import _split_half
+    out = []
+    N = d.N
+    for r, _a0, _a2, faces, poles in groups:
+        n = 1 << r
+        p = n + 3
+        slots = _boundary_slots(p)
+        for q, f in enumerate(faces.tolist()):
+            if not fitted[f]:
+                continue
+            for k in range(4):
+                nbr = d.nb[f, k]
+                if nbr < 0 or not active[nbr]:
+                    continue
+                gi, gj = _side_points(None, k, N)
+                v0, vm, v1 = d.G[f, gi[[0, N // 2, N]], gj[[0, N // 2, N]]]
+                a, b = slots[k]
+                c = poles[q, a, b]
+                (m, left), (_, right) = _split_half(n, c)      # right: from the end back
+                for s0, s1, cc in ((v0, vm, left), (v1, vm, right)):
+                    out.append((d.P[s0], d.P[s1], m, cc))
+                    out.append((d.P[s1], d.P[s0], m, cc[::-1].copy()))
+    return out
+
+
+def _qmatch(d, cand, rows, eps):
+    from scipy.spatial import cKDTree
+    if not rows:
+        return {}
+    tree = cKDTree(np.array([np.concatenate([a, b]) for a, b, _, _ in rows]))
+    faces = np.flatnonzero(cand)
+    out = {}
+    for k in range(4):
+        gi, gj = _side_points(None, k, d.N)
+        q = np.concatenate([d.P[d.G[faces, gi[0], gj[0]]], d.P[d.G[faces, gi[-1], gj[-1]]]],
+                           axis=1)
+        dist, idx = tree.query(q, distance_upper_bound=eps)
+        for f, ok, i in zip(faces.tolist(), np.isfinite(dist), idx.tolist()):
+            if ok:
+                out[(f, k)] = rows[i][2:]
+    return out
+
+
+def _qside_samples(d, groups, fitted):
+    i, j = np.meshgrid(np.arange(d.Nc + 1), np.arange(d.Nc + 1), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+    side = (i == 0) | (j == 0) | (i == d.Nc) | (j == d.Nc)
+    i, j = i[side], j[side]
+    pts, nrms = [], []
+    for r, a0, a2, faces, poles in groups:
+        faces_f = faces[fitted[faces]]
+        if not len(faces_f):
+            continue
+        s, t = _reparam(i / d.Nc, j / d.Nc, a0, a2)
+        kn = uniform_knots(1 << r)
+        Bs, Bt = basis_matrix(kn, DEGREE, s), basis_matrix(kn, DEGREE, t)
+        dBs, dBt = basis_matrix(kn, DEGREE, s, 1), basis_matrix(kn, DEGREE, t, 1)
+        flat = poles[fitted[faces]].reshape(len(faces_f), -1, 3)
+        m = len(s)
+        Su = np.matmul((dBs[:, :, None] * Bt[:, None, :]).reshape(m, -1), flat)
+        Sv = np.matmul((Bs[:, :, None] * dBt[:, None, :]).reshape(m, -1), flat)
+        vid = d.Gc[faces_f][:, i, j]
+        ok = ~d.skip[vid]
+        pts.append(d.P[vid][ok])
+        nrms.append(np.cross(Su, Sv)[ok])
+    return pts, nrms
+
+
+def _active(d, cand, bad):
+    """Faces refined at the next level: the ``bad`` ones and every face at an extraordinary
+    vertex of a bad face, closed so that no fitted face has a side ending at an extraordinary
+    vertex of a refined one (its curve could not be cut there): ``(active, graded vertices)``."""
+    grade = np.zeros(len(d.graded), dtype=bool)
+    grade[d.fi[bad].ravel()] = True
+    grade &= d.graded
+    active = bad.copy()
+    while True:
+        active |= cand & grade[d.fi].any(axis=1)
+        more = np.zeros_like(grade)
+        more[d.fi[active].ravel()] = True
+        more &= d.graded & ~grade
+        if not more.any():
+            return active, grade
+        grade |= more
+
+
+#: most levels of local refinement at an extraordinary vertex
+MAX_GRADE = 7
+CROP_RINGS = 3
+
+
+def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5, max_level=1,
+              max_grade=MAX_GRADE, grade_level=1):
     """:class:`.loop_patches.FittedSet` of bicubic faces fitted to the limit of ``cage`` under a
-    primal quad scheme (module docstring); ``max_level`` bounds the spans (``2^max_level``)."""
+    primal quad scheme (module docstring); ``max_level`` bounds the spans (``2^max_level``).
+
+    Graded regions (as for Loop, :func:`.loop_patches.fit_loop`): where the faces around a smooth
+    extraordinary vertex stay out of tolerance, they are refined by the scheme's rules (knots
+    carried) in a cropped copy, up to ``max_grade`` times: the three children away from the
+    vertex are fitted at the next level (spans up to ``2^grade_level``), the one at the vertex
+    goes on; a coarse face's side along a refined neighbour is cut in two by knot insertion and
+    given to the two children there (C0, T-junctions that sewing cuts)."""
+    from scipy.spatial import cKDTree
+
     from . import subdivide
-    from .schemes._sharp import effective_edge_sharpness, effective_vertex_sharpness
+    from .loop_patches import _angle as angle
     if scheme not in PRIMAL:
         raise CageError(f"fitted quad faces are for {', '.join(PRIMAL)}, not {scheme}")
     size = max(cage.bounding_size(), 1e-300)
     tol = 1e-4 * size if tolerance is None else float(tolerance)
     base = subdivide(cage, scheme, 1)
     fit_level = max(4, max_level + 3)
-    check = fit_level + 1
-    fine = subdivide(base, scheme, check, limit=True)
-    Gc = quad_table(base.n_faces, check, fine.face_indices)
-    G = Gc[:, ::2, ::2]
-    N, Nc = 1 << fit_level, 1 << check
-    P, NRM = np.asarray(fine.points, float), np.asarray(fine.normals, float)
-    fi = base.face_indices.reshape(-1, 4)
-    special = np.zeros(base.n_vertices, dtype=bool)
-    sharp = np.asarray(effective_edge_sharpness(base)) > 0
-    special[base.edges[sharp].ravel()] = True
-    special |= np.asarray(effective_vertex_sharpness(base)) > 0
-    special |= np.asarray(base.topology.boundary_vertex_mask)
-    alpha = np.where(special, 1.0, np.round(cc_exponent(base.valence), 6))
-    A = alpha[fi]
-    A[:, [1, 3]] = 1.0                   # edge points of the first level: valence 4
-    smooth_v = (~special).astype(float)
-    # normals are one-sided on creases: not checked at limit points on sharp vertices/edges
-    skip = np.zeros(len(P), dtype=bool)
-    hard = np.asarray(effective_edge_sharpness(fine)) >= 10
-    hard &= ~fine.topology.boundary_edge_mask
-    skip[fine.edges[hard].ravel()] = True
-    skip[np.asarray(effective_vertex_sharpness(fine)) >= 10] = True
-    if scheme == "nurss-cubic":        # zero intervals: C1 ridges / C0 creases along edges
-        skip[fine.edges[fine.edge_knot() <= 0].ravel()] = True
-    t = base.topology
-    skip[np.flatnonzero(t.boundary_vertex_mask & (t.vertex_face_count == 1))] = True
-    nb = _neighbours(base)
-    holes = np.asarray(base.face_holes)
-    levels = np.zeros(base.n_faces, dtype=np.int64)
-    rounds = 0
-    while True:
-        rounds += 1
-        groups = fit_faces(P, NRM, G, N, levels, A, nb, smooth_v, fi)
-        dev, ang, g1 = _measure(groups, P, NRM, Gc, Nc, skip)
-        dev[holes], ang[holes], g1[holes] = 0, 0, 0
-        bad = ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance)) & (levels < max_level)
-        if not bad.any():
-            break
-        levels[bad] += 1
-        while True:
-            nl = np.where(nb >= 0, levels[np.maximum(nb, 0)], 0).max(axis=1)
-            low = levels < nl - 1
-            if not low.any():
-                break
-            levels[low] = nl[low] - 1
+    d = _QLevel(base, scheme, fit_level, np.arange(base.n_faces))
+    nf = base.n_faces
+    cand = d.keep.copy()
+    groups, dev, ang, g1, levels0, rounds = _qrounds(
+        d, cand, np.zeros(nf, dtype=np.int64), {}, tol, angular_tolerance, max_level)
+    bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
+    active, grade = _active(d, cand, bad if max_grade > 0 else bad & False)
+    done = [(d, groups, cand & ~active, dev, ang, g1)]
+    gfit = grade_level + 2             # 4 samples a span per side, 8 at the check
+    j = 0
+    while active.any():
+        j += 1
+        rows = _qcross(d, groups, cand & ~active, active)
+        sub, fmap = _qcrop(d.cage, active, CROP_RINGS)
+        kept = fmap >= 0
+        sroot = np.empty(sub.n_faces, dtype=np.int64)
+        sroot[fmap[kept]] = d.root[kept]
+        sact = np.zeros(sub.n_faces, dtype=bool)
+        sact[fmap[active]] = True
+        ref = subdivide(sub, scheme, 1)
+        croot, ccand = np.repeat(sroot, 4), np.repeat(sact, 4)
+        nxt, fmap2 = _qcrop(ref, ccand, CROP_RINGS)
+        kept2 = fmap2 >= 0
+        root2 = np.empty(nxt.n_faces, dtype=np.int64)
+        root2[fmap2[kept2]] = croot[kept2]
+        cand = np.zeros(nxt.n_faces, dtype=bool)
+        cand[fmap2[ccand]] = True
+        d = _QLevel(nxt, scheme, gfit, root2)
+        cand &= d.keep
+        ov = _qmatch(d, cand, rows, 1e-9 * size)
+        lv = np.zeros(nxt.n_faces, dtype=np.int64)
+        for (f, _k), (m, _c) in ov.items():
+            lv[f] = max(lv[f], int(np.log2(m)))
+        groups, dev, ang, g1, lv, rr = _qrounds(d, cand, lv, ov, tol, angular_tolerance,
+                                                max(grade_level, int(lv.max(initial=0))))
+        rounds += rr
+        bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
+        active, _ = _active(d, cand, bad if j < max_grade else bad & False)
+        done.append((d, groups, cand & ~active, dev, ang, g1))
     patches = []
-    for r, _a0, _a2, faces, poles in groups:
-        kn = uniform_knots(1 << r)
-        for q, f in enumerate(faces.tolist()):
-            if not holes[f]:
-                patches.append(FittedPatch(poles[q], kn, kn, triangle=f, corner=-1))
-    patches.sort(key=lambda q: q.triangle)
-    rep = FitReport(max_dev=float(dev.max(initial=0)), max_angle=float(ang.max(initial=0)),
-                    max_g1=float(g1.max(initial=0)), tri_dev=dev, tri_angle=np.maximum(ang, g1),
-                    levels=levels, fit_level=fit_level, check_level=check + 1, tolerance=tol,
+    max_dev = max_ang = max_g1 = 0.0
+    tri_dev, tri_ang = np.zeros(nf), np.zeros(nf)
+    grade_counts, pts, nrms = [], [], []
+    for g, (dl, grp, fitted, dv, an, gg) in enumerate(done):
+        max_dev = max(max_dev, float(dv[fitted].max(initial=0)))
+        max_ang = max(max_ang, float(an[fitted].max(initial=0)))
+        max_g1 = max(max_g1, float(gg[fitted].max(initial=0)))
+        np.maximum.at(tri_dev, dl.root, np.where(fitted, dv, 0))
+        np.maximum.at(tri_ang, dl.root, np.where(fitted, np.maximum(an, gg), 0))
+        grade_counts.append(int(fitted.sum()))
+        for r, _a0, _a2, faces, poles in grp:
+            kn = uniform_knots(1 << r)
+            for q, f in enumerate(faces.tolist()):
+                if fitted[f]:
+                    patches.append(FittedPatch(poles[q], kn, kn, triangle=int(dl.root[f]),
+                                               corner=-1, grade=g))
+        if len(done) > 1:
+            a, b = _qside_samples(dl, grp, fitted)
+            pts += a
+            nrms += b
+    cross = 0.0
+    if len(done) > 1:
+        X, Nn = np.concatenate(pts), np.concatenate(nrms)
+        dist, idx = cKDTree(X).query(X, k=8, distance_upper_bound=1e-9 * size)
+        for c in range(1, 8):
+            ok = np.isfinite(dist[:, c])
+            if ok.any():
+                cross = max(cross, float(angle(Nn[ok], Nn[idx[ok, c]]).max()))
+        max_g1 = max(max_g1, cross)
+    patches.sort(key=lambda q: (q.grade, q.triangle))
+    rep = FitReport(max_dev=max_dev, max_angle=max_ang, max_g1=max_g1, tri_dev=tri_dev,
+                    tri_angle=tri_ang, levels=levels0, fit_level=fit_level,
+                    check_level=fit_level + 2, tolerance=tol,
                     angular_tolerance=float(angular_tolerance), rounds=rounds,
-                    extra={"level_counts": np.bincount(levels[~holes]).tolist()})
+                    extra={"level_counts": np.bincount(levels0[done[0][0].keep]).tolist(),
+                           "grade_counts": grade_counts, "cross_level_g1": cross,
+                           "graded_vertices": int(grade.sum())})
     return FittedSet(patches, scheme, cage, rep)

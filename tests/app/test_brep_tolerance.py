@@ -171,8 +171,9 @@ def test_mesh_by_deviation_refuses_bad_values(tmp_path):
 
 def test_nurss_with_unequal_intervals_at_extraordinary_vertices_gets_fitted_faces(tmp_path):
     """The exact patches refuse this cage (unequal intervals around the cube's corners); the
-    fitted faces make a valid solid whose reported deviation OCCT confirms against the core's
-    limit points one level below the fit's own check."""
+    fitted faces (graded at the corners) make a valid solid within the default tolerances, which
+    OCCT confirms against the core's limit points (the deviation, and the normals on both sides
+    of every shared edge)."""
     from SubdivWorkbench.core import CageError
     from SubdivWorkbench.core import bspline_patches as bp
     q = example("cube")
@@ -183,10 +184,14 @@ def test_nurss_with_unequal_intervals_at_extraordinary_vertices_gets_fitted_face
         bp.extract_patches(cage, "nurss-cubic")
     shape, info = brep_fit.build_shape_within(cage, "nurss-cubic")
     assert shape.ShapeType == "Solid" and shape.isValid()
-    assert len(shape.Faces) == 24 and "exact_refused" in info
-    deep = subdivide(cage, "nurss-cubic", info["check_level"] + 1, limit=True).points
-    assert occt_distance(shape, deep, n=300) <= 1.2 * info["max_dev"] + 1e-9
-    assert info["max_dev"] < 1e-2 * cage.bounding_size()
+    assert len(shape.Faces) > 24 and "exact_refused" in info
+    assert info["within"], info["regions"]
+    size = cage.bounding_size()
+    deep = subdivide(cage, "nurss-cubic", 6, limit=True).points
+    assert occt_distance(shape, deep, n=300) <= 1e-4 * size
+    rep = sw.continuity_report(shape)
+    assert rep["free_edges"] == 0 and rep["max_gap"] < 1e-6 * size
+    assert rep["max_angle"] <= 0.5 + 0.1
     back = Part.read(brep.export(shape, tmp_path / "nurss.step"))
     assert len(back.Faces) == len(shape.Faces)
     assert abs(back.Volume - shape.Volume) / shape.Volume < 1e-6

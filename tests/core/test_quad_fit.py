@@ -38,3 +38,74 @@ def test_regular_cage_is_reproduced():
     assert fs.report.within
     assert fs.report.max_dev < 1e-8 * cage.bounding_size()
     assert fs.report.max_g1 < 1e-5
+
+
+def _cube_with_unequal_knots(seed=3):
+    q = io.read(os.path.join(EXAMPLES, "cube.obj"))
+    rng = np.random.default_rng(seed)
+    knots = {(int(a), int(b)): float(rng.uniform(0.5, 2)) for a, b in q.edges.tolist()}
+    o = q.face_offsets
+    faces = [q.face_indices[o[i]:o[i + 1]].tolist() for i in range(q.n_faces)]
+    return Cage(q.points, faces, knots=knots)
+
+
+def _surface_errors(cage, fs, level=8):
+    """Every face on a 9 x 9 parameter grid (scipy's basis) against the core's NURSS limit
+    ``level`` levels down: distance to the tangent plane of the nearest limit point, and the
+    angle to its normal (independent of the fit's sampling and parameterisation)."""
+    from scipy.interpolate import BSpline
+    from scipy.spatial import cKDTree
+    deep = subdivide(cage, "nurss-cubic", level, limit=True)
+    w = np.linspace(0, 1, 9)
+    X, N = [], []
+    for p in fs.patches:
+        b = BSpline(p.uknots, np.eye(len(p.uknots) - 4), 3)
+        B, dB = b(w), b.derivative()(w)
+        X.append(np.einsum("ia,abc,jb->ijc", B, p.poles, B).reshape(-1, 3))
+        N.append(np.cross(np.einsum("ia,abc,jb->ijc", dB, p.poles, B),
+                          np.einsum("ia,abc,jb->ijc", B, p.poles, dB)).reshape(-1, 3))
+    X, N = np.concatenate(X), np.concatenate(N)
+    _, i = cKDTree(deep.points).query(X)
+    n = deep.normals[i] / np.linalg.norm(deep.normals[i], axis=1)[:, None]
+    from SubdivWorkbench.core.loop_patches import _angle
+    return np.abs(np.einsum("ij,ij->i", X - deep.points[i], n)).max(), _angle(N, n).max()
+
+
+def test_unequal_intervals_at_extraordinary_vertices_are_graded_within_tolerance():
+    """Unequal knot intervals around the cube's valence-3 corners: no exact patches, and one fit
+    level is ~1e-3 of the size and degrees off near the corners; the graded regions bring it
+    within 1e-4 of the size and 0.5 deg, measured on the faces independently."""
+    cage = _cube_with_unequal_knots()
+    tol = 1e-4 * cage.bounding_size()
+    flat = qf.fit_quads(cage, "nurss-cubic", tol, 0.5, max_grade=0)
+    assert not flat.report.within
+    fs = qf.fit_quads(cage, "nurss-cubic", tol, 0.5)
+    assert fs.report.within, (fs.report.max_dev, fs.report.max_angle, fs.report.max_g1)
+    assert len(fs.report.extra["grade_counts"]) > 2
+    dev, ang = _surface_errors(cage, fs)
+    assert dev <= tol and ang <= 0.5 + 0.1
+    dev0, ang0 = _surface_errors(cage, flat)
+    assert dev0 > 3 * tol or ang0 > 1.0
+
+
+def test_graded_sides_are_the_same_curve():
+    """C0 also at the T-junctions of the graded regions: every side point of a face (sampled at
+    k/64) lies on a side of another face (sampled at k/128)."""
+    from scipy.spatial import cKDTree
+    cage = _cube_with_unequal_knots()
+    fs = qf.fit_quads(cage, "nurss-cubic", None, 0.5, max_grade=2)
+    assert max(p.grade for p in fs.patches) == 2
+
+    def sides(w):
+        out, owner = [], []
+        for i, p in enumerate(fs.patches):
+            for u, v in ((w, 0 * w), (1 + 0 * w, w), (w, 1 + 0 * w), (0 * w, w)):
+                out.append(p.evaluate(u, v))
+                owner.append(np.full(len(w), i))
+        return np.concatenate(out), np.concatenate(owner)
+
+    ref, ref_owner = sides(np.linspace(0, 1, 129))
+    q, q_owner = sides(np.linspace(0, 1, 65))
+    d, idx = cKDTree(ref).query(q, k=6)
+    nearest = np.where(ref_owner[idx] != q_owner[:, None], d, np.inf).min(axis=1)
+    assert nearest.max() < 1e-9 * cage.bounding_size()
