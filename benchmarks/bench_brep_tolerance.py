@@ -5,10 +5,11 @@ by chord deviation against uniform levels.
 
 - rook / bracket, Catmull-Clark at 1e-4 of the size and 0.5 deg: time against the fixed depth-3
   conversion, the depth chosen, the achieved maxima per region;
-- the same with random non-uniform cubic knots (about 10 % zeros) and Doo-Sabin / quadratic
-  knots: built or refused (item 2 of the issue is not done: refused cages are reported so);
-- Loop on the fan-triangulated rook within 1e-4 and 0.5 deg (target <= 10 s): time, achieved
-  maxima, whether within;
+- the same with random non-uniform cubic knots (no zeros, and about 10 % zeros; fitted faces,
+  graded at the extraordinary vertices) and Doo-Sabin: time, faces, achieved maxima, whether
+  within (or refused, reported so);
+- Loop on tri_blob and the fan-triangulated rook within 1e-4 and 0.5 deg (target <= 10 s for
+  the rook): time, faces, achieved maxima, whether within;
 - the rook's B-rep meshed by deviation at 1e-4 of its size against the uniform Catmull-Clark limit
   mesh of the same chord deviation (triangle counts; uniform deviation measured at face centres,
   where the chord is farthest from the limit: the distance from the mean of a face's four limit
@@ -50,7 +51,10 @@ def tolerance_rows(names=("bracket", "rook")):
         brep.build_shape(cage, "catmull-clark", depth=3)
         base = time.perf_counter() - t0
         for label, scheme, knots in (("uniform", "catmull-clark", None),
-                                     ("random cubic knots", "nurss-cubic", random_knots(cage)),
+                                     ("random cubic knots, no zeros", "nurss-cubic",
+                                      random_knots(cage, zeros=0.0)),
+                                     ("random cubic knots, 10 % zeros", "nurss-cubic",
+                                      random_knots(cage)),
                                      ("doo-sabin", "doo-sabin", None)):
             c = cage if knots is None else Cage(cage.points, [list(f) for f in _faces(cage)],
                                                 knots=knots)
@@ -60,10 +64,11 @@ def tolerance_rows(names=("bracket", "rook")):
                 took = time.perf_counter() - t0
                 row = dict(name=name, case=label, seconds=took, ratio=took / base,
                            within=info["within"], depth=info.get("depth"),
-                           regions=info["regions"], valid=shape.isValid())
+                           regions=info["regions"], valid=shape.isValid(),
+                           faces=len(shape.Faces))
                 print(f"{name} {label}: {took:.1f} s ({took / base:.2f}x the depth-3 "
-                      f"conversion), depth {row['depth']}, within {row['within']}: "
-                      f"{info['regions']}")
+                      f"conversion), {row['faces']} faces, valid {row['valid']}, depth "
+                      f"{row['depth']}, within {row['within']}: {info['regions']}")
             except CageError as exc:
                 row = dict(name=name, case=label, refused=str(exc)[:120])
                 print(f"{name} {label}: refused: {str(exc)[:120]}")
@@ -76,11 +81,11 @@ def _faces(cage):
     return [cage.face_indices[o[i]:o[i + 1]].tolist() for i in range(cage.n_faces)]
 
 
-def loop_row():
+def loop_row(name="rook"):
     from SubdivWorkbench.app import brep_fit
     from SubdivWorkbench.core import Cage
-    q = _cage("rook")
-    cage = Cage(q.points, q.triangles())
+    q = _cage(name)
+    cage = q if (q.face_sizes == 3).all() else Cage(q.points, q.triangles())
     t0 = time.perf_counter()
     shape, info = brep_fit.build_shape_within(cage, "loop")
     took = time.perf_counter() - t0
@@ -88,12 +93,14 @@ def loop_row():
     row = dict(triangles=cage.n_faces, faces=len(shape.Faces), seconds=took, target_s=10.0,
                fit_s=info["patches_s"], sew_s=info["sew_s"], max_dev_rel=info["max_dev"] / size,
                max_angle=info["fit_angle"], max_g1=info["fit_g1"], within=info["within"],
-               levels=info["level_counts"], type=shape.ShapeType, valid=shape.isValid())
-    print(f"Loop rook: {cage.n_faces} triangles -> {row['faces']} faces ({row['type']}, valid "
+               levels=info["level_counts"], type=shape.ShapeType, valid=shape.isValid(),
+               grades=info.get("grade_counts"))
+    print(f"Loop {name}: {cage.n_faces} triangles -> {row['faces']} faces ({row['type']}, valid "
           f"{row['valid']}) in {took:.1f} s (fit {row['fit_s']:.1f} s, sewing "
           f"{row['sew_s']:.1f} s; target 10 s); deviation {row['max_dev_rel']:.1e} x size, "
           f"normals {row['max_angle']:.2f} deg, across edges {row['max_g1']:.2f} deg; within "
-          f"1e-4 / 0.5 deg: {row['within']}; triangles per level {row['levels']}")
+          f"1e-4 / 0.5 deg: {row['within']}; triangles per level {row['levels']}, fitted "
+          f"triangles per graded level {row['grades']}")
     return row
 
 
@@ -144,7 +151,7 @@ def run(quick=False):
     out = {}
     if not quick:
         out["tolerance"] = tolerance_rows()
-    out["loop"] = loop_row()
+    out["loop"] = [loop_row("tri_blob"), loop_row("rook")]
     out["mesh"] = mesh_row()
     return out
 

@@ -2,9 +2,12 @@
 ``SubdivShape`` calls with its ``Tolerance`` / ``AngularTolerance``.
 
 - Loop: B-spline faces fitted to the limit (:mod:`..core.loop_patches`), refined per triangle
-  until the distance to the core's exact limit points and the normal angles (to the limit normals
-  and between faces across smooth edges) are within the tolerances, or the finest fit is reached;
-  the achieved maxima are reported either way.
+  (spans, then graded corner regions at extraordinary vertices) until the distance to the core's
+  exact limit points and the normal angles (to the limit normals and between faces across smooth
+  edges) are within the tolerances, or the finest fit is reached; the achieved maxima are
+  reported either way.
+- Cubic NURSS cages the exact patches refuse: the same kind of fitted faces on the quads of the
+  first level (:mod:`..core.quad_fit`), graded the same way.
 - The other schemes: the exact patches of :mod:`.brep` with the smallest corner-cell ``depth`` (up
   to ``max_depth``) whose normal deviation along the spokes of the extraordinary corners is within
   the angular tolerance and whose corner-cell gap is within the positional one.
@@ -85,9 +88,10 @@ def build_fitted_quads(cage, scheme, tolerance, angular_tolerance=DEFAULT_ANGLE,
                 max_dev_rel=r.max_dev / size, fit_angle=r.max_angle, fit_g1=r.max_g1,
                 tolerance_abs=tolerance, angular_tolerance=float(angular_tolerance),
                 within=bool(r.within), level_counts=r.extra.get("level_counts"),
-                check_level=r.check_level)
+                check_level=r.check_level, grade_counts=r.extra.get("grade_counts"))
     info["regions"] = {"fitted": {"faces": len(fs.patches), "max_dev": r.max_dev,
-                                  "max_angle": r.max_angle, "max_g1": r.max_g1}}
+                                  "max_angle": r.max_angle, "max_g1": r.max_g1,
+                                  "graded_levels": len(r.extra.get("grade_counts", [0])) - 1}}
     if not info["valid"]:
         raise CageError(f"B-rep: the sewn shape is not valid ({info})")
     return shape, info
@@ -101,7 +105,8 @@ def build_shape_within(cage, scheme, tolerance=None, angular_tolerance=DEFAULT_A
     if scheme == "loop":
         shape, info = build_loop_shape(cage, tolerance, angular_tolerance, solid)
         info["regions"] = {"fitted": {"faces": info["fitted"], "max_dev": info["max_dev"],
-                                      "max_angle": info["fit_angle"], "max_g1": info["fit_g1"]}}
+                                      "max_angle": info["fit_angle"], "max_g1": info["fit_g1"],
+                                      "graded_levels": len(info.get("grade_counts") or [0]) - 1}}
         return shape, info
     tol = tolerance_of(cage, tolerance)
     size = max(cage.bounding_size(), 1e-300)
@@ -169,8 +174,8 @@ def status_text(info, seconds):
     head = f"{info['type']}, {info['faces']} B-spline faces from {info['cage_faces']} cage faces"
     parts = []
     for name, reg in info.get("regions", {}).items():
-        bits = [f"{k.replace('_', ' ')} {v:.2e}" if isinstance(v, float) else f"{k} {v}"
-                for k, v in reg.items()]
+        bits = [f"{k.replace('_', ' ')} {v:.2e}" if isinstance(v, float) else
+                f"{k.replace('_', ' ')} {v}" for k, v in reg.items()]
         parts.append(f"{name}: " + ", ".join(bits))
     within = "within" if info.get("within") else "NOT within"
     return (f"{head}; {'; '.join(parts)}; {within} {info['tolerance_abs']:.2e} and "

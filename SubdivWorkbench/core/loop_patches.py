@@ -687,7 +687,7 @@ def _edge_samples(d, groups, fitted):
 #: at valence 3, falls faster at the others)
 MAX_GRADE = 9
 #: vertex rings kept around the refined region (its limit points must not see the crop's rim)
-CROP_RINGS = 3
+CROP_RINGS = 2
 _DEBUG = False
 
 
