@@ -581,21 +581,35 @@ def _touching(fi, vmask):
     return vmask[fi].any(axis=1)
 
 
-def _crop(cage, faces, rings):
-    """The faces of ``cage`` within ``rings`` vertex rings of ``faces`` (mask), as a cage of their
-    own (sharpness and holes carried): ``(sub, face_map)`` (-1 for faces left out)."""
+def _crop(cage, faces, rings, k=3):
+    """The faces of ``cage`` (all ``k``-gons) within ``rings`` vertex rings of ``faces`` (mask), as
+    a cage of their own (sharpness, knots and holes carried): ``(sub, face_map)`` (-1 for faces
+    left out). Where the region would touch itself at a vertex only (non-manifold), every face
+    around that vertex is kept too."""
     from .cage_ops import delete_faces
-    fi = cage.face_indices.reshape(-1, 3)
+    fi = cage.face_indices.reshape(-1, k)
     v = np.zeros(cage.n_vertices, dtype=bool)
     v[fi[faces].ravel()] = True
     for _ in range(rings):
         near = v[fi].any(axis=1)
         v[fi[near].ravel()] = True
     inside = v[fi].all(axis=1) | faces
-    if inside.all():
-        return cage, np.arange(cage.n_faces)
-    ed = delete_faces(cage, np.flatnonzero(~inside))
-    return ed.cage, ed.face_map
+    for _ in range(20):
+        if inside.all():
+            return cage, np.arange(cage.n_faces)
+        try:
+            ed = delete_faces(cage, np.flatnonzero(~inside))
+        except CageError as exc:
+            got = getattr(exc, "indices", None)
+            bad = np.asarray([] if got is None else got, dtype=np.int64).ravel()
+            if "non-manifold" not in str(exc) or not len(bad):
+                raise
+            hit = np.zeros(cage.n_vertices, dtype=bool)
+            hit[bad[(bad >= 0) & (bad < cage.n_vertices)]] = True
+            inside |= hit[fi].any(axis=1)
+            continue
+        return ed.cage, ed.face_map
+    raise CageError("B-rep grading: no manifold crop around the refined region")
 
 
 def _split_half(n, c):

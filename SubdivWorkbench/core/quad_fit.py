@@ -336,17 +336,8 @@ def _qrounds(d, cand, levels, overrides, tol, angular_tolerance, max_level):
 
 
 def _qcrop(cage, faces, rings):
-    from .cage_ops import delete_faces
-    fi = cage.face_indices.reshape(-1, 4)
-    v = np.zeros(cage.n_vertices, dtype=bool)
-    v[fi[faces].ravel()] = True
-    for _ in range(rings):
-        v[fi[v[fi].any(axis=1)].ravel()] = True
-    inside = v[fi].all(axis=1) | faces
-    if inside.all():
-        return cage, np.arange(cage.n_faces)
-    ed = delete_faces(cage, np.flatnonzero(~inside))
-    return ed.cage, ed.face_map
+    from .loop_patches import _crop
+    return _crop(cage, faces, rings, k=4)
 
 
 def _qcross(d, groups, fitted, active):
