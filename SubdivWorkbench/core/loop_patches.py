@@ -581,6 +581,34 @@ def _touching(fi, vmask):
     return vmask[fi].any(axis=1)
 
 
+def refine_set(fi, nb, graded, cand, bad, ang, half):
+    """Faces refined at the next level of the grading: the ``bad`` ones and every face at an
+    extraordinary vertex (``graded``) of a refined face, closed so that no fitted face has a side
+    ending at an extraordinary vertex of a refined one (its curve could not be cut there); a
+    fitted face along a refined one must have its normals within ``half`` the angular tolerance
+    of the limit (so that G1 across the levels is within it), else it is refined too.
+    ``(active, graded vertices)``."""
+    bad = bad.copy()
+    while True:
+        grade = np.zeros(len(graded), dtype=bool)
+        grade[fi[bad].ravel()] = True
+        grade &= graded
+        active = bad.copy()
+        while True:
+            active |= cand & grade[fi].any(axis=1)
+            more = np.zeros_like(grade)
+            more[fi[active].ravel()] = True
+            more &= graded & ~grade
+            if not more.any():
+                break
+            grade |= more
+        along = ((nb >= 0) & active[np.maximum(nb, 0)]).any(axis=1)
+        border = cand & ~active & along & (ang > half)
+        if not bad.any() or not border.any():
+            return active, grade
+        bad |= border
+
+
 def _crop(cage, faces, rings, k=3):
     """The faces of ``cage`` (all ``k``-gons) within ``rings`` vertex rings of ``faces`` (mask), as
     a cage of their own (sharpness, knots and holes carried): ``(sub, face_map)`` (-1 for faces
@@ -702,7 +730,6 @@ def _edge_samples(d, groups, fitted):
 MAX_GRADE = 9
 #: vertex rings kept around the refined region (its limit points must not see the crop's rim)
 CROP_RINGS = 2
-_DEBUG = False
 
 
 def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level=0,
@@ -739,23 +766,9 @@ def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level
     levels0 = np.full(nf, min_level, dtype=np.int64)
     groups, dev, ang, g1, levels0, rounds = _rounds(d, cand, levels0, {}, tol,
                                                     angular_tolerance, max_level)
-    # extraordinary vertices to grade: those with a triangle out of tolerance, and every other
-    # one sharing a triangle with one of them (no coarse edge ends at an extraordinary vertex)
     bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
-    grade = np.zeros(cage.n_vertices, dtype=bool)
-    grade[d.fi[bad].ravel()] = True
-    grade &= d.graded
-    if max_grade > 0:
-        while True:
-            more = np.zeros_like(grade)
-            more[d.fi[_touching(d.fi, grade)].ravel()] = True
-            more &= d.graded & ~grade
-            if not more.any():
-                break
-            grade |= more
-    else:
-        grade[:] = False
-    active = cand & _touching(d.fi, grade)
+    active, grade = refine_set(d.fi, d.nb, d.graded, cand, bad & (max_grade > 0), ang,
+                               angular_tolerance / 2)
     done = [(d, groups, cand & ~active, dev, ang, g1)]
     tri_dev, tri_ang = np.zeros(nf), np.zeros(nf)
     np.maximum.at(tri_dev, d.root, np.where(cand & ~active, dev, 0))
@@ -792,19 +805,9 @@ def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level
                                                max(grade_level, int(lv.max(initial=0))))
         rounds += rr
         bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
-        go = np.zeros(nxt.n_vertices, dtype=bool)
-        if j < max_grade:
-            go[d.fi[bad].ravel()] = True
-            go &= d.graded
-        active = cand & _touching(d.fi, go)
+        active, _ = refine_set(d.fi, d.nb, d.graded, cand, bad & (j < max_grade), ang,
+                               angular_tolerance / 2)
         fitted = cand & ~active
-        if _DEBUG:
-            val = np.asarray(d.cage.valence)
-            for vv in np.unique(val[d.graded]):
-                m = cand & _touching(d.fi, d.graded & (val == vv))
-                print(j, "valence", vv, "tris", int(m.sum()), "dev %.2e ang %.2f g1 %.2f"
-                      % (dev[m].max() / size, ang[m].max(), g1[m].max()), "levels",
-                      np.bincount(lv[m]).tolist(), "active", int((m & active).sum()))
         done.append((d, groups, fitted, dev, ang, g1))
         np.maximum.at(tri_dev, d.root, np.where(fitted, dev, 0))
         np.maximum.at(tri_ang, d.root, np.where(fitted, np.maximum(ang, g1), 0))

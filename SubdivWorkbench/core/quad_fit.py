@@ -321,8 +321,8 @@ def _qrounds(d, cand, levels, overrides, tol, angular_tolerance, max_level):
                            subset=cand, overrides=overrides)
         dev, ang, g1 = _measure(groups, d.P, d.NRM, d.Gc, d.Nc, d.skip)
         dev[~cand], ang[~cand], g1[~cand] = 0, 0, 0
-        bad = ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance)) & cand & \
-            (levels < max_level)
+        bad = (dev > tol) | (np.maximum(ang, g1) > angular_tolerance)
+        bad &= cand & (levels < max_level)
         if not bad.any():
             return groups, dev, ang, g1, levels, rounds
         levels[bad] += 1
@@ -411,26 +411,8 @@ def _qside_samples(d, groups, fitted):
     return pts, nrms
 
 
-def _active(d, cand, bad):
-    """Faces refined at the next level: the ``bad`` ones and every face at an extraordinary
-    vertex of a bad face, closed so that no fitted face has a side ending at an extraordinary
-    vertex of a refined one (its curve could not be cut there): ``(active, graded vertices)``."""
-    grade = np.zeros(len(d.graded), dtype=bool)
-    grade[d.fi[bad].ravel()] = True
-    grade &= d.graded
-    active = bad.copy()
-    while True:
-        active |= cand & grade[d.fi].any(axis=1)
-        more = np.zeros_like(grade)
-        more[d.fi[active].ravel()] = True
-        more &= d.graded & ~grade
-        if not more.any():
-            return active, grade
-        grade |= more
-
-
 #: most levels of local refinement at an extraordinary vertex
-MAX_GRADE = 7
+MAX_GRADE = 9
 CROP_RINGS = 3
 
 
@@ -449,6 +431,7 @@ def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5,
 
     from . import subdivide
     from .loop_patches import _angle as angle
+    from .loop_patches import refine_set
     if scheme not in PRIMAL:
         raise CageError(f"fitted quad faces are for {', '.join(PRIMAL)}, not {scheme}")
     size = max(cage.bounding_size(), 1e-300)
@@ -461,7 +444,8 @@ def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5,
     groups, dev, ang, g1, levels0, rounds = _qrounds(
         d, cand, np.zeros(nf, dtype=np.int64), {}, tol, angular_tolerance, max_level)
     bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
-    active, grade = _active(d, cand, bad if max_grade > 0 else bad & False)
+    active, grade = refine_set(d.fi, d.nb, d.graded, cand, bad & (max_grade > 0), ang,
+                               angular_tolerance / 2)
     done = [(d, groups, cand & ~active, dev, ang, g1)]
     gfit = grade_level + 2             # 4 samples a span per side, 8 at the check
     j = 0
@@ -492,7 +476,8 @@ def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5,
                                                 max(grade_level, int(lv.max(initial=0))))
         rounds += rr
         bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
-        active, _ = _active(d, cand, bad if j < max_grade else bad & False)
+        active, _ = refine_set(d.fi, d.nb, d.graded, cand, bad & (j < max_grade), ang,
+                               angular_tolerance / 2)
         done.append((d, groups, cand & ~active, dev, ang, g1))
     patches = []
     max_dev = max_ang = max_g1 = 0.0
