@@ -728,6 +728,26 @@ def _edge_samples(d, groups, fitted):
 #: most levels of local refinement at an extraordinary vertex (the normal error halves per level
 #: at valence 3, falls faster at the others)
 MAX_GRADE = 9
+#: largest limit-point refinement of one graded level (faces at its check level; the core's
+#: own output-size guard may stop it earlier)
+GRADE_BUDGET = 3e7
+
+
+def _next_level(make, n_faces, fit_level, budget=None):
+    """The next graded level (``make()``), or None where its check refinement would pass the
+    budget or the core refuses it for its size (grading stops there; the report says what was
+    achieved)."""
+    budget = GRADE_BUDGET if budget is None else budget
+    if n_faces * 4.0 ** (fit_level + 1) > budget:
+        return None
+    try:
+        return make()
+    except CageError as exc:
+        if "output size" in str(exc) or "memory" in str(exc):
+            return None
+        raise
+
+
 #: vertex rings kept around the refined region (its limit points must not see the crop's rim)
 CROP_RINGS = 2
 
@@ -792,11 +812,14 @@ def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level
         kept2 = fmap2 >= 0
         root2 = np.empty(nxt.n_faces, dtype=np.int64)
         root2[fmap2[kept2]] = croot[kept2]
-        cand = np.zeros(nxt.n_faces, dtype=bool)
-        cand[fmap2[ccand]] = True
+        cand2 = np.zeros(nxt.n_faces, dtype=bool)
+        cand2[fmap2[ccand]] = True
         del snf
-        d = _Level(nxt, gfit, options, root2)
-        cand &= d.keep
+        d2 = _next_level(lambda: _Level(nxt, gfit, options, root2), nxt.n_faces, gfit)
+        if d2 is None:                 # over the budget: the last level's faces all kept
+            done[-1] = (d, groups, cand, dev, ang, g1)
+            break
+        d, cand = d2, cand2 & d2.keep
         ov = _match_overrides(d, cand, rows, 1e-9 * size)
         lv = np.zeros(nxt.n_faces, dtype=np.int64)
         for (t, _k, _w), (m, _c) in ov.items():

@@ -431,7 +431,7 @@ def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5,
 
     from . import subdivide
     from .loop_patches import _angle as angle
-    from .loop_patches import refine_set
+    from .loop_patches import _next_level, refine_set
     if scheme not in PRIMAL:
         raise CageError(f"fitted quad faces are for {', '.join(PRIMAL)}, not {scheme}")
     size = max(cage.bounding_size(), 1e-300)
@@ -464,10 +464,13 @@ def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5,
         kept2 = fmap2 >= 0
         root2 = np.empty(nxt.n_faces, dtype=np.int64)
         root2[fmap2[kept2]] = croot[kept2]
-        cand = np.zeros(nxt.n_faces, dtype=bool)
-        cand[fmap2[ccand]] = True
-        d = _QLevel(nxt, scheme, gfit, root2)
-        cand &= d.keep
+        cand2 = np.zeros(nxt.n_faces, dtype=bool)
+        cand2[fmap2[ccand]] = True
+        d2 = _next_level(lambda: _QLevel(nxt, scheme, gfit, root2), nxt.n_faces, gfit)
+        if d2 is None:                 # over the budget: the last level's faces all kept
+            done[-1] = (d, groups, cand, dev, ang, g1)
+            break
+        d, cand = d2, cand2 & d2.keep
         ov = _qmatch(d, cand, rows, 1e-9 * size)
         lv = np.zeros(nxt.n_faces, dtype=np.int64)
         for (f, _k), (m, _c) in ov.items():

@@ -109,3 +109,21 @@ def test_graded_sides_are_the_same_curve():
     d, idx = cKDTree(ref).query(q, k=6)
     nearest = np.where(ref_owner[idx] != q_owner[:, None], d, np.inf).min(axis=1)
     assert nearest.max() < 1e-9 * cage.bounding_size()
+
+
+def test_grading_stops_at_its_budget_and_says_so(monkeypatch):
+    """A grading the budget does not allow (here: none beyond the first level) keeps every face of
+    the last level it made: a closed set of faces, reported not within."""
+    from scipy.spatial import cKDTree
+    cage = _cube_with_unequal_knots()
+    fs = qf.fit_quads(cage, "nurss-cubic", None, 0.5)
+    from SubdivWorkbench.core import loop_patches
+    monkeypatch.setattr(loop_patches, "GRADE_BUDGET", 1.0)
+    cut = qf.fit_quads(cage, "nurss-cubic", None, 0.5)
+    assert fs.report.within and not cut.report.within
+    assert len(cut.patches) == 24 and cut.report.extra["grade_counts"] == [24]
+    w = np.linspace(0, 1, 17)
+    pts = np.concatenate([p.evaluate(u, v) for p in cut.patches
+                          for u, v in ((w, 0 * w), (1 + 0 * w, w), (w, 1 + 0 * w), (0 * w, w))])
+    d, _ = cKDTree(pts).query(pts, k=2)
+    assert d[:, 1].max() < 1e-9 * cage.bounding_size()
