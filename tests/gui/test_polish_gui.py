@@ -15,6 +15,7 @@ EXPECTED = [
     "B-rep and curve results are visible, with icons; sources hidden and nested",
     "deleting a B-rep result shows its surface again",
     "a failed surface keeps its source visible and says why in one line",
+    "a failed B-rep conversion keeps its surface visible and says why in one line",
     "DebugTracebacks shows the full traceback",
     "ignored values: one note in Status and the report view; colours follow the scheme",
     "long work shows progress; Cancel keeps the previous result",
@@ -22,6 +23,7 @@ EXPECTED = [
     "menu: groups with separators, primitives and cage-file sub-menus; distinct icons",
     "export dialogs open in FreeCAD's last-used folder",
     "primitive panel: Quantity fields, scheme choice, tooltips, fits the combo view",
+    "panels and commands on a document without undo leave no undo step open",
     "Flat Lines draws the refined quads, not the triangle split",
     "translations in resources/translations are loaded for the user's language",
     "opening a saved document does not mark it modified; results stay visible",
@@ -30,7 +32,8 @@ EXPECTED = [
 
 class TestPolishGui(unittest.TestCase):
     def test_what_the_user_sees(self):
-        check_gui_script(self, "polish_gui_script.py", EXPECTED, timeout=400, tail=8)
+        check_gui_script(self, "polish_gui_script.py", EXPECTED, timeout=400, tail=8,
+                         keep_shots_env="SUBDIV_KEEP_SHOTS")
 
 
 if __name__ == "__main__":
