@@ -217,6 +217,9 @@ class PatchSet:
     deep: object = None                # bicubic: the faces around irregular rectangles, ``depth``
     #                                    levels down (cropped from the base)
     parts: list = None                 # semi-sharp cages: the PatchSet of each local level
+    corner_levels: int = 0             # bicubic: local levels below ``depth`` at the corners
+    local: object = None               # bicubic: (cage, corner half-edge per corner record) at
+    #                                    depth + corner_levels, cropped around the vertices
 
     @property
     def n_patches(self):
@@ -276,22 +279,28 @@ class _Classes:
         owner = np.repeat(np.arange(nv), counts)
         self.sector[r_he] = np.where(smooth_v[owner], counts[owner], -1)
         self.sector_id[r_he] = np.where(smooth_v[owner], 0, -1)
-        for v in np.flatnonzero(~smooth_v):
-            corners = r_he[r_off[v]:r_off[v + 1]]
-            m = len(corners)
-            # spoke k = outgoing edge of corner k; spoke k+1 = incoming edge of corner k (prev)
+        # the other vertices, all at once: corner k of a ring starts a new sector where spoke k
+        # (its outgoing edge) or spoke k (the incoming edge of corner k-1) is sharp; on a closed
+        # ring without a break between the last and the first corner the last sector wraps
+        # around to the first
+        sel = ~smooth_v[owner]
+        if sel.any():
+            corners, own = r_he[sel], owner[sel]
+            first = np.r_[True, own[1:] != own[:-1]]
             sh_out = self.sharp[he_edge[corners]]
             sh_in = self.sharp[he_edge[prev[corners]]]
-            labels = np.zeros(m, dtype=np.int64)
-            lab = 0
-            for k in range(1, m):
-                if sh_in[k - 1] or sh_out[k]:
-                    lab += 1
-                labels[k] = lab
-            if not bd[v] and not (sh_in[m - 1] or sh_out[0]):
-                labels[labels == labels[-1]] = 0          # the last sector wraps to the first
-            sizes = np.bincount(labels)
-            self.sector[corners] = sizes[labels]
+            brk = np.zeros(len(corners), dtype=np.int64)
+            brk[1:] = (sh_in[:-1] | sh_out[1:]) & ~first[1:]
+            labels = np.cumsum(brk)
+            start = np.flatnonzero(first)
+            labels -= np.repeat(labels[start], np.diff(np.r_[start, len(corners)]))
+            last = np.r_[start[1:], len(corners)] - 1
+            wrap = ~bd[own[start]] & ~(sh_in[last] | sh_out[start])
+            wl = np.repeat(np.where(wrap, labels[last], -1), np.diff(np.r_[start, len(corners)]))
+            labels = np.where(labels == wl, 0, labels)
+            key = own * (int(counts.max()) + 1) + labels
+            _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+            self.sector[corners] = cnt[inv]
             self.sector_id[corners] = labels
         v_of = t.face_indices
         self.corner_regular = (self.interior_regular[v_of]
@@ -310,6 +319,14 @@ class _Grid:
         self.org = t.face_indices
         self.face = t.he_face
         self.edge = t.he_edge
+        self._lists = None
+
+    def lists(self, cls):
+        """``(twin, next, prev, sharp per half-edge, face)`` as Python lists (walks of strips)."""
+        if self._lists is None:
+            self._lists = (self.twin.tolist(), self.nxt.tolist(), self.prv.tolist(),
+                           cls.sharp[self.edge].tolist(), self.face.tolist())
+        return self._lists
 
     def vertices(self, H):
         A, B = H.shape
@@ -424,34 +441,110 @@ def pack(cage, cls=None, holes=None, accept=None, refused=None, gallop=False):
     return rects
 
 
-def _gallop(g, cls, H, d, taken):
-    """``H`` grown in direction ``d`` by as many rows as stay valid (doubling, then bisection:
-    a sub-rectangle of a valid rectangle is valid), or None."""
-    def grow(H, k):
-        for _ in range(k):
-            H = _step(g, cls, H, d)
-            if H is None:
-                return None
-        return H
-
-    best, k = None, 1
-    while True:
-        H2 = grow(H, k) if best is None else grow(best[1], k - best[0])
-        if H2 is None or not _valid(g, cls, H2, taken):
-            break
-        best = (k, H2)
-        k *= 2
-    if best is None:
-        return None
-    lo, hi, Hlo = best[0], k, best[1]        # lo valid, hi not
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        H2 = grow(Hlo, mid - lo)
-        if H2 is not None and _valid(g, cls, H2, taken):
-            lo, Hlo = mid, H2
+def _walk(g, cls, H, d, taken, limit):
+    """Up to ``limit`` rows (columns) beyond side ``d`` of ``H`` that :func:`_step` would add
+    one by one, as far as the edges crossed are smooth interior edges and the faces reached are
+    free (not ``taken``, not in ``H`` nor reached before): ``H`` grown by them (one
+    concatenation), and their count. Plain Python on lists: a row is one or two faces wide."""
+    twin, nxt, prv, sharp, face = g.lists(cls)
+    seen = set(g.face[H].ravel().tolist())
+    last = (H[-1, :] if d == 0 else H[:, -1] if d == 1 else H[0, :] if d == 2 else
+            H[:, 0]).tolist()
+    rows = []
+    if len(last) == 1:                          # a strip one face wide: scalars
+        h = last[0]
+        tk = taken
+        while len(rows) < limit:
+            e = nxt[h] if d == 0 else nxt[nxt[h]] if d == 1 else prv[h] if d == 2 else h
+            tw = twin[e]
+            if tw < 0 or sharp[e]:
+                break
+            h = nxt[tw] if d == 0 else tw if d == 1 else prv[tw] if d == 2 else nxt[nxt[tw]]
+            f = face[h]
+            if tk[f] or f in seen:
+                break
+            seen.add(f)
+            rows.append([h])
+        last = None
+    while last is not None and len(rows) < limit:
+        if d == 0:
+            e = [nxt[h] for h in last]
+        elif d == 1:
+            e = [nxt[nxt[h]] for h in last]
+        elif d == 2:
+            e = [prv[h] for h in last]
         else:
-            hi = mid
-    return Hlo
+            e = last
+        tw = [twin[h] for h in e]
+        if min(tw) < 0 or any(sharp[h] for h in e):
+            break
+        if d == 0:
+            new = [nxt[h] for h in tw]
+        elif d == 1:
+            new = tw
+        elif d == 2:
+            new = [prv[h] for h in tw]
+        else:
+            new = [nxt[nxt[h]] for h in tw]
+        fl = [face[h] for h in new]
+        if any(taken[f] or f in seen for f in fl) or len(set(fl)) != len(fl):
+            break
+        seen.update(fl)
+        rows.append(new)
+        last = new
+    k = len(rows)
+    if not k:
+        return H, 0
+    R = np.array(rows, dtype=np.int64)         # (k, width)
+    if d == 0:
+        return np.concatenate([H, R], axis=0), k
+    if d == 1:
+        return np.concatenate([H, R.T], axis=1), k
+    if d == 2:
+        return np.concatenate([R[::-1], H], axis=0), k
+    return np.concatenate([R.T[:, ::-1], H], axis=1), k
+
+
+def _prefix(H, H0, d, j):
+    """``H0`` (a sub-grid of ``H`` at its side opposite ``d``) grown by the first ``j`` rows of
+    ``H`` beyond it in direction ``d``."""
+    A, B = H0.shape
+    if d == 0:
+        return H[:A + j]
+    if d == 1:
+        return H[:, :B + j]
+    if d == 2:
+        return H[H.shape[0] - A - j:]
+    return H[:, H.shape[1] - B - j:]
+
+
+def _gallop(g, cls, H, d, taken):
+    """``H`` grown in direction ``d`` by as many rows as stay valid, or None: rows are walked in
+    chunks of doubling length (:func:`_walk`) while the grown rectangle stays valid, then the
+    longest valid prefix of the last chunk is bisected (a sub-rectangle of a valid rectangle is
+    valid)."""
+    best, cur, chunk = 0, H, 1
+    while True:
+        full, k = _walk(g, cls, cur, d, taken, chunk)
+        if not k:
+            break
+        if not _valid(g, cls, full, taken):
+            lo, hi = best, best + k              # lo valid, hi not
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                if _valid(g, cls, _prefix(full, H, d, mid), taken):
+                    lo = mid
+                else:
+                    hi = mid
+            best = lo
+            break
+        best, cur = best + k, full
+        if k < chunk:
+            break
+        chunk *= 2
+    if best == 0:
+        return None
+    return _prefix(full, H, d, best)
 
 
 def refine_grid(H):
@@ -707,7 +800,8 @@ def _graded(n_cells, scale, depth, lo, hi):
 
 def _frozen(*arrays):
     for a in arrays:
-        a.setflags(write=False)
+        if isinstance(a, np.ndarray):
+            a.setflags(write=False)
     return arrays
 
 
@@ -729,10 +823,15 @@ def _reduction_uncached(n_level_cells, scale, depth, lo, hi):
         t_s, C_s = _reduction_uncached(_LONG, 1, 0, False, False)
         if not np.allclose(C_s[3:-3, 3:-3], np.eye(_LONG - 3), rtol=0, atol=1e-14):
             raise AssertionError("clamp of a uniform cubic is not local")
-        C = np.eye(N + 3)
-        C[:3], C[-3:] = 0.0, 0.0
-        C[:3, :_LONG + 3] = C_s[:3]
-        C[-3:, N - _LONG:] = C_s[-3:]
+        # sparse: an identity but for the three end rows (strips of thousands of cells)
+        import scipy.sparse as sp
+        head, tail = sp.coo_matrix(C_s[:3]), sp.coo_matrix(C_s[-3:])
+        mid = np.arange(3, N)
+        rows = np.concatenate([head.row, mid, tail.row + N])
+        cols = np.concatenate([head.col, mid, tail.col + N - _LONG])
+        vals = np.concatenate([head.data, np.ones(len(mid)), tail.data])
+        C = sp.csr_matrix((vals, (rows, cols)), shape=(N + 3, N + 3))
+        C.data.setflags(write=False)
         return np.concatenate([[0.0] * 4, np.arange(1, N, dtype=float), [float(N)] * 4]), C
     t_uniform = np.arange(-3, N + 4, dtype=float)
     t_c, C = clamp_matrix(t_uniform, DEGREE, 0.0, float(N))
@@ -749,10 +848,120 @@ def _reduction_uncached(n_level_cells, scale, depth, lo, hi):
     return t_g, R @ ins @ C
 
 
+# ---- knot removal where it is exact ------------------------------------------------------------
+#
+# Long strips (along semi-sharp creases, refined 8 levels locally) carry one knot span per face
+# of their level, though along the crease the surface is often the refinement of a coarser
+# spline. Every other interior knot is removed where that is exact (the removed spline inserted
+# back gives the poles to rounding), repeatedly: OCCT sews and checks far fewer spans.
+
+#: only patches with at least this many spans along a direction are tried
+REMOVE_SPANS = 32
+
+
+def _basis_in_finer(tau, fine):
+    key = (tau, fine)
+    hit = _IN_FINER.get(key)
+    if hit is None:
+        if len(_IN_FINER) > 4096:
+            _IN_FINER.clear()
+        from scipy.interpolate import BSpline
+        f = np.array(fine)
+        spans = np.unique(f)
+        x = (spans[:-1, None] + np.diff(spans)[:, None] *
+             (np.arange(1, 9) / 9.0)[None, :]).ravel()
+        target = np.nan_to_num(BSpline.basis_element(np.array(tau), extrapolate=False)(x))
+        B = np.stack([np.nan_to_num(BSpline.basis_element(f[i:i + 5], extrapolate=False)(x))
+                      for i in range(len(f) - 4)], 1)
+        hit = _IN_FINER[key] = np.linalg.lstsq(B, target, rcond=None)[0]
+    return hit
+
+
+_IN_FINER = {}
+
+
+def _removal_matrix(kf, kc):
+    """Sparse ``T`` with (fine poles) = ``T`` (coarse poles), ``kc`` a sub-multiset of ``kf``
+    (clamped cubic knot vectors): each coarse basis function inserted locally (one local solve
+    per distinct pattern of knots: the uniform interior columns share one)."""
+    import scipy.sparse as sp
+    lo, hi = kf[0], kf[-1]
+    nf, nc = len(kf) - 4, len(kc) - 4
+    j = np.arange(nc)
+    tau = kc[j[:, None] + np.arange(5)]                     # (nc, 5)
+    i0 = np.where(tau[:, 0] == lo, j, np.where(tau[:, 0] == hi, len(kf) - (len(kc) - j),
+                                               np.searchsorted(kf, tau[:, 0])))
+    i1 = np.searchsorted(kf, tau[:, 4], side="left") + (tau == tau[:, 4:5]).sum(1)
+    L = i1 - i0
+    k = np.arange(L.max())
+    idx = np.minimum(i0[:, None] + k, len(kf) - 1)
+    local = np.where(k < L[:, None], kf[idx] - tau[:, :1], -1.0)
+    keys = np.concatenate([tau - tau[:, :1], local, L[:, None]], 1)
+    uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    coef = []
+    for u in uniq:
+        n_loc = int(u[-1])
+        coef.append(_basis_in_finer(tuple(u[:5].tolist()), tuple(u[5:5 + n_loc].tolist())))
+    counts = L - 4
+    rows = np.repeat(i0, counts) + (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts,
+                                                                        counts))
+    cols = np.repeat(j, counts)
+    vals = np.concatenate([coef[i] for i in inv])
+    return sp.csr_matrix((vals, (rows, cols)), shape=(nf, nc))
+
+
+def _remove_knots_axis(knots, poles, axis, tol):
+    """``(knots, poles)`` with every other interior knot removed along ``axis`` while exact."""
+    import scipy.sparse.linalg as spl
+    P = np.moveaxis(poles, axis, 0)
+    shape = P.shape
+    F = P.reshape(shape[0], -1)
+    t = np.asarray(knots, dtype=float)
+    while True:
+        inner = t[4:-4]
+        if len(inner) < REMOVE_SPANS // 2:
+            break
+        done = False
+        for r in (1, 0):
+            kc = np.sort(np.concatenate([t[:4], inner[(1 - r)::2], t[-4:]]))
+            T = _removal_matrix(t, kc)
+            A = (T.T @ T).tocsc()
+            C = spl.spsolve(A, T.T @ F)
+            C = C.reshape(-1, F.shape[1]) if C.ndim == 1 else C
+            if np.abs(T @ C - F).max() <= tol:
+                t, F, done = kc, np.asarray(C), True
+                break
+        if not done:
+            break
+    out = F.reshape((len(t) - 4,) + shape[1:])
+    return t, np.ascontiguousarray(np.moveaxis(out, 0, axis))
+
+
+def remove_knots(patch, tol_rel=1e-12):
+    """Knots of a regular (not graded) ``patch`` removed where exact (see the comment above)."""
+    if any(patch.irregular) or patch.corner_cells:
+        return patch
+    tol = tol_rel * max(float(np.abs(patch.poles).max()), 1e-300)
+    if len(patch.uknots) - 7 >= REMOVE_SPANS:
+        patch.uknots, patch.poles = _remove_knots_axis(patch.uknots, patch.poles, 0, tol)
+    if len(patch.vknots) - 7 >= REMOVE_SPANS:
+        patch.vknots, patch.poles = _remove_knots_axis(patch.vknots, patch.poles, 1, tol)
+    return patch
+
+
 def _apply2(Mu, W, Mv):
-    """``Mu W Mv^T`` on a (a, b, 3) pole grid (two matrix products, not one 5-index einsum)."""
-    X = np.tensordot(Mu, W, axes=(1, 0))                   # (i, b, 3)
-    return np.ascontiguousarray(np.tensordot(Mv, X, axes=(1, 1)).transpose(1, 0, 2))
+    """``Mu W Mv^T`` on a (a, b, 3) pole grid (two matrix products, not one 5-index einsum; long
+    strips' matrices are sparse: :func:`_reduction_uncached`)."""
+    a, b = W.shape[:2]
+    X = _matmul(Mu, W.reshape(a, -1)).reshape(-1, b, 3)     # (i, b, 3)
+    i = X.shape[0]
+    Y = _matmul(Mv, X.transpose(1, 0, 2).reshape(b, -1)).reshape(-1, i, 3)
+    return np.ascontiguousarray(Y.transpose(1, 0, 2))
+
+
+def _matmul(M, X):
+    return np.asarray(M @ X)
 
 
 def _limit(sub, cage):
@@ -772,13 +981,21 @@ _CORNER_POLES = (((0, 0), (1, 0), (0, 1), (1, 1)),
                  ((0, -1), (0, -2), (1, -1), (1, -2)))
 
 
-def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, progress=None):
+#: default local levels of the corner cells below ``depth`` (see :func:`_grade_corners`)
+CORNER_LEVELS = 8
+
+
+def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, progress=None,
+                    corner_levels=None):
     """B-spline patches of the limit surface of ``cage`` (see the module docstring).
 
     depth : levels below the base level at which irregular corners are cut off (their corner
         cell is ``2^-depth`` of a base face; the G1 defect shrinks with it).
     pack_faces : merge rectangles of faces into one patch each (else one patch per base face).
     progress : ``progress(done, total)`` over the patches (cubic schemes), may raise to stop.
+    corner_levels : bicubic: the corner cells are graded this many levels further, locally
+        (:func:`_grade_corners`; default :data:`CORNER_LEVELS`): the approximated cell is
+        ``2^-(depth + corner_levels)`` of a base face.
     """
     scheme_key = str(scheme).strip().lower().replace("_", "-")
     if scheme_key in ("doo-sabin", "nurss-quadratic"):
@@ -798,6 +1015,9 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, prog
     depth = int(depth)
     if depth < 1:
         raise CageError("B-spline patches: depth must be >= 1")
+    cl = CORNER_LEVELS if corner_levels is None else int(corner_levels)
+    if not 0 <= cl <= 24:
+        raise CageError(f"B-spline patches: corner_levels must be 0..24, got {corner_levels!r}")
     sub = make_subdivider(scheme_key)
     if nonuniform:
         k0, base = 0, cage
@@ -806,13 +1026,13 @@ def extract_patches(cage, scheme="catmull-clark", depth=3, pack_faces=True, prog
     else:
         k0, base = base_cage(cage, scheme_key, semi=False)
         if len(undecayed_vertices(base)):
-            return _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces)
+            return _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces, cl)
     return _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform,
-                          progress=progress)
+                          progress=progress, corner_levels=cl)
 
 
 def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, only=None,
-                   progress=None):
+                   progress=None, corner_levels=0):
     """:func:`extract_patches` on a quad ``base`` (level ``k0``) with no finite sharpness at the
     corners of its faces; ``only``: a mask of the faces to convert (the others are left out)."""
     cls = _Classes(base)
@@ -861,7 +1081,7 @@ def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, o
         sharp_d = np.isinf(effective_edge_sharpness(deep))
     sharp_b = cls.sharp
     limit_pos, limit_nrm = _limit(sub, base)
-    patches, records = [], []
+    patches, records, corner_he = [], [], []
     scale = 2 ** depth
     for i, (H, irr) in enumerate(zip(rects, irregular_rect)):
         if progress is not None and i % 16 == 0:
@@ -918,11 +1138,20 @@ def _cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, nonuniform, o
                 in_e = int(g.edge[sides[k - 1][-1]])
                 records.append((len(patches) - 1, k, corners[k], int(cls.sector_id[ch[k]]),
                                 out_e, in_e))
+                corner_he.append(int(gd.corner_halfedges(Hd)[k]))
+    local = None
+    if records and corner_levels > 0:
+        local = _grade_corners(sub, patches, records, deep, np.array(corner_he), depth,
+                               corner_levels)
     spokes = _fix_corners(patches, records, limit_pos, limit_nrm, sharp_b, cls.corner_rule)
+    if tensor is None:
+        for patch in patches:
+            remove_knots(patch)
     irregular = np.unique([r[2] for r in records]).astype(np.int64) if records else \
         np.zeros(0, dtype=np.int64)
     return PatchSet(patches=patches, scheme=str(scheme), base_level=k0, depth=depth, base=base,
-                    irregular_vertices=irregular, spokes=spokes, deep=deep)
+                    irregular_vertices=irregular, spokes=spokes, deep=deep,
+                    corner_levels=corner_levels if local is not None else 0, local=local)
 
 
 # ---- semi-sharp creases: local refinement ---------------------------------------------------------
@@ -968,9 +1197,10 @@ def _live_faces(cage, among=None):
         live |= grow
 
 
-def _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces):
+def _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces, corner_levels=0):
     live = _live_faces(base)
-    parts = [_cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, False, only=~live)]
+    parts = [_cubic_patches(cage, scheme, sub, k0, base, depth, pack_faces, False, only=~live,
+                            corner_levels=corner_levels)]
     current, level = base, k0
     while live.any():
         if level - k0 >= MAX_SEMI_LEVELS:
@@ -996,7 +1226,7 @@ def _semi_sharp_patches(cage, scheme, sub, k0, base, depth, pack_faces):
             only = np.zeros(part_cage.n_faces, dtype=bool)
             only[np.searchsorted(part_faces, df)] = True
             parts.append(_cubic_patches(cage, scheme, sub, level, part_cage, depth, pack_faces,
-                                        False, only=only))
+                                        False, only=only, corner_levels=corner_levels))
         current = child
     main = parts[0]
     patches = [p for ps in parts for p in ps.patches]
@@ -1032,6 +1262,371 @@ def _split_irregular(g, cls, H):
             return [p for i, j in zip(cuts[:-1], cuts[1:])
                     for p in _split_irregular(g, cls, H[:, i:j])]
     return [H]
+
+
+# ---- graded corner cells --------------------------------------------------------------------
+#
+# The corner cell of size h = 2^-depth (a base face's) at an irregular vertex is the exact surface
+# but for its own corner cell one level down, recursively (the three cells of the next level that
+# do not touch the vertex are uniform bicubics of that level's net): grading the patch's knots
+# further towards the vertex (2^-s for s = depth+1 .. depth+m, the innermost double) keeps every
+# cell exact but the innermost one, of size 2^-(depth+m). The error of a corner cell shrinks like
+# the subdominant eigenvalue per level (lambda = 0.41 at valence 3, 0.55 at 5, 0.61 at a boundary
+# vertex of six faces), so the depth the rectangles are refined to uniformly (cost 4^depth) is
+# not the way there: below ``depth`` only the rings of the vertices are refined, one level at a
+# time (:func:`_corner_nets`: the 5 x 5 net of the vertex's quadrant at each level, cropped to the
+# two-ring of the vertices every level, constant work per level), and the poles of the graded
+# patch near the corner are solved from that composite surface (:func:`_grade_corners`): the
+# poles whose support reaches beyond the corner cell keep their values from knot insertion (they
+# are fixed by the exact cells outside), those inside it follow by least squares on samples of the
+# composite (four per knot span: exact, as the composite lies in the graded spline space).
+
+def _ring2_crop(cage, vertices):
+    """Crop of the faces within two rings of ``vertices`` (the faces of their one-ring
+    vertices): ``(cage, vertex ids, face ids)``."""
+    from .schemes._true_limit import _ring_faces
+    t = cage.topology
+    f1 = _ring_faces(t, vertices)
+    one = np.unique(t.face_indices[np.isin(t.he_face, f1)])
+    return ring_crop(cage, one, with_faces=True)
+
+
+def _to_crop(t, faces, he):
+    """Half-edges ``he`` of the all-quad topology ``t`` in a crop of its faces ``faces``."""
+    return 4 * np.searchsorted(faces, he // 4) + he % 4
+
+
+def _window_batch(g, sharp, P, H, corner_ok):
+    """:func:`window` of a batch of same-shape grids ``H`` (n, A, B): (n, A+3, B+3, 3)."""
+    n, A, B = H.shape
+    twin, nxt, prv, org, edge = g.twin, g.nxt, g.prv, g.org, g.edge
+    G = np.empty((n, A + 1, B + 1), dtype=np.int64)
+    G[:, :A, :B] = org[H]
+    G[:, A, :B] = org[nxt[H[:, A - 1, :]]]
+    G[:, :A, B] = org[prv[H[:, :, B - 1]]]
+    G[:, A, B] = org[nxt[nxt[H[:, A - 1, B - 1]]]]
+    W = np.zeros((n, A + 3, B + 3, 3))
+    W[:, 1:A + 2, 1:B + 2] = P[G]
+
+    def across(side_he):
+        tw = twin[side_he]
+        sh = sharp[edge[side_he]] | (tw < 0)
+        tw = np.maximum(tw, 0)
+        ids = np.concatenate([org[nxt[nxt[tw]]], org[prv[tw[:, -1]]][:, None]], 1)
+        return ids, np.concatenate([sh, sh[:, -1:]], 1)[..., None]
+
+    bottom, right = H[:, :, 0], nxt[H[:, -1, :]]
+    top, left = nxt[nxt[H[:, ::-1, -1]]], prv[H[:, 0, ::-1]]
+    ids, sh = across(bottom)
+    W[:, 1:A + 2, 0] = np.where(sh, 2 * W[:, 1:A + 2, 1] - W[:, 1:A + 2, 2], P[ids])
+    ids, sh = across(right)
+    W[:, A + 2, 1:B + 2] = np.where(sh, 2 * W[:, A + 1, 1:B + 2] - W[:, A, 1:B + 2], P[ids])
+    ids, sh = across(top)
+    W[:, A + 1:0:-1, B + 2] = np.where(sh, 2 * W[:, A + 1:0:-1, B + 1] - W[:, A + 1:0:-1, B],
+                                       P[ids])
+    ids, sh = across(left)
+    W[:, 0, B + 1:0:-1] = np.where(sh, 2 * W[:, 1, B + 1:0:-1] - W[:, 2, B + 1:0:-1], P[ids])
+    spots = (((0, 0), (0, 1), (0, 2), (1, 0), (2, 0)),
+             ((A + 2, 0), (A + 1, 0), (A, 0), (A + 2, 1), (A + 2, 2)),
+             ((A + 2, B + 2), (A + 2, B + 1), (A + 2, B), (A + 1, B + 2), (A, B + 2)),
+             ((0, B + 2), (1, B + 2), (2, B + 2), (0, B + 1), (0, B)))
+    sides = (bottom, right, top, left)
+    chs = (H[:, 0, 0], nxt[H[:, -1, 0]], nxt[nxt[H[:, -1, -1]]], prv[H[:, 0, -1]])
+    for k, ch in enumerate(chs):
+        (ti, tj), a1, a2, b1, b2 = spots[k]
+        out_side, in_side = sides[k][:, 0], sides[k - 1][:, -1]
+        c_out = (sharp[edge[out_side]] | (twin[out_side] < 0))[:, None]
+        c_in = (sharp[edge[in_side]] | (twin[in_side] < 0))[:, None]
+        if corner_ok[k]:
+            r = np.maximum(twin[prv[np.maximum(twin[prv[ch]], 0)]], 0)
+            other = P[org[nxt[nxt[r]]]]
+        else:
+            other = P[org[ch]]                    # placeholder: only the corner cell sees it
+        W[:, ti, tj] = np.where(c_out, 2 * W[:, a1[0], a1[1]] - W[:, a2[0], a2[1]],
+                                np.where(c_in, 2 * W[:, b1[0], b1[1]] - W[:, b2[0], b2[1]],
+                                         other))
+    return W
+
+
+def _corner_nets(sub, deep, he, m):
+    """The 5 x 5 pole nets (indices -1 .. 3 along the corner half-edge ``he[i]`` and along the
+    other side of its face, the vertex at (0, 0), a placeholder at (-1, -1)) of each corner at
+    levels 1 .. m below ``deep``: ``(nets (m, n, 5, 5, 3), cage at level m, he at level m)``."""
+    cur, h = deep, np.asarray(he, dtype=np.int64)
+    nets = np.empty((m, len(h), 5, 5, 3))
+    ok = [False, True, True, True]
+    for level in range(m):
+        evs = np.unique(cur.topology.face_indices[h])
+        crop_cage, _, faces = _ring2_crop(cur, evs)
+        h = _to_crop(cur.topology, faces, h)
+        cur = sub.refine(crop_cage, 1)
+        g = _Grid(cur.topology)
+        sharp = np.isinf(effective_edge_sharpness(cur))
+        H = refine_grid(h[:, None]).reshape(len(h), 2, 2)
+        nets[level] = _window_batch(g, sharp, cur.points, H, ok)
+        h = 4 * h                                # the child at the corner, same direction
+    return nets, cur, h
+
+
+def _bspline_basis(f):
+    """Uniform cubic B-spline basis (n, 4) at fractions ``f``."""
+    f = np.asarray(f, dtype=float)
+    g = 1.0 - f
+    return np.stack([g ** 3, 3 * f ** 3 - 6 * f ** 2 + 4, -3 * f ** 3 + 3 * f ** 2 + 3 * f + 1,
+                     f ** 3], -1) / 6.0
+
+
+def _composite(nets, s, t):
+    """The corner surfaces at quadrant parameters ``(s, t)`` in ``[0, 1]^2`` (units of the corner
+    cell at ``depth``) from the nets of :func:`_corner_nets` ((m, n, 5, 5, 3)): (n, len(s), 3).
+    One sparse product: each sample is a uniform bicubic of the net of its level (16 poles)."""
+    import scipy.sparse as sp
+    m, n = nets.shape[:2]
+    top = np.maximum(s, t)
+    lev = np.clip(np.floor(-np.log2(np.maximum(top, 1e-300))).astype(np.int64) + 1, 1, m)
+    scale = 2.0 ** lev
+    x, y = s * scale, t * scale
+    ix = np.minimum(np.floor(x), 1).astype(np.int64)
+    iy = np.minimum(np.floor(y), 1).astype(np.int64)
+    bx, by = _bspline_basis(x - ix), _bspline_basis(y - iy)
+    a = np.arange(4)
+    cols = ((lev - 1)[:, None, None] * 25 + (ix[:, None, None] + a[None, :, None]) * 5
+            + (iy[:, None, None] + a[None, None, :]))
+    vals = bx[:, :, None] * by[:, None, :]
+    rows = np.repeat(np.arange(len(s)), 16)
+    Wt = sp.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(len(s), m * 25))
+    X = Wt @ nets.transpose(0, 2, 3, 1, 4).reshape(m * 25, n * 3)
+    return np.ascontiguousarray(X.reshape(len(s), n, 3).transpose(1, 0, 2))
+
+
+def _finer_knots(t, lo, hi, depth, m):
+    """Knot vector ``t`` (graded to ``depth`` at the flagged ends) with the knots ``2^-s``,
+    s = depth+1 .. depth+m (the innermost double) added at those ends."""
+    size = float(t[-1])
+    add = []
+    for end, on in ((0, lo), (1, hi)):
+        if not on:
+            continue
+        xs = [2.0 ** -s for s in range(depth + 1, depth + m + 1)] + [2.0 ** -(depth + m)]
+        add += xs if end == 0 else [size - x for x in xs]
+    return np.sort(np.concatenate([t, add]))
+
+
+@functools.lru_cache(maxsize=256)
+def _insertion_cached(coarse, fine):
+    return _frozen(insertion_matrix(np.array(coarse), np.array(fine), DEGREE))[0]
+
+
+@functools.lru_cache(maxsize=256)
+def _corner_basis(knots, at, h, x):
+    """Basis of ``knots`` at the corner samples ``x`` (units of ``h``, from the end ``at``):
+    ``(block, active, B[:, active], pinv(B[:, block]))``: the functions inside the corner cell,
+    those reaching into it, their values, and the block's least-squares solver."""
+    t = np.array(knots)
+    xs = np.array(x)
+    n = len(t) - DEGREE - 1
+    idx = np.arange(n)
+    if at == 0.0:
+        inside = t[idx + DEGREE + 1] <= h + 1e-12
+        touch = t[idx] < h - 1e-12
+        u = h * xs
+    else:
+        inside = t[idx] >= at - h - 1e-12
+        touch = t[idx + DEGREE + 1] > at - h + 1e-12
+        u = at - h * xs[::-1]
+    B = basis_matrix(t, DEGREE, u)
+    block, active = np.flatnonzero(inside), np.flatnonzero(touch)
+    return _frozen(block, np.isin(active, block), B[:, active], np.linalg.pinv(B[:, block]),
+                   active)
+
+
+def _quadrant_grid(t, c):
+    """The 3 x 3 vertex grid of the quadrant of corner half-edge ``c`` (the vertex at (0, 0),
+    along ``c`` first, then across): the corner's face and its three neighbours there."""
+    nxt, prv, twin, org = t.he_next, t.he_prev, t.he_twin, t.face_indices
+    G = np.empty((3, 3), dtype=np.int64)
+    G[0, 0], G[1, 0], G[1, 1], G[0, 1] = org[c], org[nxt[c]], org[nxt[nxt[c]]], org[prv[c]]
+    G[2, :], G[:, 2] = -1, -1                       # -1: no face there (a boundary)
+    t1 = twin[nxt[c]]
+    t2 = twin[nxt[nxt[c]]]
+    if t1 >= 0:
+        G[2, 0], G[2, 1] = org[nxt[nxt[t1]]], org[prv[t1]]
+        t3 = twin[prv[t1]]
+        if t3 >= 0:
+            G[2, 2], G[1, 2] = org[nxt[nxt[t3]]], org[prv[t3]]
+    if t2 >= 0:
+        G[1, 2], G[0, 2] = org[nxt[nxt[t2]]], org[prv[t2]]
+        t4 = twin[nxt[t2]]
+        if t4 >= 0:
+            G[2, 2] = org[nxt[nxt[t4]]]
+    return G
+
+
+def _sector_planes(sub, deep, corner_he, keys):
+    """Exact one-sided tangent planes of the sectors of the corners ``corner_he`` (half-edges of
+    ``deep``, keyed ``keys``): ``{key: unit normal}``.
+
+    The two-ring of a vertex one level down depends only on its two-ring now (the quadrant grids
+    of its corners), through the local subdivision matrix ``S`` (from the core's own refinement of
+    a crop). Near the vertex a sector's points are ``L + sum_i lambda_i^l r_i (w_i . x)``: its
+    tangent plane is spanned by the directions ``w_i . x`` of the leading eigenvalues whose right
+    eigenvectors do not vanish on the sector (grouped by modulus; a crease's tangent and each
+    side's own cross mode) -- exact, where the crease masks (Biermann et al.'s, made for other
+    rules) and plane fits are not."""
+    out = {}
+    t = deep.topology
+    evs = t.face_indices[corner_he]
+    for v in np.unique(evs):
+        mine = np.flatnonzero(evs == v)
+        crop_cage, _, faces = _ring2_crop(deep, [v])
+        ct = crop_cage.topology
+        cls = _Classes(crop_cage)
+        hs = _to_crop(t, faces, np.asarray(corner_he)[mine])
+        r_off, r_he = ct.vertex_rings()
+        vc = int(ct.face_indices[hs[0]])
+        ring = r_he[r_off[vc]:r_off[vc + 1]]
+        plan = sub.plan(crop_cage, 1)
+        M = plan.matrix().tocsr()
+        grids_p = [_quadrant_grid(ct, c) for c in ring]
+        grids_c = [_quadrant_grid(plan.result.topology, 4 * c) for c in ring]
+        slots = np.concatenate([gp.ravel() for gp in grids_p])
+        cslots = np.concatenate([gc.ravel() for gc in grids_c])
+        there = slots >= 0
+        slots, cslots = slots[there], cslots[there]
+        ids, first = np.unique(slots, return_index=True)
+        order = np.argsort(first)
+        ids_p = ids[order]
+        pos = {int(x): i for i, x in enumerate(ids_p)}
+        ids_c = np.empty_like(ids_p)
+        for x, y in zip(slots, cslots):
+            ids_c[pos[int(x)]] = y
+        S = M[ids_c].toarray()
+        if np.abs(np.delete(S, ids_p, axis=1)).max(initial=0.0) > 1e-12:
+            continue                                 # the two-ring is not closed: leave it
+        S = S[:, ids_p]
+        lam, R = np.linalg.eig(S)
+        Wl = np.linalg.inv(R)
+        d = Wl @ crop_cage.points[ids_p]             # (modes, 3), complex
+        mods = np.abs(lam)
+        order = np.argsort(-mods)
+        for hi, key in zip(hs, [keys[i] for i in mine]):
+            sec = cls.sector_id[hi]
+            corners_q = [i for i, c in enumerate(ring) if cls.sector_id[c] == sec]
+            rows = sorted({pos[int(x)] for i in corners_q for x in grids_p[i].ravel()
+                           if x >= 0} - {pos[vc]})
+            # each point's leading direction: its first eigen-group (by modulus) that does not
+            # vanish there (interior points: the sector's cross mode; crease points: the crease
+            # tangent); the plane through them all
+            groups, k = [], 1 if abs(mods[order[0]] - 1.0) < 1e-9 else 0
+            while k < len(order):
+                grp = order[k:][np.abs(mods[order[k:]] - mods[order[k]]) <= 1e-7 *
+                                max(mods[order[k]], 1e-300)]
+                groups.append(grp)
+                k += len(grp)
+            lead = np.full((len(rows), 3), np.nan)
+            for grp in groups:
+                C = np.real(R[np.ix_(rows, grp)] @ d[grp])
+                size_g = np.linalg.norm(C, axis=1)
+                new = np.isnan(lead[:, 0]) & (size_g > 1e-9 * max(size_g.max(), 1e-300)) & \
+                    (size_g > 1e-12 * max(np.abs(d).max(), 1e-300))
+                lead[new] = C[new] / size_g[new, None]
+                if not np.isnan(lead[:, 0]).any():
+                    break
+            lead = lead[~np.isnan(lead[:, 0])]
+            if len(lead) < 2:
+                continue
+            _, sv, vt = np.linalg.svd(lead, full_matrices=True)
+            if len(sv) < 2 or sv[1] < 1e-6 * sv[0]:
+                continue
+            out[key] = vt[2]
+    return out
+
+
+def one_sided_normals(cage):
+    """Catmull-Clark limit normals per face corner (``(n_halfedges, 3)``, corner ``h`` of
+    ``topology.face_indices``): at vertices with infinitely sharp edges or on the boundary each
+    corner gets the exact tangent plane of *its* sector (the side of the crease it lies on:
+    :func:`_sector_planes`, from the local subdivision matrix), elsewhere the limit normal of
+    the vertex. The core's own ``normals`` at a crease are the mean of both sides; this is the
+    split-normal variant (e.g. for a mesh export with hard edges). An all-quad cage with no
+    finite sharpness left at those vertices (a refined level)."""
+    t = cage.topology
+    if not t.is_quad:
+        raise CageError("one_sided_normals: an all-quad cage (refine once first)")
+    if len(undecayed_vertices(cage)):
+        raise CageError("one_sided_normals: semi-sharp creases not decayed (refine further)")
+    sub = make_subdivider("catmull-clark")
+    _, N = _limit(sub, cage)
+    out = N[t.face_indices].copy()
+    cls = _Classes(cage)
+    n_sharp = np.bincount(t.edge_vertices[cls.sharp].ravel(), minlength=t.n_vertices)
+    feature = (n_sharp >= 2) | t.boundary_vertex_mask
+    corners = np.flatnonzero(feature[t.face_indices])
+    if len(corners):
+        planes = _sector_planes(sub, cage, corners, corners.tolist())
+        org, nxt, prv = t.face_indices, t.he_next, t.he_prev
+        P = cage.points
+        for c, n in planes.items():
+            face_n = np.cross(P[org[nxt[c]]] - P[org[c]], P[org[prv[c]]] - P[org[c]])
+            out[c] = n if n @ face_n >= 0 else -n
+    return out
+
+
+def _grade_corners(sub, patches, records, deep, corner_he, depth, m):
+    """Grade the irregular corner cells of ``patches`` ``m`` levels further (see the comment
+    above): knots, poles and corner cells replaced in place; returns ``(cage at depth + m,
+    corner half-edges there)`` for :func:`corner_deviation`."""
+    nets, cage_m, he_m = _corner_nets(sub, deep, corner_he, m)
+    h = 2.0 ** -depth
+    eps = 2.0 ** -(depth + m)
+    # the quadrant samples, four per knot span of the graded corner cell (units of h)
+    span = np.concatenate([[0.0], 2.0 ** -np.arange(m, -1, -1)])
+    gl = (np.polynomial.legendre.leggauss(4)[0] + 1) / 2
+    x = (span[:-1, None] + np.diff(span)[:, None] * gl[None, :]).ravel()
+    S, T = np.meshgrid(x, x, indexing="ij")
+    Xq_all = _composite(nets, S.ravel(), T.ravel()).reshape(len(records), len(x), len(x), 3)
+    xt = tuple(x.tolist())
+    by_patch = {}
+    for i, r in enumerate(records):
+        by_patch.setdefault(r[0], []).append((i, r[1]))
+    for p, corners in by_patch.items():
+        patch = patches[p]
+        irr = patch.irregular
+        lo_u, hi_u = irr[0] or irr[3], irr[1] or irr[2]
+        lo_v, hi_v = irr[0] or irr[1], irr[3] or irr[2]
+        tu = _finer_knots(patch.uknots, lo_u, hi_u, depth, m)
+        tv = _finer_knots(patch.vknots, lo_v, hi_v, depth, m)
+        tut, tvt = tuple(tu.tolist()), tuple(tv.tolist())
+        F = _apply2(_insertion_cached(tuple(patch.uknots.tolist()), tut), patch.poles,
+                    _insertion_cached(tuple(patch.vknots.tolist()), tvt))
+        a, b = patch.size
+        cells = []
+        for i, k in corners:
+            at_u = 0.0 if k in (0, 3) else float(a)
+            at_v = 0.0 if k in (0, 1) else float(b)
+            out_d, in_d = _CORNER_DIRS[k]
+            Xp = Xq_all[i]                                   # axes (s, t)
+            if out_d[0] != 0:                                # s along u
+                rev_u, rev_v = out_d[0] < 0, in_d[1] < 0
+            else:
+                Xp = Xp.transpose(1, 0, 2)
+                rev_u, rev_v = in_d[0] < 0, out_d[1] < 0
+            if rev_u:
+                Xp = Xp[::-1]
+            if rev_v:
+                Xp = Xp[:, ::-1]
+            bu, in_u, Bu, Pu, au = _corner_basis(tut, at_u, h, xt)
+            bv, in_v, Bv, Pv, av = _corner_basis(tvt, at_v, h, xt)
+            known = F[np.ix_(au, av)].copy()
+            known[np.ix_(in_u, in_v)] = 0.0
+            R = Xp - _apply2(Bu, known, Bv)
+            F[np.ix_(bu, bv)] = _apply2(Pu, R, Pv)
+            cells.append(((0.0, eps) if at_u == 0.0 else (a - eps, float(a)),
+                          (0.0, eps) if at_v == 0.0 else (b - eps, float(b))))
+        patch.poles, patch.uknots, patch.vknots = F, tu, tv
+        patch.corner_cells = cells
+        patch.level = patch.level + m
+    return cage_m, he_m
 
 
 def _quad_next(h):
@@ -1173,7 +1768,7 @@ def spoke_continuity(ps, samples=9, reach=2.0):
         return _spoke_continuity_quadratic(ps, samples * 4, reach)
     if ps.parts:
         return _by_part(ps, lambda part: spoke_continuity(part, samples, reach))
-    h = 2.0 ** -ps.depth
+    h = 2.0 ** -(ps.depth + ps.corner_levels)      # the approximated corner cell
     t = np.linspace(h / samples, reach * h, samples)
     by_spoke = {}
     cls = _Classes(ps.base)
@@ -1243,10 +1838,10 @@ def corner_deviation(ps, levels=3):
     """Deviation of every corner cell from the limit surface, per irregular vertex (bicubic
     sets): ``{vertex: (position deviation / cage size, normal deviation in degrees, kind)}``.
 
-    The reference is the limit surface *inside* the cell: the faces around the corner cells of the
-    deep level are cropped from ``ps.deep`` (see :mod:`.schemes._true_limit`) and refined
-    ``levels`` more levels, and the limit points and normals (limit masks) of the
-    ``(2^levels + 1)^2`` vertices of each cell are compared with the patch at their parameters.
+    The reference is the limit surface *inside* the cell: the faces around the corner cells (in
+    ``ps.local``, the local levels of :func:`_grade_corners`, or ``ps.deep``) are cropped and
+    refined ``levels`` more levels, and the limit points and normals (the core's limit masks) of
+    the ``(2^levels + 1)^2`` vertices of each cell are compared with the patch at their parameters.
     ``kind`` as :func:`spoke_continuity`; at crease and cone vertices the samples on the two spokes
     of the cell (where the core's normal is the mean of both sides) are left out of the angle."""
     if ps.parts:
@@ -1254,55 +1849,57 @@ def corner_deviation(ps, levels=3):
     if ps.deep is None or not ps.patches or ps.patches[0].degree[0] != DEGREE:
         return {}
     sub = make_subdivider("catmull-clark")
-    deep = ps.deep
-    dt = deep.topology
-    g = _Grid(dt)
     cls = _Classes(ps.base)
     n_sharp = np.bincount(ps.base.edges[cls.sharp].ravel(), minlength=ps.base.n_vertices)
     size = max(ps.base.bounding_size(), 1e-300)
-    h = 2.0 ** -ps.depth
-    m = 2 ** levels
-    cells = []                                   # (patch, corner, deep half-edge of the cell)
+    cells = []                                   # (patch, corner)
     for i, patch in enumerate(ps.patches):
-        if not any(patch.irregular):
-            continue
-        Hd = patch.deep_halfedges
         for k in range(4):
             if patch.irregular[k]:
-                cells.append((i, k, int(Hd[(0, -1, -1, 0)[k], (0, 0, -1, -1)[k]])))
+                cells.append((i, k))
     if not cells:
         return {}
-    he = np.array([c[2] for c in cells], dtype=np.int64)
-    verts = np.unique(np.concatenate([g.vertices(np.array([[x]])).ravel() for x in he]))
-    local, _, faces = ring_crop(deep, verts, with_faces=True)
-    pos = np.searchsorted(faces, dt.he_face[he])
-    H = (local.topology.face_offsets[pos] + (he - dt.face_offsets[dt.he_face[he]]))[:, None, None]
+    if ps.local is not None:
+        cage, he = ps.local                      # one half-edge per cell, in the same order
+        depth = ps.depth + ps.corner_levels
+    else:
+        cage, depth = ps.deep, ps.depth
+        gd = _Grid(cage.topology)
+        he = np.array([gd.corner_halfedges(ps.patches[i].deep_halfedges)[k] for i, k in cells])
+    h = 2.0 ** -depth
+    m = 2 ** levels
+    # the corner faces and their neighbours (the crop's boundary stays a face away)
+    dt = cage.topology
+    local, _, faces = _ring2_crop(cage, np.unique(dt.face_indices[he]))
+    H = _to_crop(dt, faces, np.asarray(he, dtype=np.int64))
     plan = sub.plan(local, levels, limit=True)
     X, N = plan.apply(local.points)
     gr = _Grid(plan.result.topology)
     t = np.arange(m + 1) / m
+    S, T = np.meshgrid(t, t, indexing="ij")
     out = {}
-    for (i, k, _), Hc in zip(cells, H):
+    for (i, k), Hc in zip(cells, H):
+        Hc = np.array([[Hc]])
         for _ in range(levels):
             Hc = refine_grid(Hc)
-        ids = gr.vertices(Hc).ravel()
+        ids = gr.vertices(Hc).ravel()            # grid along the corner half-edge, then across
         patch = ps.patches[i]
         a, b = patch.size
-        u0 = 0.0 if k in (0, 3) else a - h
-        v0 = 0.0 if k in (0, 1) else b - h
-        U, V = np.meshgrid(u0 + h * t, v0 + h * t, indexing="ij")
-        P = patch.evaluate(U.ravel(), V.ravel())
-        Np = patch_normals(patch, U.ravel(), V.ravel())
+        c = np.array([(0.0, 0.0), (a, 0.0), (a, b), (0.0, b)][k])
+        out_d, in_d = (np.array(d, dtype=float) for d in _CORNER_DIRS[k])
+        UV = c + h * (S.ravel()[:, None] * out_d + T.ravel()[:, None] * in_d)
+        P = patch.evaluate(UV[:, 0], UV[:, 1])
+        Np = patch_normals(patch, UV[:, 0], UV[:, 1])
         dev = float(np.linalg.norm(P - X[ids], axis=1).max()) / size
-        c = np.linalg.norm(np.cross(Np, N[ids]), axis=1)
-        ang = np.where((Np * N[ids]).sum(1) >= 0, np.degrees(np.arcsin(np.clip(c, 0, 1))), 180.0)
+        cr = np.linalg.norm(np.cross(Np, N[ids]), axis=1)
+        ang = np.where((Np * N[ids]).sum(1) >= 0, np.degrees(np.arcsin(np.clip(cr, 0, 1))), 180.0)
         v = int(patch.corners[k])
         kind = "crease" if n_sharp[v] else ("cone" if cls.corner_rule[v] else "smooth")
         if kind != "smooth":
             # the two spokes of the vertex: the core's normal on a crease is both sides' mean
             ang = ang.reshape(m + 1, m + 1)
-            ang[0 if k in (0, 3) else m, :] = 0.0
-            ang[:, 0 if k in (0, 1) else m] = 0.0
+            ang[0, :] = 0.0
+            ang[:, 0] = 0.0
         d0, a0, _ = out.get(v, (0.0, 0.0, kind))
         out[v] = (max(d0, dev), max(a0, float(ang.max())), kind)
     return out

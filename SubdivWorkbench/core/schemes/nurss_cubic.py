@@ -38,23 +38,34 @@ Limit masks (:meth:`NurssCubic.limit_masks`):
   second level on its intervals follow exactly ``h -> h/2``, ``a_j -> (h_{j+1} + a_j)/4``,
   ``b_j -> (h_j + b_j)/4`` and converge geometrically to a stationary pattern. The limit row is
   ``l_inf S_K ... S_1 S_0``: ``S_0`` from this level's actual rules, ``S_1..S_K`` from the
-  interval recursion, ``K`` chosen so that the remaining non-stationarity is below ``1e-8`` of the
-  ring (the error shrinks like ``4^-K``), and ``l_inf`` the limit functional of the stationary
+  interval recursion, ``K`` chosen so that the remaining non-stationarity is below
+  ``LIMIT_TOLERANCE`` of the ring (the error shrinks like ``4^-K``; ``K`` per ring on the
+  compiled path, per batch otherwise), and ``l_inf`` the limit functional of the stationary
   matrix (valence 4: exact tensor product; otherwise the vertex row of ``S_inf^(2^14)``). Tangents
   the same way from ``S_inf``'s two subdominant left eigenvectors (real and imaginary parts of a
   complex pair), oriented counter-clockwise.
 - Boundary vertex: the exact 1-D limit point and tangent of the boundary B-spline; across, the
   uniform Catmull-Clark boundary tangent (exact for equal intervals, approximate otherwise).
   Corner: ``V``, tangents along its two boundary edges.
+
+Interior valence-4 vertices with positive intervals (almost all of them after a level or two)
+take both of the first two cases in one compiled pass (:func:`_quad_ring_limits`, every ring
+quantity a tuple); the others (boundaries, extraordinary vertices, zero intervals with their
+eps-limits) the numpy functions, batched by valence. The masks are kept as a :class:`RingLimit`
+(one CSR layout for the three, applied in one pass; matrices made when asked for). A level's
+rules are compiled too (:func:`_spoke_intervals`, :func:`_face_weights`, :func:`_edge_weights`,
+:func:`_vertex_sums`, :func:`_vertex_weights`); the eps-limits stay numpy.
 """
 
 import warnings
 
 import numpy as np
+import scipy.sparse as sp
 
 from .._jit import njit
 from ..cage import Cage
-from ..stencils import Step, coo, rows_matrix
+from ..stencils import (Step, _limit_kernel, coo, csr_apply, limit_apply, rows_matrix,
+                        unit_normals)
 from ..topology import refine_primal
 from . import register
 from ._rings import csr_from_blocks
@@ -227,74 +238,43 @@ class _Rules:
         self.t = t
         nv, nh = t.n_vertices, t.n_halfedges
         nxt, prv, twin, tip, fi = t.he_next, t.he_prev, t.he_twin, t.he_tip, t.face_indices
-        quad = t.is_quad
         dh = self.dh = d[t.he_edge]
         bd = t.boundary_vertex_mask
         bh = self.boundary = np.flatnonzero(twin < 0)
         # ---- the spokes around the origin of every half-edge. A twin has its half-edge's
         # interval, so the next spoke counter-clockwise (twin(prev h)) has d(prev h), the next
         # clockwise (next(twin h)) d(next) of the twin, and two steps on d(prev) of rot(h).
-        if quad:
-            d4 = dh.reshape(-1, 4)
-            d_prev = np.concatenate([d4[:, 3:], d4[:, :3]], axis=1).ravel()
-            d_next = np.concatenate([d4[:, 1:], d4[:, :1]], axis=1).ravel()
-        else:
-            d_prev, d_next = dh[prv], dh[nxt]
-        side = d_prev + d_next                        # the two sides of its face touching it
-        rot = t.he_rot
-        tw = twin
-        if len(bh):
-            rot, tw = np.maximum(rot, 0), np.maximum(twin, 0)    # fixed below at the boundary
-        h_next, h_prev, h_next2 = d_prev, d_next[tw], d_prev[rot]
-        # two steps clockwise: the same spoke as two steps counter-clockwise at valence 4
-        other = np.flatnonzero(t.valence[fi] != 4)
-        h_prev2 = h_next2.copy()
-        if len(other):
-            rcw = np.maximum(t.he_rot_cw, 0)
-            h_prev2[other] = dh[rcw[rcw[other]]]
-        so = self.so = h_next2 + h_prev2                           # sigma at the origin
+        # h_next = d(prev h), h_prev = d(next twin h), h_next2 = d(prev rot h); two steps
+        # clockwise: the same spoke as two steps counter-clockwise at valence 4 (boundary
+        # vertices' values are fixed below)
+        h_next, h_prev, h_next2, h_prev2, so = (np.empty(nh) for _ in range(5))
+        _spoke_intervals(dh, prv, nxt, twin, t.he_rot, t.he_rot_cw if (t.valence != 4).any()
+                         else twin, t.valence[fi], h_next, h_prev, h_next2, h_prev2, so)
+        self.so = so                                               # sigma at the origin
         last = np.zeros(nv)
         if len(bh):
             _boundary_sigma(t, d, bh, so, last)
         st = self.st = (so[twin] if not len(bh) else
-                        np.where(twin >= 0, so[tw], last[tip]))
-        # ---- face points (3.17, 3.18): w_i = A_i B_i
-        go, gt = dh + so, dh + st
-        if quad:
-            # corner i: A_i = gt(side i) + go(side i-2), B_i = go(side i-1) + gt(side i+1)
-            g, e = go.reshape(-1, 4).T, gt.reshape(-1, 4).T
-            w = np.empty((4, t.n_faces))
-            for i in range(4):
-                np.multiply(e[i] + g[(i + 2) % 4], g[(i + 3) % 4] + e[(i + 1) % 4], out=w[i])
-            W = w[0] + w[1] + w[2] + w[3]
-            flat = np.flatnonzero(W <= 0)
-            if len(flat):
-                A = np.stack([e[i][flat] + g[(i + 2) % 4][flat] for i in range(4)], axis=1)
-                B = np.stack([g[(i + 3) % 4][flat] + e[(i + 1) % 4][flat] for i in range(4)], 1)
-                w[:, flat] = _eps_face_weights(A, B).T
-                W = w[0] + w[1] + w[2] + w[3]
-            self.face_w = _div(w, W, 0.25).T.ravel()
-        else:
-            A, B = gt + go[prv[prv]], go[prv] + gt[nxt]
-            w = A * B
-            W = np.add.reduceat(w, t.face_offsets[:-1])
-            flat = np.flatnonzero(W <= 0)
-            if len(flat):
-                sel = np.flatnonzero(np.isin(t.he_face, flat))
-                w[sel] = _eps_face_weights(A[sel], B[sel], t.he_face[sel])
-                W = np.add.reduceat(w, t.face_offsets[:-1])
-            self.face_w = _div(w, W[t.he_face], 1.0 / t.face_sizes[t.he_face])
+                        np.where(twin >= 0, so[np.maximum(twin, 0)], last[tip]))
+        # ---- face points (3.17, 3.18): w_i = A_i B_i, with go = d + sigma at the origin of a
+        # side, gt = d + sigma at its tip: A_i = gt(side i) + go(side i-2),
+        # B_i = go(side i-1) + gt(side i+1)
+        face_w = self.face_w = np.empty(nh)
+        flat_f = np.zeros(t.n_faces, dtype=np.bool_)
+        _face_weights(t.face_offsets, nxt, prv, dh, so, st, face_w, flat_f)
+        flat = np.flatnonzero(flat_f)
+        if len(flat):                                 # zero intervals: the eps-limit
+            sel = np.flatnonzero(np.isin(t.he_face, flat))
+            go, gt = dh[sel] + so[sel], dh[sel] + st[sel]
+            pp, p1, n1 = prv[prv[sel]], prv[sel], nxt[sel]
+            A = gt + dh[pp] + so[pp]
+            B = dh[p1] + so[p1] + dh[n1] + st[n1]
+            w = _eps_face_weights(A, B, t.he_face[sel])
+            W = np.bincount(t.he_face[sel], weights=w, minlength=t.n_faces)
+            face_w[sel] = _div(w, W[t.he_face[sel]], 1.0 / t.face_sizes[t.he_face[sel]])
         # ---- edge points (3.19-3.21)
-        a, b = t.edge_he[:, 0], t.edge_he[:, 1]
-        inner = b >= 0
-        bb = np.where(inner, b, a) if len(bh) else b
-        soa, sta = so[a], st[a]
-        den = 2.0 * d + soa + sta
-        mu0, mu1 = _div(d + sta, den, 0.5), _div(d + soa, den, 0.5)
-        sL = side[a]
-        sR = side[bb] if not len(bh) else np.where(inner, side[bb], 0.0)
-        S = 2.0 * (sL + sR)
-        aL, aR = _div(sR, S), _div(sL, S)
+        mu0, mu1, aL, aR = (np.empty(t.n_edges) for _ in range(4))
+        _edge_weights(t.edge_he, d, dh, so, st, prv, nxt, mu0, mu1, aL, aR)
         # boundary: the 1-D rule along each loop
         out_he = np.full(nv, -1, dtype=np.int64)
         in_he = np.full(nv, -1, dtype=np.int64)
@@ -313,9 +293,8 @@ class _Rules:
             self.bw0[bh], self.bw1[bh] = bw0, bw1
         self.mu0, self.mu1, self.aL, self.aR = mu0, mu1, aL, aR
         # ---- vertex points (3.22), per outgoing half-edge (spoke j of its origin)
-        mw = 0.5 * (h_prev + h_next) * so
-        fw = h_prev * h_next2                         # its face, between spokes j and j+1
-        total = np.bincount(fi, weights=mw + fw, minlength=nv)
+        mw, fw, total = np.empty(nh), np.empty(nh), np.zeros(nv)
+        _vertex_sums(fi, h_prev, h_next, h_next2, so, mw, fw, total)  # fw: face j, j+1
         flat = np.flatnonzero((total <= 0) & ~bd)
         if len(flat):                                 # zero intervals: the eps-limit
             sel = np.flatnonzero(np.isin(fi, flat))
@@ -326,13 +305,9 @@ class _Rules:
         coef = _div(3.0, nval * total)
         if len(bh):
             coef[bd] = 0.0
-        cf = coef[fi]
-        cM = cf * mw
-        den = go + gt                                 # 2 d + sigma_origin + sigma_tip
-        muV, muP = _div(gt, den, 0.5), _div(go, den, 0.5)
         self_w = np.where(total > 0, (nval - 3.0) / np.maximum(nval, 1.0), 1.0)
-        self_w += np.bincount(fi, weights=cM * muV, minlength=nv)
-        self.vP, self.vF = cM * muP, cf * fw
+        self.vP, self.vF = np.empty(nh), np.empty(nh)
+        _vertex_weights(fi, coef, mw, fw, dh, so, st, self_w, self.vP, self.vF)
         # boundary vertices: V = wv V + wa E_{i-1} + wb E_i along the loop
         bv = self.boundary_vertices = np.flatnonzero(bd)
         self.b_out_w = self.b_in_w = np.zeros(0)
@@ -404,6 +379,101 @@ class _Rules:
         return muV, muP, np.where(prim, self.aL[e], self.aR[e]), np.where(prim, self.aR[e],
                                                                           self.aL[e])
 
+@njit
+def _spoke_intervals(dh, prv, nxt, twin, rot, rot_cw, val_o, h_next, h_prev, h_next2, h_prev2,
+                     so):
+    """Per half-edge h (spoke of its origin): the intervals of the spokes one step
+    counter-clockwise (``h_next``) and clockwise (``h_prev``), two steps (``h_next2``,
+    ``h_prev2``) and sigma = ``h_next2 + h_prev2`` (missing neighbours at a boundary read
+    index 0: those are fixed by :func:`_boundary_sigma`)."""
+    for h in range(len(dh)):
+        tw = max(twin[h], 0)
+        r = max(rot[h], 0)
+        h_next[h] = dh[prv[h]]
+        h_prev[h] = dh[nxt[tw]]
+        n2 = dh[prv[r]]
+        h_next2[h] = n2
+        if val_o[h] != 4:
+            c = max(rot_cw[max(rot_cw[h], 0)], 0)
+            p2 = dh[c]
+        else:
+            p2 = n2
+        h_prev2[h] = p2
+        so[h] = n2 + p2
+
+
+@njit
+def _face_weights(offsets, nxt, prv, dh, so, st, face_w, flat):
+    """Face-point weights ``A_i B_i / sum`` (eq. 3.18) per corner; faces whose weights all
+    vanish get ``1/n`` and are marked in ``flat`` (for the eps-limit)."""
+    for f in range(len(offsets) - 1):
+        lo, hi = offsets[f], offsets[f + 1]
+        W = 0.0
+        for h in range(lo, hi):
+            p = prv[h]
+            pp = prv[p]
+            n = nxt[h]
+            A = (dh[h] + st[h]) + (dh[pp] + so[pp])
+            B = (dh[p] + so[p]) + (dh[n] + st[n])
+            face_w[h] = A * B
+            W += A * B
+        if W > 0:
+            for h in range(lo, hi):
+                face_w[h] /= W
+        else:
+            flat[f] = True
+            for h in range(lo, hi):
+                face_w[h] = 1.0 / (hi - lo)
+
+
+@njit
+def _edge_weights(edge_he, d, dh, so, st, prv, nxt, mu0, mu1, aL, aR):
+    """Edge points (3.19-3.21): the M weights ``mu0, mu1`` of the edge's two vertices and the
+    weights ``aL, aR`` of its two face points (boundary edges: set after, by the curve rule)."""
+    for e in range(len(d)):
+        a, b = edge_he[e, 0], edge_he[e, 1]
+        soa, sta = so[a], st[a]
+        den = 2.0 * d[e] + soa + sta
+        if den > 0:
+            mu0[e], mu1[e] = (d[e] + sta) / den, (d[e] + soa) / den
+        else:
+            mu0[e], mu1[e] = 0.5, 0.5
+        sL = dh[prv[a]] + dh[nxt[a]]
+        sR = dh[prv[b]] + dh[nxt[b]] if b >= 0 else 0.0
+        S = 2.0 * (sL + sR)
+        if S > 0:
+            aL[e], aR[e] = sR / S, sL / S
+        else:
+            aL[e], aR[e] = 0.0, 0.0
+
+
+@njit
+def _vertex_sums(fi, h_prev, h_next, h_next2, so, mw, fw, total):
+    """Vertex rule (3.22) per spoke: ``m_j = (h_prev + h_next) sigma / 2``, ``f_j = h_prev
+    h_next2`` and their sum per vertex."""
+    for h in range(len(fi)):
+        m = 0.5 * (h_prev[h] + h_next[h]) * so[h]
+        f = h_prev[h] * h_next2[h]
+        mw[h] = m
+        fw[h] = f
+        total[fi[h]] += m + f
+
+
+@njit
+def _vertex_weights(fi, coef, mw, fw, dh, so, st, self_w, vP, vF):
+    """Vertex rule (3.22): the weights of each spoke's tip (``vP``, through its edge point's
+    midpoint part) and face point (``vF``), and the vertex's own weight added into
+    ``self_w``."""
+    for h in range(len(fi)):
+        c = coef[fi[h]]
+        cm = c * mw[h]
+        go, gt = dh[h] + so[h], dh[h] + st[h]
+        den = go + gt                                 # 2 d + sigma_origin + sigma_tip
+        mv, mp = (gt / den, go / den) if den > 0 else (0.5, 0.5)
+        self_w[fi[h]] += cm * mv
+        vP[h] = cm * mp
+        vF[h] = c * fw[h]
+
 
 def child_knots(t, d, dh):
     """(n_e', 2) intervals of the refined edges (fig. 3.25, SPEC §5), both ends equal:
@@ -471,24 +541,360 @@ class NurssCubic(Subdivider):
             return tuple((x[:nv] @ M).tocsr() for x in self.limit_masks(child))
         return limit_masks_quads(cage)
 
+    def limit_operator(self, cage):
+        if not cage.topology.is_quad:
+            return self.limit_masks(cage)
+        return limit_operator_quads(cage)
+
 
 # ---- limit masks -----------------------------------------------------------------------------
 def limit_masks_quads(cage):
-    """``(L, T1, T2)`` of an all-quad cage (see the module docstring)."""
+    """``(L, T1, T2)`` of an all-quad cage (see the module docstring) as CSR matrices."""
+    return limit_operator_quads(cage).matrices()
+
+
+def limit_operator_quads(cage):
+    """The limit masks of an all-quad cage as a :class:`RingLimit` (applied without building the
+    matrices). Interior valence-4 vertices with positive intervals get their rows from
+    :func:`_quad_ring_limits` (compiled: the closed form on tensor-product nets, the local
+    refinement otherwise), the rest (boundaries, extraordinary vertices, zero intervals) from
+    the numpy rules below, as a few special rows."""
     t = cage.topology
     nv = t.n_vertices
     corner = _corners(cage)
     r = _Rules(t, _edge_intervals(cage), corner)
-    trip = [[[], [], []] for _ in range(3)]
-    _boundary_limits(t, r, corner, trip)
     r_off, r_he = t.vertex_rings()
     count = np.diff(r_off)
     interior = ~t.boundary_vertex_mask
-    for n in np.unique(count[interior]):
-        vs = np.flatnonzero(interior & (count == n))
-        for lo in range(0, len(vs), 100000):
-            _interior_limits(t, r, vs[lo:lo + 100000], int(n), r_off, r_he, trip)
-    return tuple(coo(*x, (nv, nv)) for x in trip)
+    fast = interior & (count == 4)
+    start = np.zeros(nv + 1, dtype=np.int64)
+    start[1:][fast] = 9
+    np.cumsum(start, out=start)
+    I = np.int32 if int(start[-1]) < 2 ** 31 - 1 else np.int64
+    start = start.astype(I)
+    idx = np.zeros(int(start[-1]), dtype=I)
+    vals = tuple(np.zeros(len(idx)) for _ in range(3))
+    # in the order of their first spoke: neighbouring rings share faces, so the gathers hit cache
+    first = np.full(t.n_halfedges, -1, dtype=np.int64)
+    fv = np.flatnonzero(fast)
+    first[r_he[r_off[fv]]] = fv
+    vs = first[first >= 0]
+    status = np.zeros(nv, dtype=np.int8)
+    if len(vs):
+        _quad_ring_limits(vs, r_off, r_he, t.he_next, t.he_prev, t.he_tip, t.face_indices,
+                          t.he_edge, np.ascontiguousarray(t.edge_he[:, 0]), r.dh, r.face_w,
+                          r.mu0, r.mu1, r.aL, r.aR, r.self_w, r.vP, r.vF, r.st, r.so,
+                          t.valence, t.boundary_vertex_mask, LIMIT_TOLERANCE, start, idx, *vals,
+                          status)
+    rows = np.flatnonzero(~fast | (status != 0))
+    trip = [[[], [], []] for _ in range(3)]
+    _boundary_limits(t, r, corner, trip)
+    inner = rows[interior[rows]]
+    for n in np.unique(count[inner]):
+        sel = inner[count[inner] == n]
+        for lo in range(0, len(sel), 100000):
+            _interior_limits(t, r, sel[lo:lo + 100000], int(n), r_off, r_he, trip)
+    q = np.full(nv, -1, dtype=np.int64)
+    q[rows] = np.arange(len(rows))
+    for x in trip:                                   # rows of the special vertices, compacted
+        if x[0]:
+            x[0] = [q[np.concatenate(x[0])]]
+    mats = tuple(coo(*x, (len(rows), nv)) for x in trip)
+    return RingLimit(start, idx, vals, rows, mats)
+
+
+class RingLimit:
+    """Limit masks as one CSR layout ``(start, idx)`` with three value arrays (positions and the
+    two tangents; rows of the compiled vertices, the others empty or ignored) plus the CSR rows
+    of a few special vertices ``rows`` (``special``: three matrices of ``len(rows)`` rows), which
+    replace theirs. :meth:`apply` uses them as they are; :meth:`matrices` merges them."""
+
+    def __init__(self, start, idx, vals, rows, special):
+        self.start, self.idx, self.vals = start, idx, vals
+        self.rows, self.special = rows, special
+        self.n_rows = len(start) - 1
+
+    def matrices(self):
+        """``(L, T1, T2)``: CSR matrices (rows and columns: this level's vertices)."""
+        nv = self.n_rows
+        replaced = np.zeros(nv, dtype=np.bool_)
+        replaced[self.rows] = True
+        out = []
+        for which in range(3):
+            m = self.special[which].tocsr()
+            length = np.diff(self.start).astype(np.int64)
+            length[self.rows] = np.diff(m.indptr)
+            indptr = np.zeros(nv + 1, dtype=np.int64)
+            np.cumsum(length, out=indptr[1:])
+            I = np.int32 if int(indptr[-1]) < 2 ** 31 - 1 else np.int64
+            indptr = indptr.astype(I)
+            idx = np.empty(int(indptr[-1]), dtype=I)
+            val = np.empty(len(idx))
+            _merge_rows(self.start, self.idx, self.vals[which], replaced, self.rows, m.indptr,
+                        m.indices, m.data, indptr, idx, val)
+            out.append(sp.csr_matrix((val, idx, indptr), shape=(nv, nv)))
+        return tuple(out)
+
+    def apply(self, points, normals=True):
+        """``(limit positions, unit normals or None)`` in one pass over the compiled rows, then
+        the special rows."""
+        p = np.ascontiguousarray(points, dtype=float)
+        if p.ndim != 2 or p.shape[1] != 3:
+            L, T1, T2 = self.matrices()
+            pos = csr_apply(L, p)
+            return pos, (unit_normals(csr_apply(T1, p), csr_apply(T2, p)) if normals else None)
+        n = self.n_rows
+        pos = np.empty((n, 3))
+        nrm = np.empty((n, 3))
+        s, i, v = self.start, self.idx, self.vals
+        _limit_kernel(s, i, v[0], s, i, v[1], s, i, v[2], p, pos, nrm)
+        if len(self.rows):
+            pos[self.rows], nrm[self.rows] = limit_apply(*self.special, p)
+        return pos, (nrm if normals else None)
+
+
+@njit
+def _merge_rows(start, idx, val, replaced, rows, m_ptr, m_idx, m_val, indptr, out_idx, out_val):
+    """Rows of ``(start, idx, val)``, those marked ``replaced`` taken from the CSR rows
+    ``m_*`` instead (row ``k`` of ``m`` is row ``rows[k]``), written at ``indptr``."""
+    for v in range(len(start) - 1):
+        if replaced[v]:
+            continue
+        o = indptr[v]
+        for k in range(start[v], start[v + 1]):
+            out_idx[o] = idx[k]
+            out_val[o] = val[k]
+            o += 1
+    for k in range(len(rows)):
+        o = indptr[rows[k]]
+        for s in range(m_ptr[k], m_ptr[k + 1]):
+            out_idx[o] = m_idx[s]
+            out_val[o] = m_val[s]
+            o += 1
+
+
+# ---- the compiled valence-4 limit ------------------------------------------------------------
+# One ring at a time, every quantity a tuple (kept in registers): the ring of V is
+# [V, P_0..P_3, Q_0..Q_3]; a face tuple f_j = (its four normalised weights A_i B_i / sum (eq.
+# 3.18) at V, P_j, Q_j, P_j+1; a_own_j, a_twin_j (eq. 3.21) of the edge point of spoke j from
+# face j and face j-1). The numpy functions further down (_local_coefficients, _left_apply) are
+# the same rules for rings of any valence, and the tests check the two against each other.
+@njit
+def _curve_limit1(d_pp, d_p, d, d_n):
+    """:func:`curve_limit_weights` of one vertex: ``(L, T)``, weights of ``(P_-1, P, P_+1)``."""
+    s = d_p + d
+    if not s > 0:
+        return (0.0, 1.0, 0.0), (-1.0, 0.0, 1.0)
+    dm, dp = d_pp + d_p + d, d_p + d + d_n
+    lm_prev = d / dm if dm > 0 else 0.0
+    lm_self = (d_pp + d_p) / dm if dm > 0 else 0.0
+    lp_self = (d + d_n) / dp if dp > 0 else 0.0
+    lp_next = d_p / dp if dp > 0 else 0.0
+    a, b = d / s, d_p / s
+    return ((a * lm_prev, a * lm_self + b * lp_self, b * lp_next),
+            (-lm_prev, lp_self - lm_self, lp_next))
+
+
+@njit
+def _tensor9(u, v):
+    """:func:`_tensor_ring` of one vertex (``u``: weights of ``P_2, V, P_0``; ``v``: of
+    ``P_3, V, P_1``)."""
+    return (u[1] * v[1], u[2] * v[1], u[1] * v[2], u[0] * v[1], u[1] * v[0],
+            u[2] * v[2], u[0] * v[2], u[0] * v[0], u[2] * v[0])
+
+
+@njit
+def _tensor_rows(c, h):
+    """:func:`_tensor_limit` of one vertex: spokes ``h``, intervals ``c`` beyond the ring."""
+    Lu, Tu = _curve_limit1(c[2], h[2], h[0], c[0])
+    Lv, Tv = _curve_limit1(c[3], h[3], h[1], c[1])
+    return _tensor9(Lu, Lv), _tensor9(Tu, Lv), _tensor9(Lu, Tv)
+
+
+@njit
+def _face1(hj, aj, bj, hj1, sVj, sVj1, bjm, aj1, hjm):
+    """Face j of a stationary ring (:func:`_ring_face_weights`, positive intervals)."""
+    go0, go1, go2, go3 = hj + sVj, aj + 2.0 * bjm, 3.0 * bj, 3.0 * hj1
+    gt0, gt1, gt2, gt3 = 3.0 * hj, 3.0 * aj, bj + 2.0 * aj1, hj1 + sVj1
+    w0 = (gt0 + go2) * (go3 + gt1)
+    w1 = (gt1 + go3) * (go0 + gt2)
+    w2 = (gt2 + go0) * (go1 + gt3)
+    w3 = (gt3 + go1) * (go2 + gt0)
+    W = 1.0 / (w0 + w1 + w2 + w3)
+    s_own, s_twin = hj1 + aj, hjm + bjm
+    S = 0.5 / (s_own + s_twin)
+    return (w0 * W, w1 * W, w2 * W, w3 * W, s_twin * S, s_own * S)
+
+
+@njit
+def _faces4(h, a, b, sV):
+    return (_face1(h[0], a[0], b[0], h[1], sV[0], sV[1], b[3], a[1], h[3]),
+            _face1(h[1], a[1], b[1], h[2], sV[1], sV[2], b[0], a[2], h[0]),
+            _face1(h[2], a[2], b[2], h[3], sV[2], sV[3], b[1], a[3], h[1]),
+            _face1(h[3], a[3], b[3], h[0], sV[3], sV[0], b[2], a[0], h[2]))
+
+
+@njit
+def _vertex4(h):
+    """The vertex rule of valence-4 spokes ``h`` (:func:`_local_vertex`): ``(muV, muP, vc, vP,
+    vF)``."""
+    sV = (2.0 * h[2], 2.0 * h[3], 2.0 * h[0], 2.0 * h[1])
+    den = (4.0 * h[0] + sV[0], 4.0 * h[1] + sV[1], 4.0 * h[2] + sV[2], 4.0 * h[3] + sV[3])
+    muV = (3.0 * h[0] / den[0], 3.0 * h[1] / den[1], 3.0 * h[2] / den[2], 3.0 * h[3] / den[3])
+    muP = ((h[0] + sV[0]) / den[0], (h[1] + sV[1]) / den[1], (h[2] + sV[2]) / den[2],
+           (h[3] + sV[3]) / den[3])
+    mw = (0.5 * (h[3] + h[1]) * sV[0], 0.5 * (h[0] + h[2]) * sV[1],
+          0.5 * (h[1] + h[3]) * sV[2], 0.5 * (h[2] + h[0]) * sV[3])
+    fv = (h[3] * h[2], h[0] * h[3], h[1] * h[0], h[2] * h[1])
+    total = mw[0] + mw[1] + mw[2] + mw[3] + fv[0] + fv[1] + fv[2] + fv[3]
+    coef = 3.0 / (4.0 * total)
+    vc = 0.25 + coef * (mw[0] * muV[0] + mw[1] * muV[1] + mw[2] * muV[2] + mw[3] * muV[3])
+    vP = (coef * mw[0] * muP[0], coef * mw[1] * muP[1], coef * mw[2] * muP[2],
+          coef * mw[3] * muP[3])
+    vF = (coef * fv[0], coef * fv[1], coef * fv[2], coef * fv[3])
+    return sV, muV, muP, vc, vP, vF
+
+
+@njit
+def _apply9(l, f0, f1, f2, f3, muV, muP, vc, vP, vF):
+    """``l S`` for one row ``l`` and the ring matrix ``S`` (:func:`_left_apply_kernel`)."""
+    lV = l[0]
+    g0 = lV * vF[0] + l[1] * f0[4] + l[2] * f1[5] + l[5]
+    g1 = lV * vF[1] + l[2] * f1[4] + l[3] * f2[5] + l[6]
+    g2 = lV * vF[2] + l[3] * f2[4] + l[4] * f3[5] + l[7]
+    g3 = lV * vF[3] + l[4] * f3[4] + l[1] * f0[5] + l[8]
+    o0 = l[1] * (1.0 - f0[4] - f0[5])
+    o1 = l[2] * (1.0 - f1[4] - f1[5])
+    o2 = l[3] * (1.0 - f2[4] - f2[5])
+    o3 = l[4] * (1.0 - f3[4] - f3[5])
+    V = (lV * vc + o0 * muV[0] + g0 * f0[0] + o1 * muV[1] + g1 * f1[0]
+         + o2 * muV[2] + g2 * f2[0] + o3 * muV[3] + g3 * f3[0])
+    return (V,
+            lV * vP[0] + o0 * muP[0] + g0 * f0[1] + g3 * f3[3],
+            lV * vP[1] + o1 * muP[1] + g1 * f1[1] + g0 * f0[3],
+            lV * vP[2] + o2 * muP[2] + g2 * f2[1] + g1 * f1[3],
+            lV * vP[3] + o3 * muP[3] + g3 * f3[1] + g2 * f2[3],
+            g0 * f0[2], g1 * f1[2], g2 * f2[2], g3 * f3[2])
+
+
+@njit
+def _keep9(L, T):
+    """:func:`_keep_tangents` of one tangent row ``T`` (``L`` the limit row)."""
+    s = T[0] + T[1] + T[2] + T[3] + T[4] + T[5] + T[6] + T[7] + T[8]
+    t = (T[0] - s * L[0], T[1] - s * L[1], T[2] - s * L[2], T[3] - s * L[3], T[4] - s * L[4],
+         T[5] - s * L[5], T[6] - s * L[6], T[7] - s * L[7], T[8] - s * L[8])
+    big = max(abs(t[0]), abs(t[1]), abs(t[2]), abs(t[3]), abs(t[4]), abs(t[5]), abs(t[6]),
+              abs(t[7]), abs(t[8]), 1e-300)
+    k = 1.0 / big
+    return (t[0] * k, t[1] * k, t[2] * k, t[3] * k, t[4] * k, t[5] * k, t[6] * k, t[7] * k,
+            t[8] * k)
+
+
+@njit
+def _level_face(e, ne, nne, pe, he_edge, edge_he0, face_w, mu0, mu1, aL, aR, rvP, rvF):
+    """Face tuple and ``(muV, muP, vP, vF)`` of spoke ``e`` from this level's rules (``S_0``)."""
+    ed = he_edge[e]
+    if edge_he0[ed] == e:
+        mv, mp, ao, at = mu0[ed], mu1[ed], aL[ed], aR[ed]
+    else:
+        mv, mp, ao, at = mu1[ed], mu0[ed], aR[ed], aL[ed]
+    return (face_w[e], face_w[ne], face_w[nne], face_w[pe], ao, at), (mv, mp, rvP[e], rvF[e])
+
+
+@njit
+def _quad_ring_limits(vs, r_off, r_he, nxt, prv, tip, fi, he_edge, edge_he0, dh, face_w, mu0,
+                      mu1, aL, aR, self_w, rvP, rvF, st, so, valence, bd, tolerance, start, idx,
+                      v0, v1, v2, status):
+    """Limit rows of the interior valence-4 vertices ``vs`` (see the module docstring), written
+    at ``start[v]`` over ``[V, P_0..P_3, Q_0..Q_3]``: the exact tensor-product limit where the
+    net is one, else ``l S_K .. S_1 S_0`` (:func:`_refined_functionals`) with ``K`` from this
+    ring's own non-stationarity. Rings with a zero interval are left (``status[v]`` 1) to the
+    numpy rules (their eps-limits)."""
+    log4 = np.log(4.0)
+    for i in range(len(vs)):
+        v = vs[i]
+        base = r_off[v]
+        E = (r_he[base], r_he[base + 1], r_he[base + 2], r_he[base + 3])
+        N1 = (nxt[E[0]], nxt[E[1]], nxt[E[2]], nxt[E[3]])
+        N2 = (nxt[N1[0]], nxt[N1[1]], nxt[N1[2]], nxt[N1[3]])
+        h = (dh[E[0]], dh[E[1]], dh[E[2]], dh[E[3]])
+        a = (dh[N1[0]], dh[N1[1]], dh[N1[2]], dh[N1[3]])
+        b = (dh[N2[0]], dh[N2[1]], dh[N2[2]], dh[N2[3]])
+        s = start[v]
+        idx[s] = v
+        for j in range(4):
+            idx[s + 1 + j] = tip[E[j]]
+            idx[s + 5 + j] = fi[N2[j]]
+        scale = max(h[0], h[1], h[2], h[3], a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3],
+                    1e-300)
+        zero = not (min(h[0], h[1], h[2], h[3], a[0], a[1], a[2], a[3], b[0], b[1], b[2],
+                        b[3]) > 0)
+        dev = max(abs(a[0] - h[1]) + abs(b[0] - h[0]), abs(a[1] - h[2]) + abs(b[1] - h[1]),
+                  abs(a[2] - h[3]) + abs(b[2] - h[2]), abs(a[3] - h[0]) + abs(b[3] - h[3]))
+        # the exact tensor product: equal opposite sides, regular neighbours, matching beyond
+        F0 = F1 = F2 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        tensor = dev <= 2e-12 * scale
+        if tensor:
+            c = (0.5 * st[E[0]], 0.5 * st[E[1]], 0.5 * st[E[2]], 0.5 * st[E[3]])
+            tl = 1e-12 * max(scale, abs(c[0]), abs(c[1]), abs(c[2]), abs(c[3]))
+            for j in range(4):
+                j1 = (j + 1) % 4
+                P, Q = tip[E[j]], fi[N2[j]]
+                if valence[P] != 4 or valence[Q] != 4 or bd[P] or bd[Q] \
+                        or abs(a[j] - h[j1]) > tl or abs(b[j] - h[j]) > tl \
+                        or abs(0.5 * st[N1[j]] - c[j1]) > tl or abs(0.5 * so[N2[j]] - c[j]) > tl:
+                    tensor = False
+                    break
+            if tensor:
+                F0, F1, F2 = _tensor_rows(c, h)
+        if not tensor and zero:
+            status[v] = 1
+            for t in range(9):
+                v0[s + t] = 0.0
+                v1[s + t] = 0.0
+                v2[s + t] = 0.0
+            continue
+        if not tensor:
+            dev /= scale
+            K = 0
+            if dev > tolerance:
+                K = int(min(40.0, np.ceil(np.log(dev / tolerance) / log4)))
+            F0, F1, F2 = _tensor_rows(h, h)                      # the stationary ring
+            sV, muV, muP, vc, vP, vF = _vertex4(h)
+            for k in range(K, 0, -1):
+                f = 0.5 ** k
+                ak = (h[1] + (a[0] - h[1]) * f, h[2] + (a[1] - h[2]) * f,
+                      h[3] + (a[2] - h[3]) * f, h[0] + (a[3] - h[0]) * f)
+                bk = (h[0] + (b[0] - h[0]) * f, h[1] + (b[1] - h[1]) * f,
+                      h[2] + (b[2] - h[2]) * f, h[3] + (b[3] - h[3]) * f)
+                f0, f1, f2, f3 = _faces4(h, ak, bk, sV)
+                F0 = _apply9(F0, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+                F1 = _apply9(F1, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+                F2 = _apply9(F2, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+                if k % 4 == 0:
+                    F1, F2 = _keep9(F0, F1), _keep9(F0, F2)
+            # this level's own rules (S_0)
+            f0, c0 = _level_face(E[0], N1[0], N2[0], prv[E[0]], he_edge, edge_he0, face_w, mu0,
+                                 mu1, aL, aR, rvP, rvF)
+            f1, c1 = _level_face(E[1], N1[1], N2[1], prv[E[1]], he_edge, edge_he0, face_w, mu0,
+                                 mu1, aL, aR, rvP, rvF)
+            f2, c2 = _level_face(E[2], N1[2], N2[2], prv[E[2]], he_edge, edge_he0, face_w, mu0,
+                                 mu1, aL, aR, rvP, rvF)
+            f3, c3 = _level_face(E[3], N1[3], N2[3], prv[E[3]], he_edge, edge_he0, face_w, mu0,
+                                 mu1, aL, aR, rvP, rvF)
+            muV = (c0[0], c1[0], c2[0], c3[0])
+            muP = (c0[1], c1[1], c2[1], c3[1])
+            vP = (c0[2], c1[2], c2[2], c3[2])
+            vF = (c0[3], c1[3], c2[3], c3[3])
+            vc = self_w[v]
+            F0 = _apply9(F0, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+            F1 = _apply9(F1, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+            F2 = _apply9(F2, f0, f1, f2, f3, muV, muP, vc, vP, vF)
+            F1, F2 = _keep9(F0, F1), _keep9(F0, F2)
+        for t in range(9):
+            v0[s + t] = F0[t]
+            v1[s + t] = F1[t]
+            v2[s + t] = F2[t]
 
 
 def _emit(trip, rows, cols, vectors):
