@@ -567,14 +567,20 @@ def _rounds(d, cand, levels, overrides, tol, angular_tolerance, max_level):
         bad &= cand & (levels < max_level)
         if not bad.any():
             return groups, dev, ang, g1, levels, rounds
-        levels[bad] += 1
-        while True:
-            nl = np.where((d.nb >= 0) & cand[np.maximum(d.nb, 0)],
-                          levels[np.maximum(d.nb, 0)], 0).max(axis=1)
-            low = cand & (levels < nl - 1)
-            if not low.any():
-                break
-            levels[low] = nl[low] - 1
+        raise_levels(levels, bad, cand, d.nb)
+
+
+def raise_levels(levels, bad, cand, nb):
+    """One more span level for the ``bad`` faces, in place, then the faces of ``cand`` raised
+    until no neighbour (``nb``, -1 for none) is more than one level finer."""
+    levels[bad] += 1
+    while True:
+        j = np.maximum(nb, 0)
+        nl = np.where((nb >= 0) & cand[j], levels[j], 0).max(axis=1)
+        low = cand & (levels < nl - 1)
+        if not low.any():
+            return
+        levels[low] = nl[low] - 1
 
 
 def _touching(fi, vmask):

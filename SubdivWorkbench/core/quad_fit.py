@@ -18,7 +18,7 @@ import numpy as np
 from .bspline_patches import basis_matrix
 from .errors import CageError
 from .loop_patches import (DEGREE, SMOOTHING, FitReport, FittedPatch, FittedSet, _angle,
-                           _second_differences, refine_1d, uniform_knots)
+                           _second_differences, raise_levels, refine_1d, uniform_knots)
 
 PRIMAL = ("catmull-clark", "nurss-cubic")
 
@@ -325,14 +325,7 @@ def _qrounds(d, cand, levels, overrides, tol, angular_tolerance, max_level):
         bad &= cand & (levels < max_level)
         if not bad.any():
             return groups, dev, ang, g1, levels, rounds
-        levels[bad] += 1
-        while True:
-            nl = np.where((d.nb >= 0) & cand[np.maximum(d.nb, 0)],
-                          levels[np.maximum(d.nb, 0)], 0).max(axis=1)
-            low = cand & (levels < nl - 1)
-            if not low.any():
-                break
-            levels[low] = nl[low] - 1
+        raise_levels(levels, bad, cand, d.nb)
 
 
 def _qcrop(cage, faces, rings):
