@@ -554,7 +554,8 @@ class _Level:
 
 def _rounds(d, cand, levels, overrides, tol, angular_tolerance, max_level):
     """Fit the triangles ``cand`` of level ``d``, raising the spans of those out of tolerance
-    (neighbours within one level) up to ``max_level``: ``(groups, dev, ang, g1, levels, rounds)``."""
+    (neighbours within one level) up to ``max_level``:
+    ``(groups, dev, ang, g1, levels, rounds)``."""
     levels = levels.copy()
     rounds = 0
     while True:
@@ -581,6 +582,50 @@ def raise_levels(levels, bad, cand, nb):
         if not low.any():
             return
         levels[low] = nl[low] - 1
+
+
+def graded_report(done, nf, size, patches_of, side_samples, levels0, fit_level, check_level,
+                  tol, angular_tolerance, rounds, grade):
+    """The patches and :class:`FitReport` of a graded fit (Loop here, quads in quad_fit) from its
+    per-level results ``done`` = ``[(level, groups, fitted, dev, ang, g1)]``: the maxima over the
+    fitted faces of every level, per base face too, and G1 across the levels (normals of the
+    side samples that meet, ``side_samples(level, groups, fitted) -> (points, normals)``);
+    ``patches_of(grade, level, groups, fitted)`` lists a level's patches."""
+    from scipy.spatial import cKDTree
+    patches = []
+    max_dev = max_ang = max_g1 = 0.0
+    tri_dev, tri_ang = np.zeros(nf), np.zeros(nf)
+    grade_counts, pts, nrms = [], [], []
+    for g, (dl, grp, fitted, dv, an, gg) in enumerate(done):
+        max_dev = max(max_dev, float(dv[fitted].max(initial=0)))
+        max_ang = max(max_ang, float(an[fitted].max(initial=0)))
+        max_g1 = max(max_g1, float(gg[fitted].max(initial=0)))
+        np.maximum.at(tri_dev, dl.root, np.where(fitted, dv, 0))
+        np.maximum.at(tri_ang, dl.root, np.where(fitted, np.maximum(an, gg), 0))
+        grade_counts.append(int(fitted.sum()))
+        patches += patches_of(g, dl, grp, fitted)
+        if len(done) > 1:
+            a, b = side_samples(dl, grp, fitted)
+            pts += a
+            nrms += b
+    cross = 0.0
+    if len(done) > 1:
+        X, Nn = np.concatenate(pts), np.concatenate(nrms)
+        dist, idx = cKDTree(X).query(X, k=8, distance_upper_bound=1e-9 * size)
+        for c in range(1, 8):
+            ok = np.isfinite(dist[:, c])
+            if ok.any():
+                cross = max(cross, float(_angle(Nn[ok], Nn[idx[ok, c]]).max()))
+        max_g1 = max(max_g1, cross)
+    patches.sort(key=lambda q: (q.grade, q.triangle, q.corner))
+    rep = FitReport(max_dev=max_dev, max_angle=max_ang, max_g1=max_g1, tri_dev=tri_dev,
+                    tri_angle=tri_ang, levels=levels0, fit_level=fit_level,
+                    check_level=check_level, tolerance=tol,
+                    angular_tolerance=float(angular_tolerance), rounds=rounds,
+                    extra={"level_counts": np.bincount(levels0[done[0][0].keep]).tolist(),
+                           "grade_counts": grade_counts, "cross_level_g1": cross,
+                           "graded_vertices": int(grade.sum())})
+    return patches, rep
 
 
 def _touching(fi, vmask):
@@ -777,7 +822,6 @@ def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level
     two by knot insertion and given to the two children there, so the faces stay C0 (T-junctions
     that sewing cuts). The report says what was achieved (``report.within``), G1 measured across
     the levels too."""
-    from scipy.spatial import cKDTree
 
     from . import subdivide
     if (np.asarray(cage.face_sizes) != 3).any():
@@ -796,9 +840,6 @@ def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level
     active, grade = refine_set(d.fi, d.nb, d.graded, cand, bad & (max_grade > 0), ang,
                                angular_tolerance / 2)
     done = [(d, groups, cand & ~active, dev, ang, g1)]
-    tri_dev, tri_ang = np.zeros(nf), np.zeros(nf)
-    np.maximum.at(tri_dev, d.root, np.where(cand & ~active, dev, 0))
-    np.maximum.at(tri_ang, d.root, np.where(cand & ~active, np.maximum(ang, g1), 0))
     gfit = max(4, grade_level + 3)
     j = 0
     while active.any():
@@ -836,45 +877,17 @@ def fit_loop(cage, tolerance=None, angular_tolerance=0.5, max_level=3, min_level
         bad = cand & ((dev > tol) | (np.maximum(ang, g1) > angular_tolerance))
         active, _ = refine_set(d.fi, d.nb, d.graded, cand, bad & (j < max_grade), ang,
                                angular_tolerance / 2)
-        fitted = cand & ~active
-        done.append((d, groups, fitted, dev, ang, g1))
-        np.maximum.at(tri_dev, d.root, np.where(fitted, dev, 0))
-        np.maximum.at(tri_ang, d.root, np.where(fitted, np.maximum(ang, g1), 0))
-    patches = []
-    max_dev = max_ang = max_g1 = 0.0
-    grade_counts = []
-    pts, nrms = [], []
-    for g, (dl, grp, fitted, dv, an, gg) in enumerate(done):
-        max_dev = max(max_dev, float(dv[fitted].max(initial=0)))
-        max_ang = max(max_ang, float(an[fitted].max(initial=0)))
-        max_g1 = max(max_g1, float(gg[fitted].max(initial=0)))
-        grade_counts.append(int(fitted.sum()))
+        done.append((d, groups, cand & ~active, dev, ang, g1))
+    def patches_of(g, dl, grp, fitted):
+        out = []
         for r, _alphas, tris, poles in grp:
             kn = uniform_knots(1 << r)
             for t_i, f in enumerate(tris.tolist()):
                 if fitted[f]:
-                    for k in range(3):
-                        patches.append(FittedPatch(poles[t_i, k], kn, kn, triangle=int(dl.root[f]),
-                                                   corner=k, grade=g))
-        if len(done) > 1:
-            a, b = _edge_samples(dl, grp, fitted)
-            pts += a
-            nrms += b
-    cross = 0.0
-    if len(done) > 1:
-        X, Nn = np.concatenate(pts), np.concatenate(nrms)
-        dist, idx = cKDTree(X).query(X, k=8, distance_upper_bound=1e-9 * size)
-        for c in range(1, 8):
-            ok = np.isfinite(dist[:, c])
-            if ok.any():
-                cross = max(cross, float(_angle(Nn[ok], Nn[idx[ok, c]]).max()))
-        max_g1 = max(max_g1, cross)
-    patches.sort(key=lambda q: (q.grade, q.triangle, q.corner))
-    rep = FitReport(max_dev=max_dev, max_angle=max_ang, max_g1=max_g1, tri_dev=tri_dev,
-                    tri_angle=tri_ang, levels=levels0, fit_level=fit_level,
-                    check_level=fit_level + 1, tolerance=tol,
-                    angular_tolerance=float(angular_tolerance), rounds=rounds,
-                    extra={"level_counts": np.bincount(levels0[done[0][0].keep]).tolist(),
-                           "grade_counts": grade_counts, "cross_level_g1": cross,
-                           "graded_vertices": int(grade.sum())})
+                    out += [FittedPatch(poles[t_i, k], kn, kn, triangle=int(dl.root[f]),
+                                        corner=k, grade=g) for k in range(3)]
+        return out
+
+    patches, rep = graded_report(done, nf, size, patches_of, _edge_samples, levels0,
+                                 fit_level, fit_level + 1, tol, angular_tolerance, rounds, grade)
     return FittedSet(patches, "loop", cage, rep)

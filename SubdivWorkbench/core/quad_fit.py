@@ -17,8 +17,9 @@ import numpy as np
 
 from .bspline_patches import basis_matrix
 from .errors import CageError
-from .loop_patches import (DEGREE, SMOOTHING, FitReport, FittedPatch, FittedSet, _angle,
-                           _second_differences, raise_levels, refine_1d, uniform_knots)
+from .loop_patches import (DEGREE, SMOOTHING, FittedPatch, FittedSet, _angle,
+                           _second_differences, graded_report, raise_levels, refine_1d,
+                           uniform_knots)
 
 PRIMAL = ("catmull-clark", "nurss-cubic")
 
@@ -420,10 +421,8 @@ def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5,
     vertex are fitted at the next level (spans up to ``2^grade_level``), the one at the vertex
     goes on; a coarse face's side along a refined neighbour is cut in two by knot insertion and
     given to the two children there (C0, T-junctions that sewing cuts)."""
-    from scipy.spatial import cKDTree
 
     from . import subdivide
-    from .loop_patches import _angle as angle
     from .loop_patches import _next_level, refine_set
     if scheme not in PRIMAL:
         raise CageError(f"fitted quad faces are for {', '.join(PRIMAL)}, not {scheme}")
@@ -475,42 +474,11 @@ def fit_quads(cage, scheme="nurss-cubic", tolerance=None, angular_tolerance=0.5,
         active, _ = refine_set(d.fi, d.nb, d.graded, cand, bad & (j < max_grade), ang,
                                angular_tolerance / 2)
         done.append((d, groups, cand & ~active, dev, ang, g1))
-    patches = []
-    max_dev = max_ang = max_g1 = 0.0
-    tri_dev, tri_ang = np.zeros(nf), np.zeros(nf)
-    grade_counts, pts, nrms = [], [], []
-    for g, (dl, grp, fitted, dv, an, gg) in enumerate(done):
-        max_dev = max(max_dev, float(dv[fitted].max(initial=0)))
-        max_ang = max(max_ang, float(an[fitted].max(initial=0)))
-        max_g1 = max(max_g1, float(gg[fitted].max(initial=0)))
-        np.maximum.at(tri_dev, dl.root, np.where(fitted, dv, 0))
-        np.maximum.at(tri_ang, dl.root, np.where(fitted, np.maximum(an, gg), 0))
-        grade_counts.append(int(fitted.sum()))
-        for r, _a0, _a2, faces, poles in grp:
-            kn = uniform_knots(1 << r)
-            for q, f in enumerate(faces.tolist()):
-                if fitted[f]:
-                    patches.append(FittedPatch(poles[q], kn, kn, triangle=int(dl.root[f]),
-                                               corner=-1, grade=g))
-        if len(done) > 1:
-            a, b = _qside_samples(dl, grp, fitted)
-            pts += a
-            nrms += b
-    cross = 0.0
-    if len(done) > 1:
-        X, Nn = np.concatenate(pts), np.concatenate(nrms)
-        dist, idx = cKDTree(X).query(X, k=8, distance_upper_bound=1e-9 * size)
-        for c in range(1, 8):
-            ok = np.isfinite(dist[:, c])
-            if ok.any():
-                cross = max(cross, float(angle(Nn[ok], Nn[idx[ok, c]]).max()))
-        max_g1 = max(max_g1, cross)
-    patches.sort(key=lambda q: (q.grade, q.triangle))
-    rep = FitReport(max_dev=max_dev, max_angle=max_ang, max_g1=max_g1, tri_dev=tri_dev,
-                    tri_angle=tri_ang, levels=levels0, fit_level=fit_level,
-                    check_level=fit_level + 2, tolerance=tol,
-                    angular_tolerance=float(angular_tolerance), rounds=rounds,
-                    extra={"level_counts": np.bincount(levels0[done[0][0].keep]).tolist(),
-                           "grade_counts": grade_counts, "cross_level_g1": cross,
-                           "graded_vertices": int(grade.sum())})
+    def patches_of(g, dl, grp, fitted):
+        return [FittedPatch(poles[q], kn, kn, triangle=int(dl.root[f]), corner=-1, grade=g)
+                for r, _a0, _a2, faces, poles in grp for kn in [uniform_knots(1 << r)]
+                for q, f in enumerate(faces.tolist()) if fitted[f]]
+
+    patches, rep = graded_report(done, nf, size, patches_of, _qside_samples, levels0,
+                                 fit_level, fit_level + 2, tol, angular_tolerance, rounds, grade)
     return FittedSet(patches, scheme, cage, rep)
