@@ -343,8 +343,6 @@ def cage_data_from_shape(shape, tolerance=None):
     are left out), faces follow ``shape.Faces`` and each polygon starts at its lowest point
     number. (``OuterWire.OrderedVertexes`` starts at another corner on 1.0 than on 0.20.2.)
     """
-    import Part
-
     faces = list(shape.Faces)
     if not faces:
         raise CageError("the shape has no faces (a cage needs planar polygon faces)")

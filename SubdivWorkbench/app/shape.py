@@ -27,7 +27,6 @@ import warnings
 
 import numpy as np
 
-import FreeCAD
 
 from ..core import BOUNDARY_MODES, CageError
 from ..core.schemes.base import check_levels

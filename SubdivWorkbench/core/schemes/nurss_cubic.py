@@ -265,7 +265,7 @@ class _Rules:
         flat = np.flatnonzero(flat_f)
         if len(flat):                                 # zero intervals: the eps-limit
             sel = np.flatnonzero(np.isin(t.he_face, flat))
-            go, gt = dh[sel] + so[sel], dh[sel] + st[sel]
+            gt = dh[sel] + st[sel]
             pp, p1, n1 = prv[prv[sel]], prv[sel], nxt[sel]
             A = gt + dh[pp] + so[pp]
             B = dh[p1] + so[p1] + dh[n1] + st[n1]
